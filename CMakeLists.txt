@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.20)
+project(Frictionless VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FRICTIONLESS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FRICTIONLESS_TESTS "Build the Catch2 test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+if(FRICTIONLESS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+add_subdirectory(common)
+add_subdirectory(slider)
+add_subdirectory(granular)
+
+if(FRICTIONLESS_TESTS)
+  find_package(Catch2 2.13 REQUIRED)
+  include(CTest)
+  add_subdirectory(tests)
+endif()
