@@ -1,0 +1,148 @@
+#include "fixed_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "root_bracket.hpp"
+
+namespace fl {
+
+FixedStepIntegrator::FixedStepIntegrator(const IntegratorOptions& opt)
+    : dt_(opt.dt), event_tol_(opt.event_tol) {
+  if (!(dt_ > 0) || !std::isfinite(dt_)) throw std::invalid_argument("fixed-step integrator: dt must be > 0");
+  if (!(event_tol_ > 0)) throw std::invalid_argument("fixed-step integrator: event_tol must be > 0");
+}
+
+void FixedStepIntegrator::reset(OdeSystem& sys, double t0, const double* y0) {
+  if (sys_) ++stats_.restarts;
+  sys_ = &sys;
+  n_ = sys.size();
+  t_ = t0;
+  y_.assign(y0, y0 + n_);
+  ytry_.resize(n_);
+  yev_.resize(n_);
+  f0_.resize(n_);
+  std::size_t m = sys.num_events();
+  g0_.resize(m); g1_.resize(m); gtmp_.resize(m);
+  dir_.resize(m);
+  for (std::size_t i = 0; i < m; ++i) dir_[i] = sys.event_direction(i);
+  if (m) { sys.events(t_, y_.data(), g0_.data()); ++stats_.event_evals; }
+  sys.rhs(t_, y_.data(), f0_.data());
+  ++stats_.rhs_evals;
+  f0_valid_ = true;
+  on_reset();
+}
+
+static bool crossed(double ga, double gb, int dir) {
+  if (dir >= 0 && ga < 0 && gb >= 0) return true;
+  if (dir <= 0 && ga > 0 && gb <= 0) return true;
+  return false;
+}
+
+AdvanceStatus FixedStepIntegrator::advance(double t_out, double& t, double* y) {
+  fired_.clear();
+  const std::size_t m = g0_.size();
+  // The last step is shortened to land on t_out exactly; "tiny" avoids a useless sliver step.
+  const double tiny = 1e-12 * std::max(1.0, std::abs(t_out));
+  while (t_ < t_out - tiny) {
+    double h = std::min(dt_, t_out - t_);
+    if (t_out - (t_ + h) < tiny) h = t_out - t_;
+    step(t_, y_.data(), h, ytry_.data());
+    ++stats_.steps;
+    for (std::size_t k = 0; k < n_; ++k) {
+      if (!std::isfinite(ytry_[k])) {
+        error_ = "non-finite state after a step at t = " + std::to_string(t_) + " (dt too large?)";
+        t = t_; std::copy(y_.begin(), y_.end(), y);
+        return AdvanceStatus::Failure;
+      }
+    }
+    if (m) {
+      sys_->events(t_ + h, ytry_.data(), g1_.data());
+      ++stats_.event_evals;
+      double theta_min = 2.0;
+      for (std::size_t i = 0; i < m; ++i) {
+        if (!crossed(g0_[i], g1_[i], dir_[i])) continue;
+        // g_i along the trial step of length theta*h from the step start.
+        auto gi = [&](double theta) {
+          step(t_, y_.data(), theta * h, yev_.data());
+          sys_->events(t_ + theta * h, yev_.data(), gtmp_.data());
+          ++stats_.event_evals;
+          return gtmp_[i];
+        };
+        Bracket b = illinois(gi, 0.0, 1.0, g0_[i], g1_[i], event_tol_ / h);
+        theta_min = std::min(theta_min, b.hi);
+      }
+      if (theta_min <= 1.0) {
+        step(t_, y_.data(), theta_min * h, yev_.data());
+        sys_->events(t_ + theta_min * h, yev_.data(), gtmp_.data());
+        ++stats_.event_evals;
+        for (std::size_t i = 0; i < m; ++i)
+          if (crossed(g0_[i], gtmp_[i], dir_[i])) fired_.push_back(static_cast<int>(i));
+        if (fired_.empty()) {
+          // root found at the bracket edge with g exactly on the boundary: report the earliest
+          for (std::size_t i = 0; i < m; ++i)
+            if (crossed(g0_[i], g1_[i], dir_[i])) { fired_.push_back(static_cast<int>(i)); break; }
+        }
+        t_ += theta_min * h;
+        y_ = yev_;
+        f0_valid_ = false;
+        t = t_; std::copy(y_.begin(), y_.end(), y);
+        return AdvanceStatus::Event;
+      }
+      g0_.swap(g1_);
+    }
+    t_ += h;
+    y_.swap(ytry_);
+    accepted();
+  }
+  t = t_;
+  std::copy(y_.begin(), y_.end(), y);
+  return AdvanceStatus::ReachedTime;
+}
+
+// ---------------------------------------------------------------- velocity Verlet
+void VelocityVerlet::on_reset() {
+  if (sys_->second_order_dof() == 0 || 2 * sys_->second_order_dof() > n_)
+    throw std::invalid_argument("velocity Verlet needs a second-order system (q, v, aux)");
+  f1_.resize(n_);
+}
+
+void VelocityVerlet::step(double t, const double* y, double h, double* y_out) {
+  if (!f0_valid_) { sys_->rhs(t, y, f0_.data()); ++stats_.rhs_evals; f0_valid_ = true; }
+  const std::size_t d = sys_->second_order_dof();
+  const double* a0 = f0_.data() + d;
+  for (std::size_t k = 0; k < d; ++k) {
+    const double vh = y[d + k] + 0.5 * h * a0[k];
+    y_out[k] = y[k] + h * vh;
+    y_out[d + k] = vh + 0.5 * h * a0[k];  // predictor v(t+h) ~ v_half + h/2 a(t)
+  }
+  for (std::size_t k = 2 * d; k < n_; ++k) y_out[k] = y[k];
+  sys_->rhs(t + h, y_out, f1_.data());
+  ++stats_.rhs_evals;
+  for (std::size_t k = 0; k < d; ++k) y_out[d + k] = y[d + k] + 0.5 * h * (a0[k] + f1_[d + k]);
+  for (std::size_t k = 2 * d; k < n_; ++k) y_out[k] = y[k] + 0.5 * h * (f0_[k] + f1_[k]);
+}
+
+void VelocityVerlet::accepted() { f0_.swap(f1_); f0_valid_ = true; }
+
+// ---------------------------------------------------------------- RK4
+void RungeKutta4::on_reset() {
+  k1_.resize(n_); k2_.resize(n_); k3_.resize(n_); k4_.resize(n_); tmp_.resize(n_);
+}
+
+void RungeKutta4::step(double t, const double* y, double h, double* y_out) {
+  if (!f0_valid_) { sys_->rhs(t, y, f0_.data()); ++stats_.rhs_evals; f0_valid_ = true; }
+  const double* k1 = f0_.data();
+  for (std::size_t k = 0; k < n_; ++k) tmp_[k] = y[k] + 0.5 * h * k1[k];
+  sys_->rhs(t + 0.5 * h, tmp_.data(), k2_.data());
+  for (std::size_t k = 0; k < n_; ++k) tmp_[k] = y[k] + 0.5 * h * k2_[k];
+  sys_->rhs(t + 0.5 * h, tmp_.data(), k3_.data());
+  for (std::size_t k = 0; k < n_; ++k) tmp_[k] = y[k] + h * k3_[k];
+  sys_->rhs(t + h, tmp_.data(), k4_.data());
+  stats_.rhs_evals += 3;
+  for (std::size_t k = 0; k < n_; ++k)
+    y_out[k] = y[k] + h / 6.0 * (k1[k] + 2 * k2_[k] + 2 * k3_[k] + k4_[k]);
+}
+
+}  // namespace fl

@@ -1,0 +1,1 @@
+# granular: issue 4

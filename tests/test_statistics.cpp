@@ -1,0 +1,134 @@
+// Statistics shared by both models (issue 2, Sec. 3).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "common/statistics.hpp"
+
+using namespace fl;
+
+namespace {
+std::vector<double> ar1(double phi, std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> eps(0.0, 1.0);
+  std::vector<double> x(n);
+  double v = eps(rng) / std::sqrt(1 - phi * phi);  // start in the stationary distribution
+  for (auto& xi : x) { v = phi * v + eps(rng); xi = v; }
+  return x;
+}
+}  // namespace
+
+TEST_CASE("running mean and variance match the two-pass values") {
+  RunningStats s;
+  std::vector<double> v{1e9 + 4, 1e9 + 7, 1e9 + 13, 1e9 + 16};
+  for (double x : v) s.add(x);
+  CHECK(s.mean() == Approx(1e9 + 10));
+  CHECK(s.variance() == Approx(30.0));
+  CHECK(s.min() == 1e9 + 4);
+  CHECK(s.max() == 1e9 + 16);
+}
+
+TEST_CASE("blocking error of AR(1) series equals the analytic standard error of the mean within 15%") {
+  for (double phi : {0.5, 0.9, 0.98}) {
+    const std::size_t n = 1 << 19;
+    auto x = ar1(phi, n, 42);
+    BlockingResult b = blocking_error(x);
+    // Var(mean) = sigma_x^2 / n * (1 + phi) / (1 - phi), sigma_x^2 = 1 / (1 - phi^2)
+    const double exact = std::sqrt(1.0 / (1 - phi * phi) / n * (1 + phi) / (1 - phi));
+    INFO("phi=" << phi << " blocking=" << b.error << " exact=" << exact << " level=" << b.level);
+    CHECK(b.plateau);
+    CHECK(b.error == Approx(exact).epsilon(0.15));
+  }
+}
+
+TEST_CASE("blocking error of i.i.d. data equals sigma / sqrt(n) within 10%") {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> d(3.0, 2.0);
+  std::vector<double> x(100000);
+  for (auto& xi : x) xi = d(rng);
+  BlockingResult b = blocking_error(x);
+  CHECK(b.plateau);
+  CHECK(b.error == Approx(2.0 / std::sqrt(100000.0)).epsilon(0.10));
+  CHECK(b.mean == Approx(3.0).margin(4 * b.error));
+}
+
+TEST_CASE("blocking flags a series too short for its correlation time") {
+  auto x = ar1(0.999, 2000, 3);
+  BlockingResult b = blocking_error(x);
+  CHECK_FALSE(b.plateau);
+}
+
+TEST_CASE("transient detection removes the initial bias of a relaxing series") {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const std::size_t n = 20000;
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = 5.0 * std::exp(-double(i) / 300.0) + noise(rng);
+  const std::size_t d = transient_end(x);
+  double m_all = 0, m_cut = 0;
+  for (std::size_t i = 0; i < n; ++i) m_all += x[i];
+  for (std::size_t i = d; i < n; ++i) m_cut += x[i];
+  m_all /= n; m_cut /= double(n - d);
+  const double sem = 1.0 / std::sqrt(double(n - d));
+  INFO("transient end " << d);
+  CHECK(std::abs(m_all) > 3 * sem);  // keeping the transient biases the mean ...
+  CHECK(std::abs(m_cut) < 3 * sem);  // ... cutting it removes the bias
+  CHECK(d < n / 4);                  // without discarding the steady part
+  // a stationary series has (almost) no transient
+  std::vector<double> s(n);
+  for (auto& v : s) v = noise(rng);
+  CHECK(transient_end(s) < n / 10);
+}
+
+TEST_CASE("top-percentile mean") {
+  std::vector<double> v(1000);
+  for (int i = 0; i < 1000; ++i) v[i] = i + 1;
+  CHECK(top_fraction_mean(v, 0.01) == Approx((991 + 1000) / 2.0));
+  CHECK(top_fraction_mean(v, 1.0) == Approx(500.5));
+  CHECK_THROWS(top_fraction_mean(v, 0.0));
+}
+
+TEST_CASE("power-law fit y = y0 + c x^alpha recovers known parameters within its reported errors") {
+  const double y0 = 0.1, c = 0.6, alpha = 0.4, sig = 0.002;
+  std::vector<double> x;
+  for (int i = 0; i < 12; ++i) x.push_back(std::pow(10.0, -5 + 4.0 * i / 11));
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, sig);
+  int inside[3] = {0, 0, 0};
+  const int reps = 400;
+  for (int r = 0; r < reps; ++r) {
+    std::vector<double> y, s(x.size(), sig);
+    for (double xi : x) y.push_back(y0 + c * std::pow(xi, alpha) + noise(rng));
+    FitResult f = fit_power_law(x, y, s);
+    REQUIRE(f.converged);
+    const double truth[3] = {y0, c, alpha};
+    for (int k = 0; k < 3; ++k) {
+      if (r == 0) CHECK(std::abs(f.params[k] - truth[k]) < 3 * f.errors[k]);
+      if (std::abs(f.params[k] - truth[k]) < f.errors[k]) ++inside[k];
+    }
+  }
+  // the reported one-sigma errors are honest: ~68% coverage
+  for (int k = 0; k < 3; ++k) {
+    INFO("parameter " << k << " coverage " << double(inside[k]) / reps);
+    CHECK(double(inside[k]) / reps == Approx(0.683).margin(0.07));
+  }
+}
+
+TEST_CASE("fit y = y_inf + d N^-1/2 recovers the large-N limit") {
+  std::vector<double> N{256, 500, 1372, 4000, 8000}, y, s;
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  for (double n : N) { y.push_back(0.1 + 2.3 / std::sqrt(n) + noise(rng)); s.push_back(0.003); }
+  FitResult f = fit_inverse_sqrt(N, y, s);
+  CHECK(std::abs(f.params[0] - 0.1) < 3 * f.errors[0]);
+  CHECK(std::abs(f.params[1] - 2.3) < 3 * f.errors[1]);
+  CHECK(f.dof == 3);
+}
+
+TEST_CASE("fits reject malformed input") {
+  std::vector<double> a{1, 2}, b{1, 2, 3};
+  CHECK_THROWS(linear_fit(a, b));
+  std::vector<double> xneg{-1, 1, 2}, y{1, 2, 3};
+  CHECK_THROWS(fit_power_law(xneg, y));
+  CHECK_THROWS(blocking_error(std::vector<double>{1.0}));
+}
