@@ -27,11 +27,22 @@ void FixedStepIntegrator::reset(OdeSystem& sys, double t0, const double* y0) {
   g0_.resize(m); g1_.resize(m); gtmp_.resize(m);
   dir_.resize(m);
   for (std::size_t i = 0; i < m; ++i) dir_[i] = sys.event_direction(i);
-  if (m) { sys.events(t_, y_.data(), g0_.data()); ++stats_.event_evals; }
   sys.rhs(t_, y_.data(), f0_.data());
   ++stats_.rhs_evals;
   f0_valid_ = true;
   on_reset();
+  theta_lo_ = 0;
+  if (m) {
+    sys.events(t_, y_.data(), g0_.data());
+    ++stats_.event_evals;
+    if (stats_.restarts > 0) {
+      // probe the sign of g just after the restart point
+      theta_lo_ = 1e-3;
+      step(t_, y_.data(), theta_lo_ * dt_, yev_.data());
+      sys.events(t_ + theta_lo_ * dt_, yev_.data(), g0_.data());
+      ++stats_.event_evals;
+    }
+  }
 }
 
 static bool crossed(double ga, double gb, int dir) {
@@ -48,6 +59,7 @@ AdvanceStatus FixedStepIntegrator::advance(double t_out, double& t, double* y) {
   while (t_ < t_out - tiny) {
     double h = std::min(dt_, t_out - t_);
     if (t_out - (t_ + h) < tiny) h = t_out - t_;
+    const double lo = theta_lo_ * dt_ < h ? theta_lo_ * dt_ / h : 0.0;
     step(t_, y_.data(), h, ytry_.data());
     ++stats_.steps;
     for (std::size_t k = 0; k < n_; ++k) {
@@ -70,7 +82,7 @@ AdvanceStatus FixedStepIntegrator::advance(double t_out, double& t, double* y) {
           ++stats_.event_evals;
           return gtmp_[i];
         };
-        Bracket b = illinois(gi, 0.0, 1.0, g0_[i], g1_[i], event_tol_ / h);
+        Bracket b = illinois(gi, lo, 1.0, g0_[i], g1_[i], event_tol_ / h);
         theta_min = std::min(theta_min, b.hi);
       }
       if (theta_min <= 1.0) {
@@ -92,6 +104,7 @@ AdvanceStatus FixedStepIntegrator::advance(double t_out, double& t, double* y) {
       }
       g0_.swap(g1_);
     }
+    theta_lo_ = 0;
     t_ += h;
     y_.swap(ytry_);
     accepted();

@@ -30,6 +30,9 @@ protected:
   std::vector<double> y_, ytry_, yev_, g0_, g1_, gtmp_, f0_;
   std::vector<int> dir_;
   bool f0_valid_ = false;
+  // Left end of the event bracket in the current step: after a restart at a root, the first step
+  // brackets from theta = 1e-3 (the root just handled is not found again; SUNDIALS does likewise).
+  double theta_lo_ = 0;
 };
 
 // Velocity Verlet for y = [q, v, aux]: v_half = v + dt/2 a(q, v); q' = q + dt v_half;
