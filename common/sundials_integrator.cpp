@@ -9,6 +9,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace fl {
@@ -199,6 +200,12 @@ AdvanceStatus SundialsIntegrator::advance(double t_out, double& t, double* y) {
     return interpolate(t_out);
   }
   if (t_internal_ >= t_out) return interpolate(t_out);
+  if (t_out - t_internal_ <= 8 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t_out))) {
+    // closer than the solver can step (an event right before an output time): the state is unchanged
+    t = t_out;
+    std::copy(N_VGetArrayPointer(im.y), N_VGetArrayPointer(im.y) + im.n, y);
+    return AdvanceStatus::ReachedTime;
+  }
   const double tstop = (std::isfinite(horizon_) && horizon_ > t_out) ? horizon_ : t_out;
   for (;;) {
     realtype tret = t_internal_;
