@@ -226,16 +226,22 @@ void RigidSlider::enter(Mode m, double t, double* y) {
 }
 
 void RigidSlider::impact(double t, double* y, std::vector<Contact> cs) {
+  const double E0 = mechanical_energy(y);
+  double Pp = 0;
+  impact_and_choose_mode(t, y, cs, Pp);
+  // Energy lost: everything the impulses and the choice of the next mode (a slowly separating
+  // contact below v_rest kept closed, Zeno sequences ended at rest) took away.
+  impact_loss_ += E0 + p_.V * Pp - mechanical_energy(y);
+}
+
+void RigidSlider::impact_and_choose_mode(double t, double* y, std::vector<Contact>& cs, double& Pp) {
   const double M = p_.M, V = p_.V;
-  const double ke0 = 0.5 * M * (y[VX] * y[VX] + y[VY] * y[VY]);
   ImpactResult r = resolve_impact(M, y[VX], y[VY], cs);
   if (!r.solved) { fail("impact problem without solution at t = " + std::to_string(t)); return; }
-  double Pp = 0;
+  Pp = 0;
   for (const auto& c : cs) if (c.kind == ContactKind::Piston) Pp += c.impulse;
-  const double ke1 = 0.5 * M * (r.vx * r.vx + r.vy * r.vy);
   y[WDRIVE] += V * Pp;
   impulsive_work_ += V * Pp;
-  impact_loss_ += ke0 + V * Pp - ke1;
   y[VX] = r.vx;
   y[VY] = r.vy;
   const double tol = v_rest_;
@@ -243,8 +249,10 @@ void RigidSlider::impact(double t, double* y, std::vector<Contact> cs) {
   std::vector<Contact> fixed;
   bool piston_on = false;
   long surf_facet = std::numeric_limits<long>::min();
+  // the piston stays on only if the object is not faster than it (it cannot pull)
+  const double tol_piston = 1e-12 * (std::abs(r.vx) + V);
   for (const auto& c : cs) {
-    if (c.u_after > tol) continue;  // separating (bounce, or moving away)
+    if (c.u_after > (c.kind == ContactKind::Piston ? tol_piston : tol)) continue;  // separating
     if (c.kind == ContactKind::Piston) piston_on = true;
     else {
       fixed.push_back(c);

@@ -72,6 +72,7 @@ private:
   double drive_force() const { return p_.drive == Drive::Force ? p_.F : 0.0; }
   // Resolve an impact with the given contacts, account energy, choose the next mode.
   void impact(double t, double* y, std::vector<Contact> contacts);
+  void impact_and_choose_mode(double t, double* y, std::vector<Contact>& contacts, double& piston_impulse);
   Contact surface_contact(long k, double x) const;
   Contact piston_contact() const;
   Contact wall_contact() const;

@@ -83,7 +83,7 @@ RunSummary static_drive(const RunConfig& c, const Profile& prof, RunSummary s) {
   return s;
 }
 
-struct PeriodRecord { double t, wdrive, diss, iy, ik, y; ModeTimes modes; };
+struct PeriodRecord { double t, wdrive, diss, iy, ik, y; ModeTimes modes; double ke = 0; };
 
 }  // namespace
 
@@ -179,7 +179,8 @@ RunSummary run_experiment(RunConfig c) {
       return false;
     };
     obs.push_back({0.5 * tau, [&](double tt, const double* yy) {
-      rec.push_back({tt, yy[IWD], yy[IDS], yy[IIY], yy[IIK], yy[IX], ModeTimes{}});
+      rec.push_back({tt, yy[IWD], yy[IDS], yy[IIY], yy[IIK], yy[IX], ModeTimes{},
+                     0.5 * p.M * (yy[IVX] * yy[IVX] + yy[IVY] * yy[IVY])});
     }});
   }
   if (!c.timeseries.empty()) {
@@ -255,7 +256,16 @@ RunSummary run_experiment(RunConfig c) {
       const double x_tr = x0 + c.transient * lambda;
       std::size_t k = 0;
       while (k < rec.size() && rec[k].y < x_tr) ++k;  // rec.y holds x for the force drive
-      if (k < rec.size() && t > rec[k].t) s.mean_velocity = (y[IX] - rec[k].y) / (t - rec[k].t);
+      if (k < rec.size() && t > rec[k].t) {
+        s.mean_velocity = (y[IX] - rec[k].y) / (t - rec[k].t);
+        // steady sliding dissipates the drive work; a runaway stores it as kinetic energy
+        const double ke_end = 0.5 * p.M * (y[IVX] * y[IVX] + y[IVY] * y[IVY]);
+        const double work = y[IWD] - rec[k].wdrive;
+        if (work > 0 && (ke_end - rec[k].ke) > 0.5 * work)
+          throw std::runtime_error("the object runs away: over the last " + std::to_string(c.periods - c.transient) +
+                                   " wavelengths " + std::to_string(int(100 * (ke_end - rec[k].ke) / work)) +
+                                   "% of the drive work went into kinetic energy (F too large for the damping)");
+      }
     }
     s.height_drift = NaN;
     s.mean_height = NaN;

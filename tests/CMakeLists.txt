@@ -11,6 +11,21 @@ endfunction()
 
 frictionless_test(test_common test_integrators.cpp test_events.cpp test_run_loop.cpp test_statistics.cpp test_io.cpp)
 
+frictionless_test(test_slider test_slider.cpp)
+target_link_libraries(test_slider PRIVATE slider_model)
+
+# Command-line contract of `slider`: one clear error line and a non-zero exit on bad input.
+function(slider_cli_fails name regex)
+  add_test(NAME "slider cli: ${name}" COMMAND slider ${ARGN})
+  set_tests_properties("slider cli: ${name}" PROPERTIES WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+slider_cli_fails("negative H is an error" "error: --H must be a positive number" --profile sine --H -1)
+slider_cli_fails("unknown profile is an error" "unknown profile 'zigzag'" --profile zigzag)
+slider_cli_fails("missing table file is an error" "cannot read table" --profile table --table /nonexistent.csv)
+slider_cli_fails("runaway force is an error" "runs away" --drive force --F 50 --damping 0.01)
+add_test(NAME "slider cli: --json prints one JSON object with the contract keys"
+         COMMAND ${CMAKE_COMMAND} -DSLIDER=$<TARGET_FILE:slider> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_slider_json.cmake)
+
 add_executable(bench_integrators bench_integrators.cpp)
 target_link_libraries(bench_integrators PRIVATE frictionless_common)
 target_include_directories(bench_integrators PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
