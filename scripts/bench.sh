@@ -12,8 +12,8 @@ if [ "$what" = integrators ] || [ "$what" = all ]; then
   "$py" "$here/scripts/plot_work_precision.py" "$here/docs/data/work_precision.csv" "$here/docs/work_precision.png"
 fi
 if [ "$what" = slider ] || [ "$what" = all ]; then
-  if [ -x "$here/build/slider/slider_bench" ]; then
-    "$here/build/slider/slider_bench" "$here/docs/data/slider_work_precision.csv"
+  if [ -x "$here/build/tests/slider_bench" ]; then
+    "$here/build/tests/slider_bench" "$here/docs/data/slider_work_precision.csv"
     "$py" "$here/scripts/plot_slider_bench.py" "$here/docs/data/slider_work_precision.csv" "$here/docs/slider_work_precision.png"
   fi
 fi

@@ -29,3 +29,6 @@ add_test(NAME "slider cli: --json prints one JSON object with the contract keys"
 add_executable(bench_integrators bench_integrators.cpp)
 target_link_libraries(bench_integrators PRIVATE frictionless_common)
 target_include_directories(bench_integrators PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_executable(slider_bench bench_slider.cpp)
+target_link_libraries(slider_bench PRIVATE slider_model)
