@@ -128,6 +128,10 @@ int main(int argc, char** argv) {
                "Units: any consistent set (defaults: lambda = M = W = 1). Docs: docs/slider.md"};
   app.option_defaults()->always_capture_default();
   RunConfig c;
+  c.integ.rtol = 1e-10;
+  c.integ.atol = 1e-12;
+  c.integ.event_tol = 1e-12;
+  c.integ.dt = 0.01;
   std::string drive = "piston", integrator = "auto", harmonics, sweep, sweep_out;
   bool json_out = false;
   int threads = 0;
@@ -156,7 +160,7 @@ int main(int argc, char** argv) {
                  "auto | verlet | rk4 | cvode-adams | cvode-bdf | arkode-erk (auto: cvode-adams for event, verlet for soft)");
   app.add_option("--rtol", c.integ.rtol, "relative tolerance (adaptive integrators)");
   app.add_option("--atol", c.integ.atol, "absolute tolerance (adaptive integrators)");
-  auto* dt_opt = app.add_option("--dt", c.integ.dt, "time step (fixed-step integrators; soft default: contact period / 50)");
+  auto* dt_opt = app.add_option("--dt", c.integ.dt, "time step [time] (fixed-step integrators; soft method default: contact period / 50)");
   app.add_option("--event-tol", c.integ.event_tol, "time tolerance of event location (fixed-step integrators)");
   app.add_option("--stiffness", c.stiffness, "soft method: stiffness number kappa_s = k H / W (deflection H / kappa_s)");
   app.add_option("--contact-damping", c.contact_damping, "soft method: contact damping ratio zeta_n (c = 2 zeta_n sqrt(k M))");
@@ -167,9 +171,6 @@ int main(int argc, char** argv) {
   app.add_option("--sweep-out", sweep_out, "sweep: also write the table to this CSV");
   app.add_option("--threads", threads, "sweep: parallel runs (0: all cores)");
   app.add_flag("--json", json_out, "print exactly one JSON object on stdout instead of the human summary");
-  c.integ.rtol = 1e-10;
-  c.integ.atol = 1e-12;
-  c.integ.event_tol = 1e-12;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
