@@ -26,6 +26,18 @@ slider_cli_fails("runaway force is an error" "runs away" --drive force --F 50 --
 add_test(NAME "slider cli: --json prints one JSON object with the contract keys"
          COMMAND ${CMAKE_COMMAND} -DSLIDER=$<TARGET_FILE:slider> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_slider_json.cmake)
 
+frictionless_test(test_granular test_granular.cpp)
+target_link_libraries(test_granular PRIVATE granular_engine)
+
+function(granular_cli_fails name regex)
+  add_test(NAME "granular cli: ${name}" COMMAND granular ${ARGN})
+  set_tests_properties("granular cli: ${name}" PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+granular_cli_fails("N < 2 is an error" "system.N" prepare --N 1)
+granular_cli_fails("negative kappa is an error" "material.kappa" prepare --kappa -5)
+granular_cli_fails("a missing file is an error" "cannot read" analyze /nonexistent.cfg)
+granular_cli_fails("collide reports a sticking pair" "sticks" collide --zeta 0.98 --damping-convention tangent)
+
 add_executable(bench_integrators bench_integrators.cpp)
 target_link_libraries(bench_integrators PRIVATE frictionless_common)
 target_include_directories(bench_integrators PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})

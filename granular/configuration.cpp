@@ -1,0 +1,276 @@
+#include "configuration.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "common/io.hpp"
+
+namespace fl::granular {
+
+namespace {
+std::string hex(double x) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%a", x);
+  return b;
+}
+double parse_num(const std::string& tok, const std::string& path, int line) {
+  char* end = nullptr;
+  const double v = std::strtod(tok.c_str(), &end);
+  if (end == tok.c_str() || *end != '\0')
+    throw std::runtime_error(path + ":" + std::to_string(line) + ": not a number: '" + tok + "'");
+  if (!std::isfinite(v)) throw std::runtime_error(path + ":" + std::to_string(line) + ": non-finite value '" + tok + "'");
+  return v;
+}
+}  // namespace
+
+Configuration snapshot(const Engine& e, unsigned long long seed) {
+  Configuration c;
+  c.contact = e.contact();
+  c.cell = e.cell();
+  c.control = e.control();
+  c.s = e.scaled();
+  c.u = e.velocities();
+  c.f = e.forces();
+  c.time = e.time();
+  c.steps = e.steps();
+  for (int a = 0; a < 3; ++a) c.erate[a] = e.strain_rate(a);
+  c.gdot = e.shear_rate();
+  c.stress = e.stress();
+  c.seed = seed;
+  c.has_dynamics = true;
+  return c;
+}
+
+void write_configuration(const std::string& path, const Configuration& c) {
+  std::ostringstream o;
+  o << "# frictionless granular configuration v1 (numbers are C99 hex floats: exact restart)\n";
+  o << "N " << c.s.size() << "\n";
+  o << "kappa " << hex(c.contact.kappa) << "\nzeta " << hex(c.contact.zeta) << "\n";
+  o << "damping_convention " << to_string(c.contact.convention) << "\nclamp " << (c.contact.clamp ? 1 : 0) << "\n";
+  o << "seed " << c.seed << "\n";
+  o << "cell " << hex(c.cell.L1) << " " << hex(c.cell.L2) << " " << hex(c.cell.L3) << " " << hex(c.cell.tilt) << " "
+    << c.cell.flips << "\n";
+  o << "time " << hex(c.time) << "\nsteps " << c.steps << "\n";
+  o << "strain_rates " << hex(c.erate[0]) << " " << hex(c.erate[1]) << " " << hex(c.erate[2]) << " " << hex(c.gdot) << "\n";
+  o << "stress";
+  for (int i = 0; i < 3; ++i) for (int j = 0; j < 3; ++j) o << " " << hex(c.stress(i, j));
+  o << "\n";
+  const CellControl& k = c.control;
+  o << "control " << k.stress_axis[0] << k.stress_axis[1] << k.stress_axis[2] << k.stress_shear;
+  for (int a = 0; a < 3; ++a) o << " " << hex(k.target_axis[a]) << " " << hex(k.rate_axis[a]);
+  o << " " << hex(k.shear_rate) << " " << hex(k.tau) << " " << hex(k.relax_time) << " " << hex(k.max_rate) << "\n";
+  o << "grains  # s1 s2 s3 (scaled positions) u1 u2 u3 (peculiar velocities) f1 f2 f3 (forces of the last step)\n";
+  for (std::size_t i = 0; i < c.s.size(); ++i) {
+    const Vec3 f = i < c.f.size() ? c.f[i] : Vec3{0, 0, 0};
+    o << hex(c.s[i].x) << " " << hex(c.s[i].y) << " " << hex(c.s[i].z) << " " << hex(c.u[i].x) << " " << hex(c.u[i].y)
+      << " " << hex(c.u[i].z) << " " << hex(f.x) << " " << hex(f.y) << " " << hex(f.z) << "\n";
+  }
+  o << "end\n";
+  write_file_atomic(path, o.str());
+}
+
+Configuration read_configuration(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot read configuration '" + path + "'");
+  Configuration c;
+  std::string line;
+  int ln = 0;
+  long N = -1;
+  bool in_grains = false, ended = false;
+  std::map<std::string, bool> seen;
+  auto toks = [](const std::string& l) {
+    std::istringstream is(l);
+    std::vector<std::string> t;
+    std::string w;
+    while (is >> w) { if (w[0] == '#') break; t.push_back(w); }
+    return t;
+  };
+  while (std::getline(f, line)) {
+    ++ln;
+    if (ln == 1) {
+      if (line.rfind("# frictionless granular configuration v1", 0) != 0)
+        throw std::runtime_error(path + ": not a frictionless configuration file (bad first line)");
+      continue;
+    }
+    auto t = toks(line);
+    if (t.empty()) continue;
+    if (in_grains) {
+      if (t[0] == "end") { ended = true; break; }
+      if (t.size() != 9) throw std::runtime_error(path + ":" + std::to_string(ln) + ": expected 9 numbers per grain");
+      c.s.push_back({parse_num(t[0], path, ln), parse_num(t[1], path, ln), parse_num(t[2], path, ln)});
+      c.u.push_back({parse_num(t[3], path, ln), parse_num(t[4], path, ln), parse_num(t[5], path, ln)});
+      c.f.push_back({parse_num(t[6], path, ln), parse_num(t[7], path, ln), parse_num(t[8], path, ln)});
+      continue;
+    }
+    const std::string& k = t[0];
+    auto need = [&](std::size_t n) {
+      if (t.size() != n + 1) throw std::runtime_error(path + ":" + std::to_string(ln) + ": '" + k + "' expects " + std::to_string(n) + " values");
+    };
+    seen[k] = true;
+    if (k == "N") { need(1); N = std::stol(t[1]); }
+    else if (k == "kappa") { need(1); c.contact.kappa = parse_num(t[1], path, ln); }
+    else if (k == "zeta") { need(1); c.contact.zeta = parse_num(t[1], path, ln); }
+    else if (k == "damping_convention") { need(1); c.contact.convention = parse_convention(t[1]); }
+    else if (k == "clamp") { need(1); c.contact.clamp = t[1] == "1"; }
+    else if (k == "seed") { need(1); c.seed = std::stoull(t[1]); }
+    else if (k == "cell") {
+      need(5);
+      c.cell.L1 = parse_num(t[1], path, ln); c.cell.L2 = parse_num(t[2], path, ln); c.cell.L3 = parse_num(t[3], path, ln);
+      c.cell.tilt = parse_num(t[4], path, ln); c.cell.flips = std::stol(t[5]);
+    } else if (k == "time") { need(1); c.time = parse_num(t[1], path, ln); }
+    else if (k == "steps") { need(1); c.steps = std::stol(t[1]); }
+    else if (k == "strain_rates") {
+      need(4);
+      for (int a = 0; a < 3; ++a) c.erate[a] = parse_num(t[1 + a], path, ln);
+      c.gdot = parse_num(t[4], path, ln);
+    } else if (k == "stress") {
+      need(9);
+      for (int i = 0; i < 9; ++i) c.stress(i / 3, i % 3) = parse_num(t[1 + i], path, ln);
+    } else if (k == "control") {
+      need(11);
+      if (t[1].size() != 4) throw std::runtime_error(path + ":" + std::to_string(ln) + ": bad control flags");
+      for (int a = 0; a < 3; ++a) c.control.stress_axis[a] = t[1][a] == '1';
+      c.control.stress_shear = t[1][3] == '1';
+      for (int a = 0; a < 3; ++a) {
+        c.control.target_axis[a] = parse_num(t[2 + 2 * a], path, ln);
+        c.control.rate_axis[a] = parse_num(t[3 + 2 * a], path, ln);
+      }
+      c.control.shear_rate = parse_num(t[8], path, ln);
+      c.control.tau = parse_num(t[9], path, ln);
+      c.control.relax_time = parse_num(t[10], path, ln);
+      c.control.max_rate = parse_num(t[11], path, ln);
+    } else if (k == "grains") { in_grains = true; }
+    else throw std::runtime_error(path + ":" + std::to_string(ln) + ": unknown key '" + k + "'");
+  }
+  if (!ended) throw std::runtime_error(path + ": truncated (no 'end' line)");
+  for (const char* k : {"N", "kappa", "zeta", "cell", "grains"})
+    if (!seen[k]) throw std::runtime_error(path + ": missing '" + std::string(k) + "'");
+  if (N < 2 || static_cast<long>(c.s.size()) != N)
+    throw std::runtime_error(path + ": header says N = " + std::to_string(N) + " but " + std::to_string(c.s.size()) + " grains follow");
+  if (!(c.cell.L1 > 0 && c.cell.L2 > 0 && c.cell.L3 > 0)) throw std::runtime_error(path + ": non-positive cell length");
+  c.has_material = true;
+  c.has_dynamics = seen["strain_rates"];
+  return c;
+}
+
+void write_lammps_data(const std::string& path, const Configuration& c) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "LAMMPS data file written by frictionless granular (atom_style sphere; reduced units a = m = P = 1)\n\n";
+  o << c.s.size() << " atoms\n1 atom types\n\n";
+  o << "0 " << c.cell.L1 << " xlo xhi\n0 " << c.cell.L2 << " ylo yhi\n0 " << c.cell.L3 << " zlo zhi\n";
+  o << c.cell.tilt << " 0 0 xy xz yz\n\nAtoms # sphere\n\n";
+  const double density = 6.0 / M_PI;  // mass 1 for diameter 1
+  for (std::size_t i = 0; i < c.s.size(); ++i) {
+    const Vec3 s{wrap01(c.s[i].x), wrap01(c.s[i].y), wrap01(c.s[i].z)};
+    const Vec3 r = c.cell.to_real(s);
+    o << i + 1 << " 1 1 " << density << " " << r.x << " " << r.y << " " << r.z << " 0 0 0\n";
+  }
+  o << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < c.s.size(); ++i) {
+    // full (lab) velocity = peculiar + affine G x
+    const Vec3 s{wrap01(c.s[i].x), wrap01(c.s[i].y), wrap01(c.s[i].z)};
+    const Vec3 r = c.cell.to_real(s);
+    const Vec3 v{c.u[i].x + c.erate[0] * r.x + c.gdot * r.y, c.u[i].y + c.erate[1] * r.y, c.u[i].z + c.erate[2] * r.z};
+    o << i + 1 << " " << v.x << " " << v.y << " " << v.z << " 0 0 0\n";
+  }
+  write_file_atomic(path, o.str());
+}
+
+Configuration read_lammps_data(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot read LAMMPS data file '" + path + "'");
+  Configuration c;
+  c.has_material = false;
+  std::string line;
+  long natoms = -1;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, xy = 0;
+  int have_box = 0;
+  std::getline(f, line);  // title
+  std::string section;
+  std::map<long, Vec3> pos, vel;
+  int ln = 1;
+  while (std::getline(f, line)) {
+    ++ln;
+    auto hashp = line.find('#');
+    std::string body = line.substr(0, hashp);
+    std::istringstream is(body);
+    std::vector<std::string> t;
+    for (std::string w; is >> w;) t.push_back(w);
+    if (t.empty()) continue;
+    if (t[0] == "Atoms") { section = "atoms"; if (line.find("sphere") == std::string::npos && hashp != std::string::npos) throw std::runtime_error(path + ": only atom_style sphere is supported"); continue; }
+    if (t[0] == "Velocities") { section = "velocities"; continue; }
+    if (std::isalpha(static_cast<unsigned char>(t[0][0]))) { section = "other"; continue; }
+    if (section.empty()) {
+      if (t.size() >= 2 && t[1] == "atoms") natoms = std::stol(t[0]);
+      else if (t.size() >= 4 && t[2] == "xlo") { lo[0] = parse_num(t[0], path, ln); hi[0] = parse_num(t[1], path, ln); ++have_box; }
+      else if (t.size() >= 4 && t[2] == "ylo") { lo[1] = parse_num(t[0], path, ln); hi[1] = parse_num(t[1], path, ln); ++have_box; }
+      else if (t.size() >= 4 && t[2] == "zlo") { lo[2] = parse_num(t[0], path, ln); hi[2] = parse_num(t[1], path, ln); ++have_box; }
+      else if (t.size() >= 6 && t[3] == "xy") {
+        xy = parse_num(t[0], path, ln);
+        if (parse_num(t[1], path, ln) != 0 || parse_num(t[2], path, ln) != 0)
+          throw std::runtime_error(path + ": xz and yz tilts are not supported (only xy, the Lees-Edwards shear)");
+      }
+      continue;
+    }
+    if (section == "atoms") {
+      if (t.size() < 7) throw std::runtime_error(path + ":" + std::to_string(ln) + ": atom line needs id type diameter density x y z");
+      const long id = std::stol(t[0]);
+      const double d = parse_num(t[2], path, ln), rho = parse_num(t[3], path, ln);
+      if (std::abs(d - 1.0) > 1e-9) throw std::runtime_error(path + ": grain diameters must be 1 (reduced units), got " + t[2]);
+      if (std::abs(rho * M_PI / 6.0 - 1.0) > 1e-9) throw std::runtime_error(path + ": grain masses must be 1 (density 6/pi)");
+      pos[id] = {parse_num(t[4], path, ln), parse_num(t[5], path, ln), parse_num(t[6], path, ln)};
+    } else if (section == "velocities") {
+      if (t.size() < 4) throw std::runtime_error(path + ":" + std::to_string(ln) + ": velocity line needs id vx vy vz");
+      vel[std::stol(t[0])] = {parse_num(t[1], path, ln), parse_num(t[2], path, ln), parse_num(t[3], path, ln)};
+    }
+  }
+  if (have_box != 3) throw std::runtime_error(path + ": box bounds missing");
+  if (natoms < 2 || static_cast<long>(pos.size()) != natoms)
+    throw std::runtime_error(path + ": header says " + std::to_string(natoms) + " atoms, found " + std::to_string(pos.size()));
+  c.cell.L1 = hi[0] - lo[0];
+  c.cell.L2 = hi[1] - lo[1];
+  c.cell.L3 = hi[2] - lo[2];
+  c.cell.tilt = xy;
+  while (c.cell.tilt > 0.5 * c.cell.L1) { c.cell.tilt -= c.cell.L1; ++c.cell.flips; }
+  while (c.cell.tilt < -0.5 * c.cell.L1) { c.cell.tilt += c.cell.L1; --c.cell.flips; }
+  for (auto& [id, p] : pos) {
+    const Vec3 r{p.x - lo[0], p.y - lo[1], p.z - lo[2]};
+    Vec3 s = c.cell.to_scaled(r);
+    c.s.push_back({wrap01(s.x), wrap01(s.y), wrap01(s.z)});
+    auto it = vel.find(id);
+    c.u.push_back(it == vel.end() ? Vec3{0, 0, 0} : it->second);  // lab velocities; made peculiar by the caller
+  }
+  return c;
+}
+
+Configuration read_any(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot read '" + path + "'");
+  std::string first;
+  std::getline(f, first);
+  if (first.rfind("# frictionless granular configuration", 0) == 0) return read_configuration(path);
+  return read_lammps_data(path);
+}
+
+void append_xyz_frame(const std::string& path, const Engine& e, bool truncate) {
+  std::ofstream o(path, truncate ? std::ios::trunc : std::ios::app);
+  if (!o) throw std::runtime_error("cannot write '" + path + "'");
+  o.precision(10);
+  const auto& c = e.cell();
+  o << e.size() << "\n";
+  o << "Lattice=\"" << c.L1 << " 0 0 " << c.tilt << " " << c.L2 << " 0 0 0 " << c.L3
+    << "\" Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3 Time=" << e.time() << " pbc=\"T T T\"\n";
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    const Vec3& s0 = e.scaled()[i];
+    const Vec3 r = c.to_real({wrap01(s0.x), wrap01(s0.y), wrap01(s0.z)});
+    const Vec3& u = e.velocities()[i];
+    o << "B " << r.x << " " << r.y << " " << r.z << " 0.5 " << u.x << " " << u.y << " " << u.z << "\n";
+  }
+}
+
+}  // namespace fl::granular

@@ -1,0 +1,331 @@
+// granular: the 3D frictionless bead-pack engine (Peyneau & Roux 2008, Sec. II).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "analysis.hpp"
+#include "common/io.hpp"
+#include "configuration.hpp"
+#include "procedure_o.hpp"
+#include "scene.hpp"
+
+using namespace fl;
+using namespace fl::granular;
+
+namespace {
+
+json mat_json(const Mat3& m) {
+  json a = json::array();
+  for (int i = 0; i < 3; ++i) a.push_back({m(i, 0), m(i, 1), m(i, 2)});
+  return a;
+}
+
+HertzContact material_from(const Scene& s) {
+  HertzContact c;
+  c.kappa = s.kappa;
+  c.convention = parse_convention(s.damping_convention);
+  c.clamp = s.clamp;
+  c.zeta = s.restitution > 0 ? zeta_for_restitution(s.restitution, c.convention, s.kappa) : s.zeta;
+  return c;
+}
+
+void add_scene_flags(CLI::App* app, Scene& s) {
+  static std::vector<SceneKey> keys;  // pointers into s stay valid for the program's life
+  keys = scene_keys(s);
+  for (auto& k : keys) {
+    if (k.name == "procedure") continue;
+    std::string flag = "--" + k.name;
+    for (auto& ch : flag) if (ch == '_') ch = '-';
+    std::visit([&](auto* p) {
+      using T = std::remove_pointer_t<decltype(p)>;
+      if constexpr (std::is_same_v<T, bool>) app->add_flag(flag, *p, "[" + k.section + "] " + k.help);
+      else app->add_option(flag, *p, "[" + k.section + "] " + k.help)->capture_default_str();
+    }, k.ptr);
+  }
+}
+
+int do_prepare(Scene& s, bool json_out) {
+  validate_scene(s);
+  PrepareOptions o;
+  o.N = static_cast<std::size_t>(s.N);
+  o.seed = static_cast<unsigned long long>(s.seed);
+  o.phi0 = s.phi0;
+  o.contact = material_from(s);
+  o.dt = s.dt;
+  o.skin = s.skin;
+  o.threads = static_cast<int>(s.threads);
+  o.relax_time = s.relax_time;
+  o.max_rate = s.max_rate;
+  o.tol = {s.force_tol, s.stress_tol, s.kinetic_tol};
+  o.max_steps = s.max_steps;
+  o.check_interval = static_cast<int>(s.check_interval);
+  std::unique_ptr<CsvWriter> series;
+  if (!s.series.empty()) {
+    std::vector<Column> cols{{"step", "1"}, {"t", "sqrt(m/(aP))"}, {"phi", "1"}, {"sigma11", "P"}, {"sigma22", "P"},
+                             {"sigma33", "P"}, {"kinetic_per_grain", "P a^3"}, {"max_force", "P a^2"}};
+    if (s.series_contacts) { cols.push_back({"z", "1"}); cols.push_back({"rattler_fraction", "1"}); }
+    series = std::make_unique<CsvWriter>(s.series, cols);
+  }
+  auto progress = [&](const Engine& e, const EquilibriumState& eq) {
+    std::fprintf(stderr, "[prepare] step %ld  t = %.1f  phi = %.4f  max|F| = %.2e  max|sigma_aa/P - 1| = %.2e  KE/N = %.2e\n",
+                 e.steps(), e.time(), e.solid_fraction(), eq.max_force, eq.max_stress_error, eq.kinetic_per_grain);
+  };
+  // The time series is sampled through a progress hook at check intervals that divide it.
+  PrepareResult r;
+  if (series) {
+    // run procedure O with a sampling wrapper: sample every series_interval steps
+    PrepareOptions oo = o;
+    oo.check_interval = static_cast<int>(std::gcd(o.check_interval, s.series_interval));
+    auto t0 = std::chrono::steady_clock::now();
+    std::mt19937_64 rng(o.seed);
+    double L;
+    auto gas = random_gas(o.N, o.phi0, rng, L);
+    LeesEdwardsCell cell; cell.L1 = cell.L2 = cell.L3 = L;
+    std::vector<Vec3> sc(o.N), u(o.N, {0, 0, 0});
+    for (std::size_t i = 0; i < o.N; ++i) sc[i] = cell.to_scaled(gas[i]);
+    CellControl ctl;
+    for (int a = 0; a < 3; ++a) ctl.stress_axis[a] = true;
+    ctl.relax_time = o.relax_time; ctl.max_rate = o.max_rate;
+    EngineOptions eo; eo.dt = o.dt > 0 ? o.dt : default_dt(o.contact); eo.skin = o.skin; eo.threads = o.threads;
+    r.engine = std::make_unique<Engine>(o.contact, cell, std::move(sc), std::move(u), ctl, eo);
+    Engine& e = *r.engine;
+    auto last = std::chrono::steady_clock::now();
+    for (;;) {
+      if (e.steps() % s.series_interval == 0) {
+        const Mat3& st = e.stress();
+        std::vector<double> row{double(e.steps()), e.time(), e.solid_fraction(), st(0, 0), st(1, 1), st(2, 2),
+                                e.kinetic_energy() / e.size(), e.max_force_residual()};
+        if (s.series_contacts) { PackingStats ps = analyze(e); row.push_back(ps.z); row.push_back(ps.rattler_fraction); }
+        series->row(row);
+      }
+      e.run(oo.check_interval);
+      if (e.steps() % o.check_interval == 0) {
+        r.eq = equilibrium(e, o.tol);
+        if (r.eq.reached || e.steps() >= o.max_steps) break;
+        auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last).count() > 2.0) { progress(e, r.eq); last = now; }
+      }
+    }
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    series->close();
+  } else {
+    r = procedure_o(o, progress);
+  }
+  Engine& e = *r.engine;
+  PackingStats st = analyze(e);
+  json j;
+  j["N"] = s.N;
+  j["kappa"] = o.contact.kappa;
+  j["zeta"] = o.contact.zeta;
+  j["damping_convention"] = to_string(o.contact.convention);
+  j["seed"] = s.seed;
+  j["equilibrium"] = r.eq.reached;
+  j["phi"] = st.phi;
+  j["z"] = st.z;
+  j["z_backbone"] = st.z_backbone;
+  j["rattler_fraction"] = st.rattler_fraction;
+  j["sigma"] = mat_json(st.sigma);
+  j["max_stress_error"] = r.eq.max_stress_error;
+  j["max_force_residual"] = st.max_force_residual;
+  j["kinetic_energy_per_grain"] = st.kinetic_energy_per_grain;
+  j["mean_contact_force"] = st.mean_force;
+  j["L"] = {e.cell().L1, e.cell().L2, e.cell().L3};
+  j["dt"] = e.options().dt;
+  j["steps"] = e.steps();
+  j["neighbor_builds"] = e.neighbor_builds();
+  j["threads"] = s.threads;
+  j["wall_s"] = r.wall_s;
+  Configuration cfg = snapshot(e, static_cast<unsigned long long>(s.seed));
+  if (!s.out.empty()) write_configuration(s.out, cfg);
+  if (!s.lammps.empty()) write_lammps_data(s.lammps, cfg);
+  if (!s.xyz.empty()) append_xyz_frame(s.xyz, e, true);
+  if (!s.summary.empty()) write_file_atomic(s.summary, json_text(j));
+  if (json_out) std::cout << json_text(j);
+  else {
+    std::printf("procedure O: N = %ld, kappa = %g, zeta = %g (%s), seed = %ld\n", s.N, o.contact.kappa, o.contact.zeta,
+                to_string(o.contact.convention), s.seed);
+    std::printf("  %s after %ld steps (dt = %.3g), %.1f s\n", r.eq.reached ? "equilibrium reached" : "NOT in equilibrium",
+                e.steps(), e.options().dt, r.wall_s);
+    std::printf("  phi = %.5f, z = %.4f, z_backbone = %.4f (isostatic: 6), rattlers = %.2f %%\n", st.phi, st.z,
+                st.z_backbone, 100 * st.rattler_fraction);
+    std::printf("  sigma_aa = %.6f %.6f %.6f, max|F| = %.2e P a^2, KE/N = %.2e P a^3\n", st.sigma(0, 0), st.sigma(1, 1),
+                st.sigma(2, 2), st.max_force_residual, st.kinetic_energy_per_grain);
+    if (!s.out.empty()) std::printf("  wrote %s\n", s.out.c_str());
+  }
+  if (!r.eq.reached) {
+    std::fprintf(stderr, "granular: error: equilibrium not reached within %ld steps (max|F| = %.2e, stress error %.2e, KE/N = %.2e)\n",
+                 s.max_steps, r.eq.max_force, r.eq.max_stress_error, r.eq.kinetic_per_grain);
+    return 2;
+  }
+  return 0;
+}
+
+// Engine from a configuration file (ours or LAMMPS) with material from the file or the flags.
+std::unique_ptr<Engine> engine_from(const std::string& path, const HertzContact* material, const CellControl& ctl,
+                                    const EngineOptions& eo, bool* from_lammps, int replicate = 1) {
+  Configuration c = read_any(path);
+  if (from_lammps) *from_lammps = !c.has_material;
+  HertzContact m = c.has_material ? c.contact : (material ? *material : HertzContact{});
+  if (material && !c.has_material) m = *material;
+  if (!c.has_material) {
+    // LAMMPS velocities are lab velocities: peculiar = v - G x with G from the control (shear rate)
+    for (std::size_t i = 0; i < c.s.size(); ++i) {
+      const Vec3 r = c.cell.to_real(c.s[i]);
+      c.u[i].x -= ctl.shear_rate * r.y;
+    }
+  }
+  if (replicate > 1) {
+    std::vector<Vec3> s2, u2;
+    const int R = replicate;
+    for (int a = 0; a < R; ++a) for (int b = 0; b < R; ++b) for (int d = 0; d < R; ++d)
+      for (std::size_t i = 0; i < c.s.size(); ++i) {
+        s2.push_back({(c.s[i].x + a) / R, (c.s[i].y + b) / R, (c.s[i].z + d) / R});
+        u2.push_back(c.u[i]);
+      }
+    c.s = s2; c.u = u2;
+    c.cell.L1 *= R; c.cell.L2 *= R; c.cell.L3 *= R; c.cell.tilt *= R;
+  }
+  auto e = std::make_unique<Engine>(m, c.cell, c.s, c.u, ctl, eo);
+  if (c.has_dynamics && replicate == 1) e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f);
+  return e;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"granular: frictionless bead packs (Peyneau & Roux 2008). Reduced units a = m = P = 1.\n"
+               "Docs: docs/granular.md"};
+  app.require_subcommand(1);
+  bool json_out = false, print_scene = false;
+  Scene scene;
+
+  auto* prep = app.add_subcommand("prepare", "procedure O: random gas -> isotropic compression at P -> equilibrium");
+  add_scene_flags(prep, scene);
+  prep->add_flag("--json", json_out, "print the JSON summary on stdout");
+  prep->add_flag("--print-scene", print_scene, "print the full resolved scene (TOML) and exit");
+
+  auto* runc = app.add_subcommand("run", "run a scene file (TOML)");
+  std::string scene_file;
+  runc->add_option("scene", scene_file, "scene file")->required();
+  runc->add_flag("--json", json_out, "print the JSON summary on stdout");
+  runc->add_flag("--print-scene", print_scene, "print the full resolved scene (TOML) and exit");
+
+  auto* col = app.add_subcommand("collide", "two-grain head-on collision: restitution coefficient e_N and contact duration");
+  double c_zeta = 0.98, c_kappa = 8.4e3, c_v0 = 1.0;
+  std::string c_conv = "secant";
+  col->add_option("--zeta", c_zeta, "damping coefficient")->capture_default_str();
+  col->add_option("--kappa", c_kappa, "stiffness number")->capture_default_str();
+  col->add_option("--damping-convention", c_conv, "tangent | secant")->capture_default_str();
+  col->add_option("--v0", c_v0, "impact velocity [sqrt(aP/m)]")->capture_default_str();
+  col->add_flag("--json", json_out, "print JSON");
+
+  auto* an = app.add_subcommand("analyze", "contacts, z, rattlers, phi and stress of a configuration (ours or LAMMPS)");
+  std::string a_file, a_conv = "secant";
+  double a_kappa = 8.4e3, a_zeta = 0.98, a_gdot = 0;
+  an->add_option("file", a_file, "configuration (.cfg) or LAMMPS data file")->required();
+  an->add_option("--kappa", a_kappa, "stiffness number (LAMMPS files)")->capture_default_str();
+  an->add_option("--zeta", a_zeta, "damping (LAMMPS files)")->capture_default_str();
+  an->add_option("--damping-convention", a_conv, "tangent | secant (LAMMPS files)")->capture_default_str();
+  an->add_option("--gdot", a_gdot, "LAMMPS files: shear rate of the streaming velocity to subtract")->capture_default_str();
+  an->add_flag("--json", json_out, "print JSON");
+
+  auto* be = app.add_subcommand("bench", "particle-steps per second of the shear step on a dense packing");
+  std::string b_file;
+  double b_I = 0.03, b_dt = 1e-3, b_kappa = 8.4e3, b_zeta = 0.98, b_skin = 0.2;
+  long b_steps = 5000, b_threads = 1, b_rep = 1;
+  bool b_fixed_volume = false;
+  std::string b_conv = "tangent";
+  be->add_option("--from", b_file, "configuration (ours or LAMMPS data)")->required();
+  be->add_option("--I", b_I, "inertial number = shear rate")->capture_default_str();
+  be->add_option("--dt", b_dt, "time step")->capture_default_str();
+  be->add_option("--steps", b_steps, "steps to time")->capture_default_str();
+  be->add_option("--threads", b_threads, "OpenMP threads")->capture_default_str();
+  be->add_option("--skin", b_skin, "Verlet skin")->capture_default_str();
+  be->add_option("--replicate", b_rep, "replicate the configuration R x R x R times")->capture_default_str();
+  be->add_option("--kappa", b_kappa, "stiffness number (LAMMPS files)")->capture_default_str();
+  be->add_option("--zeta", b_zeta, "damping (LAMMPS files)")->capture_default_str();
+  be->add_option("--damping-convention", b_conv, "LAMMPS files (the peer deck's default variant A is tangent)")->capture_default_str();
+  be->add_flag("--fixed-volume", b_fixed_volume, "hold L2 fixed (default: sigma_22 = P controlled, as the peer deck)");
+  be->add_flag("--json", json_out, "print JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*prep || *runc) {
+      if (*runc) load_scene(scene_file, scene);
+      validate_scene(scene);
+      if (print_scene) { std::cout << scene_toml(scene); return 0; }
+      return do_prepare(scene, json_out);
+    }
+    if (*col) {
+      HertzContact c;
+      c.kappa = c_kappa; c.zeta = c_zeta; c.convention = parse_convention(c_conv);
+      CollisionResult r = collide(c, c_v0);
+      json j{{"zeta", c.zeta}, {"kappa", c.kappa}, {"damping_convention", c_conv}, {"v0", c_v0}, {"e_N", r.e_N},
+             {"sticks", r.sticks}, {"duration", r.duration}, {"duration_linear_periods", r.duration_linear},
+             {"peak_overlap", r.peak_overlap}, {"peak_force", r.peak_force}};
+      if (json_out) std::cout << json_text(j);
+      else {
+        std::printf("collision: zeta = %g (%s), kappa = %g, v0 = %g\n", c.zeta, c_conv.c_str(), c.kappa, c_v0);
+        std::printf("  e_N = %.6g%s\n", r.e_N, r.sticks ? "  (the pair sticks: the overlap decays to zero without separating)" : "");
+        std::printf("  duration = %.5g sqrt(m/(aP)) = %.4g linearised periods, peak overlap = %.4g a\n", r.duration,
+                    r.duration_linear, r.peak_overlap);
+      }
+      return 0;
+    }
+    if (*an) {
+      HertzContact m;
+      m.kappa = a_kappa; m.zeta = a_zeta; m.convention = parse_convention(a_conv);
+      CellControl ctl;
+      ctl.shear_rate = a_gdot;
+      EngineOptions eo;
+      bool lmp = false;
+      auto e = engine_from(a_file, &m, ctl, eo, &lmp);
+      PackingStats st = analyze(*e);
+      json j{{"file", a_file}, {"format", lmp ? "lammps" : "frictionless"}, {"N", st.N}, {"kappa", e->contact().kappa},
+             {"zeta", e->contact().zeta}, {"phi", st.phi}, {"contacts", st.contacts}, {"z", st.z},
+             {"z_backbone", st.z_backbone}, {"rattler_fraction", st.rattler_fraction}, {"sigma", mat_json(st.sigma)},
+             {"sigma_contact", mat_json(st.sigma_contact)}, {"pressure", st.pressure},
+             {"mu", std::abs(st.sigma(0, 1)) / st.sigma(1, 1)}, {"max_force_residual", st.max_force_residual},
+             {"kinetic_energy_per_grain", st.kinetic_energy_per_grain}, {"gamma", e->cell().gamma()}};
+      if (json_out) std::cout << json_text(j);
+      else std::cout << j.dump(2) << "\n";
+      return 0;
+    }
+    if (*be) {
+      HertzContact m;
+      m.kappa = b_kappa; m.zeta = b_zeta; m.convention = parse_convention(b_conv);
+      CellControl ctl;
+      ctl.shear_rate = b_I;
+      ctl.stress_axis[1] = !b_fixed_volume;
+      EngineOptions eo;
+      eo.dt = b_dt; eo.threads = static_cast<int>(b_threads); eo.skin = b_skin;
+      auto e = engine_from(b_file, &m, ctl, eo, nullptr, static_cast<int>(b_rep));
+      e->control().shear_rate = b_I;
+      e->run(std::min<long>(200, b_steps));  // warm-up
+      const long b0 = e->neighbor_builds();
+      auto t0 = std::chrono::steady_clock::now();
+      e->run(b_steps);
+      const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double pps = double(e->size()) * b_steps / w;
+      json j{{"N", e->size()}, {"steps", b_steps}, {"threads", b_threads}, {"dt", b_dt}, {"I", b_I},
+             {"sigma22_control", !b_fixed_volume}, {"wall_s", w}, {"particle_steps_per_s", pps},
+             {"ns_per_particle_step", 1e9 / pps}, {"neighbor_builds", e->neighbor_builds() - b0},
+             {"pairs_in_list", e->neighbor_pairs()}, {"mu", std::abs(e->stress()(0, 1)) / e->stress()(1, 1)},
+             {"phi", e->solid_fraction()}};
+      if (json_out) std::cout << json_text(j);
+      else std::printf("N = %zu, %ld steps, %ld thread(s): %.3g particle-steps/s (%.1f ns per particle-step), %ld list builds\n",
+                       e->size(), b_steps, b_threads, pps, 1e9 / pps, long(e->neighbor_builds() - b0));
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "granular: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

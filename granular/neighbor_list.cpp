@@ -1,0 +1,71 @@
+#include "neighbor_list.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace fl::granular {
+
+void NeighborList::build_brute(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double rc) {
+  const int n = static_cast<int>(s.size());
+  start_.assign(n + 1, 0);
+  j_.clear();
+  const double rc2 = rc * rc;
+  for (int i = 0; i < n; ++i) {
+    start_[i] = j_.size();
+    for (int j = i + 1; j < n; ++j) {
+      const Vec3 r = cell.min_image({s[j].x - s[i].x, s[j].y - s[i].y, s[j].z - s[i].z});
+      if (r.x * r.x + r.y * r.y + r.z * r.z < rc2) j_.push_back(j);
+    }
+  }
+  start_[n] = j_.size();
+  ++builds_;
+}
+
+void NeighborList::build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double rc) {
+  const int n = static_cast<int>(s.size());
+  // bins along each scaled axis, perpendicular width >= rc
+  const double w1 = cell.L1 * cell.L2 / std::sqrt(cell.L2 * cell.L2 + cell.tilt * cell.tilt);
+  const int nb[3] = {std::max(1, int(w1 / rc)), std::max(1, int(cell.L2 / rc)), std::max(1, int(cell.L3 / rc))};
+  if (nb[0] < 3 || nb[1] < 3 || nb[2] < 3) { build_brute(s, cell, rc); return; }
+  const int nbins = nb[0] * nb[1] * nb[2];
+  bin_head_.assign(nbins, -1);
+  bin_next_.resize(n);
+  bin_of_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    int bx = std::min(nb[0] - 1, int(wrap01(s[i].x) * nb[0]));
+    int by = std::min(nb[1] - 1, int(wrap01(s[i].y) * nb[1]));
+    int bz = std::min(nb[2] - 1, int(wrap01(s[i].z) * nb[2]));
+    const int b = (bz * nb[1] + by) * nb[0] + bx;
+    bin_of_[i] = b;
+    bin_next_[i] = bin_head_[b];
+    bin_head_[b] = i;
+  }
+  start_.assign(n + 1, 0);
+  j_.clear();
+  j_.reserve(static_cast<std::size_t>(n) * 8);
+  const double rc2 = rc * rc;
+  for (int i = 0; i < n; ++i) {
+    start_[i] = j_.size();
+    const int b = bin_of_[i];
+    const int bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int cz = (bz + dz + nb[2]) % nb[2];
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int cy = (by + dy + nb[1]) % nb[1];
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int cx = (bx + dx + nb[0]) % nb[0];
+          for (int j = bin_head_[(cz * nb[1] + cy) * nb[0] + cx]; j >= 0; j = bin_next_[j]) {
+            if (j <= i) continue;
+            const Vec3 r = cell.min_image({s[j].x - s[i].x, s[j].y - s[i].y, s[j].z - s[i].z});
+            if (r.x * r.x + r.y * r.y + r.z * r.z < rc2) j_.push_back(j);
+          }
+        }
+      }
+    }
+    std::sort(j_.begin() + static_cast<std::ptrdiff_t>(start_[i]), j_.end());
+  }
+  start_[n] = j_.size();
+  ++builds_;
+}
+
+}  // namespace fl::granular

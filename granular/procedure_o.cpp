@@ -1,0 +1,96 @@
+#include "procedure_o.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace fl::granular {
+
+EquilibriumState equilibrium(const Engine& e, const EquilibriumTolerances& tol) {
+  EquilibriumState st;
+  st.max_force = e.max_force_residual();
+  st.kinetic_per_grain = e.kinetic_energy() / e.size();
+  st.max_stress_error = 0;
+  const Mat3& s = e.stress();
+  for (int a = 0; a < 3; ++a)
+    if (e.control().stress_axis[a])
+      st.max_stress_error = std::max(st.max_stress_error, std::abs(s(a, a) / e.control().target_axis[a] - 1.0));
+  st.reached = st.max_force < tol.force && st.max_stress_error < tol.stress && st.kinetic_per_grain < tol.kinetic;
+  return st;
+}
+
+std::vector<Vec3> random_gas(std::size_t N, double phi0, std::mt19937_64& rng, double& L) {
+  if (!(phi0 > 0 && phi0 <= 0.35)) throw std::invalid_argument("initial solid fraction phi0 must be in (0, 0.35]");
+  L = std::cbrt(N * M_PI / 6.0 / phi0);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  // grid of cells of side >= 1 for the overlap test
+  const int nc = std::max(1, int(L));
+  const double cs = L / nc;
+  std::vector<std::vector<int>> grid(static_cast<std::size_t>(nc) * nc * nc);
+  std::vector<Vec3> r;
+  r.reserve(N);
+  long attempts = 0;
+  const long max_attempts = 1000 * static_cast<long>(N) + 100000;
+  while (r.size() < N) {
+    if (++attempts > max_attempts) throw std::runtime_error("could not place the random gas (phi0 too high)");
+    const Vec3 p{U(rng) * L, U(rng) * L, U(rng) * L};
+    const int cx = std::min(nc - 1, int(p.x / cs)), cy = std::min(nc - 1, int(p.y / cs)), cz = std::min(nc - 1, int(p.z / cs));
+    bool ok = true;
+    for (int dz = -1; dz <= 1 && ok; ++dz)
+      for (int dy = -1; dy <= 1 && ok; ++dy)
+        for (int dx = -1; dx <= 1 && ok; ++dx) {
+          const int gx = (cx + dx + nc) % nc, gy = (cy + dy + nc) % nc, gz = (cz + dz + nc) % nc;
+          for (int j : grid[(static_cast<std::size_t>(gz) * nc + gy) * nc + gx]) {
+            double ddx = p.x - r[j].x, ddy = p.y - r[j].y, ddz = p.z - r[j].z;
+            ddx -= L * std::nearbyint(ddx / L); ddy -= L * std::nearbyint(ddy / L); ddz -= L * std::nearbyint(ddz / L);
+            if (ddx * ddx + ddy * ddy + ddz * ddz < 1.0) { ok = false; break; }
+          }
+        }
+    if (!ok) continue;
+    grid[(static_cast<std::size_t>(cz) * nc + cy) * nc + cx].push_back(static_cast<int>(r.size()));
+    r.push_back(p);
+  }
+  return r;
+}
+
+double default_dt(const HertzContact& c) { return c.contact_period(10.0) / 40.0; }
+
+PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(const Engine&, const EquilibriumState&)>& progress) {
+  auto t0 = std::chrono::steady_clock::now();
+  if (o.N < 2) throw std::invalid_argument("N must be >= 2");
+  std::mt19937_64 rng(o.seed);
+  double L;
+  std::vector<Vec3> r = random_gas(o.N, o.phi0, rng, L);
+  LeesEdwardsCell cell;
+  cell.L1 = cell.L2 = cell.L3 = L;
+  std::vector<Vec3> s(o.N), u(o.N, {0, 0, 0});
+  for (std::size_t i = 0; i < o.N; ++i) s[i] = cell.to_scaled(r[i]);
+  CellControl ctl;
+  for (int a = 0; a < 3; ++a) { ctl.stress_axis[a] = true; ctl.target_axis[a] = 1.0; }
+  ctl.relax_time = o.relax_time;
+  ctl.max_rate = o.max_rate;
+  EngineOptions eo;
+  eo.dt = o.dt > 0 ? o.dt : default_dt(o.contact);
+  eo.skin = o.skin;
+  eo.threads = o.threads;
+  PrepareResult res;
+  res.engine = std::make_unique<Engine>(o.contact, cell, std::move(s), std::move(u), ctl, eo);
+  Engine& e = *res.engine;
+  auto last = std::chrono::steady_clock::now();
+  for (;;) {
+    e.run(o.check_interval);
+    res.eq = equilibrium(e, o.tol);
+    if (res.eq.reached) break;
+    if (e.steps() >= o.max_steps) break;
+    if (progress) {
+      auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last).count() > 2.0) { progress(e, res.eq); last = now; }
+    }
+    for (const auto& v : e.velocities())
+      if (!std::isfinite(v.x + v.y + v.z)) throw std::runtime_error("the state became non-finite (dt too large?)");
+  }
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace fl::granular

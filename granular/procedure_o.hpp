@@ -1,0 +1,56 @@
+#pragma once
+// Procedure O (paper Sec. II.B.1): a random non-overlapping gas at low solid fraction is
+// compressed isotropically with sigma_11 = sigma_22 = sigma_33 = P and gamma = 0 until mechanical
+// equilibrium with the paper's criteria: net force on every grain < 1e-4 P a^2, each sigma_aa = P
+// within 1e-4 relative, kinetic energy per grain < 1e-8 P a^3.
+#include <functional>
+#include <memory>
+#include <random>
+
+#include "engine.hpp"
+
+namespace fl::granular {
+
+struct EquilibriumTolerances {
+  double force = 1e-4;    // P a^2
+  double stress = 1e-4;   // relative
+  double kinetic = 1e-8;  // P a^3 per grain
+};
+
+struct EquilibriumState {
+  double max_force, max_stress_error, kinetic_per_grain;
+  bool reached;
+};
+EquilibriumState equilibrium(const Engine& e, const EquilibriumTolerances& tol);
+
+// Random sequential placement of N non-overlapping unit spheres in a cube at solid fraction phi0.
+std::vector<Vec3> random_gas(std::size_t N, double phi0, std::mt19937_64& rng, double& L);
+
+// Default time step: 1/40 of the linearised contact period at a contact force of 10 P a^2.
+double default_dt(const HertzContact& c);
+
+struct PrepareOptions {
+  std::size_t N = 256;
+  unsigned long long seed = 1;
+  double phi0 = 0.3;
+  HertzContact contact;
+  double dt = 0;  // 0: default_dt
+  double skin = 0.2;
+  int threads = 1;
+  double relax_time = 0.1, max_rate = 1e-3;
+  EquilibriumTolerances tol;
+  long max_steps = 20000000;
+  int check_interval = 100;
+};
+
+struct PrepareResult {
+  std::unique_ptr<Engine> engine;
+  EquilibriumState eq;
+  double wall_s = 0;
+};
+
+// progress(engine, eq) is called about every 2 s of wall time (may be empty).
+PrepareResult procedure_o(const PrepareOptions& o,
+                          const std::function<void(const Engine&, const EquilibriumState&)>& progress = {});
+
+}  // namespace fl::granular

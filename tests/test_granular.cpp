@@ -1,0 +1,369 @@
+// The 3D engine (issue 4): contact law, cell, neighbour search, stress, procedure O, files.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "granular/analysis.hpp"
+#include "granular/configuration.hpp"
+#include "granular/procedure_o.hpp"
+#include "granular/scene.hpp"
+
+using namespace fl::granular;
+
+namespace {
+// An independent integration of the two-grain collision: RK4 with a tiny fixed step.
+double restitution_rk4(const HertzContact& c, double v0) {
+  auto acc = [&](double h, double v) {
+    const double hp = std::max(h, 0.0);
+    return -2.0 * (c.elastic_coeff() * hp * std::sqrt(hp) + c.viscous_coeff() * std::pow(hp, 0.25) * v);
+  };
+  const double tc = std::pow(1.0 / (c.E() * c.E() * v0), 0.2);
+  const double dt = tc * 2e-5;
+  double h = 0, v = v0;
+  for (long k = 0; k < 100000000; ++k) {
+    const double k1h = v, k1v = acc(h, v);
+    const double k2h = v + 0.5 * dt * k1v, k2v = acc(h + 0.5 * dt * k1h, v + 0.5 * dt * k1v);
+    const double k3h = v + 0.5 * dt * k2v, k3v = acc(h + 0.5 * dt * k2h, v + 0.5 * dt * k2v);
+    const double k4h = v + dt * k3v, k4v = acc(h + dt * k3h, v + dt * k3v);
+    const double hn = h + dt / 6 * (k1h + 2 * k2h + 2 * k3h + k4h), vn = v + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    if (hn < 0) {  // separation: interpolate the velocity at h = 0
+      const double th = h / (h - hn);
+      return -(v + th * (vn - v)) / v0;
+    }
+    h = hn; v = vn;
+    if (k * dt > 50 * tc) return 0.0;  // sticks
+  }
+  return 0.0;
+}
+
+std::unique_ptr<Engine> gas_engine(std::size_t N, double phi, double vscale, unsigned seed, const HertzContact& c,
+                                   const CellControl& ctl = {}, double dt = 0) {
+  std::mt19937_64 rng(seed);
+  double L;
+  auto r = random_gas(N, phi, rng, L);
+  LeesEdwardsCell cell;
+  cell.L1 = cell.L2 = cell.L3 = L;
+  std::vector<Vec3> s(N), u(N);
+  std::normal_distribution<double> g(0.0, vscale);
+  Vec3 mean{0, 0, 0};
+  for (std::size_t i = 0; i < N; ++i) {
+    s[i] = cell.to_scaled(r[i]);
+    u[i] = {g(rng), g(rng), g(rng)};
+    mean.x += u[i].x / N; mean.y += u[i].y / N; mean.z += u[i].z / N;
+  }
+  for (auto& v : u) { v.x -= mean.x; v.y -= mean.y; v.z -= mean.z; }
+  EngineOptions eo;
+  eo.dt = dt > 0 ? dt : default_dt(c);
+  return std::make_unique<Engine>(c, cell, s, u, ctl, eo);
+}
+
+const Engine& packing256() {
+  static std::unique_ptr<Engine> e = [] {
+    PrepareOptions o;
+    o.N = 256;
+    o.seed = 3;
+    return std::move(procedure_o(o).engine);
+  }();
+  return *e;
+}
+}  // namespace
+
+TEST_CASE("two-grain collision: e_N(zeta) in both conventions matches an independent integration") {
+  for (auto conv : {DampingConvention::Tangent, DampingConvention::Secant}) {
+    for (double z : {0.05, 0.25, 0.55}) {
+      HertzContact c;
+      c.zeta = z;
+      c.convention = conv;
+      const double e = collide(c).e_N, e2 = restitution_rk4(c, 1.0);
+      INFO(to_string(conv) << " zeta = " << z << ": " << e << " vs " << e2);
+      CHECK(e == Approx(e2).epsilon(1e-6));
+    }
+  }
+}
+
+TEST_CASE("the default (secant) convention reproduces the paper's four e_N within 2%") {
+  // Sec. III.B.3: zeta = 0.98 -> 3.3e-3, 0.55 -> 0.17, 0.25 -> 0.49, 0.05 -> 0.87
+  const double zeta[4] = {0.98, 0.55, 0.25, 0.05}, paper[4] = {3.3e-3, 0.17, 0.49, 0.87};
+  HertzContact c;
+  REQUIRE(c.convention == DampingConvention::Secant);
+  for (int k = 0; k < 4; ++k) {
+    c.zeta = zeta[k];
+    const double e = collide(c).e_N;
+    INFO("zeta = " << zeta[k] << ": e_N = " << e << ", paper " << paper[k]);
+    CHECK(e == Approx(paper[k]).epsilon(0.02));
+  }
+  // the tangent reading of Eq. 2 does not: at zeta = 0.98 the pair sticks
+  c.convention = DampingConvention::Tangent;
+  c.zeta = 0.98;
+  CollisionResult r = collide(c);
+  CHECK(r.sticks);
+  CHECK(r.e_N == 0.0);
+}
+
+TEST_CASE("e_N does not depend on the impact velocity") {
+  HertzContact c;
+  c.zeta = 0.25;
+  const double e1 = collide(c, 1.0).e_N;
+  for (double v : {1e-3, 1e-2, 0.1, 10.0}) CHECK(collide(c, v).e_N == Approx(e1).epsilon(1e-6));
+  CHECK(zeta_for_restitution(e1, c.convention) == Approx(0.25).epsilon(1e-6));
+}
+
+TEST_CASE("zeta = 0: total energy is conserved without drift over 1e6 steps") {
+  // a small dense packing (procedure O), then undamped with random velocities: a vibrating,
+  // rearranging contact network at the default time step
+  PrepareOptions o;
+  o.N = 32;
+  o.seed = 2;
+  auto e0 = std::move(procedure_o(o).engine);
+  Configuration c = snapshot(*e0, 2);
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> g(0.0, 0.03);
+  for (auto& u : c.u) u = {g(rng), g(rng), g(rng)};
+  c.contact.zeta = 0;
+  EngineOptions eo = e0->options();
+  // Half the default step: at the default step the error is ~1e-3 and random-walks with each
+  // contact that opens or closes (the Hertz force is not smooth at h = 0); docs/granular.md.
+  eo.dt *= 0.5;
+  Engine e(c.contact, c.cell, c.s, c.u, CellControl{}, eo);
+  const double E0 = e.kinetic_energy() + e.potential_energy();
+  double max_first = 0, max_second = 0;
+  const long n = 1000000, chunk = 1000;
+  for (long k = 0; k < n / chunk; ++k) {
+    e.run(chunk);
+    const double dE = std::abs(e.kinetic_energy() + e.potential_energy() - E0) / E0;
+    double& m = k < n / chunk / 2 ? max_first : max_second;
+    m = std::max(m, dE);
+  }
+  INFO("max relative energy error: first half " << max_first << ", second half " << max_second);
+  CHECK(max_first < 3e-4);
+  CHECK(max_second < 1.5 * max_first);
+}
+
+TEST_CASE("momentum is conserved to round-off with and without shear") {
+  for (double gdot : {0.0, 0.2}) {
+    HertzContact c;
+    CellControl ctl;
+    ctl.shear_rate = gdot;
+    auto e = gas_engine(64, 0.3, 0.3, 7, c, ctl);
+    e->run(20000);
+    const Vec3 p = e->momentum();
+    INFO("gdot = " << gdot);
+    CHECK(std::abs(p.x) + std::abs(p.y) + std::abs(p.z) < 1e-11);
+  }
+}
+
+TEST_CASE("Galilean and Lees-Edwards invariance: a uniform shift or boost changes no relative motion") {
+  HertzContact c;
+  CellControl ctl;
+  ctl.shear_rate = 0.1;
+  auto a = gas_engine(64, 0.3, 0.3, 9, c, ctl);
+  // the same system translated by a constant vector, and boosted along the vorticity axis x3
+  Configuration cb = snapshot(*a, 0);
+  for (auto& s : cb.s) { s.x += 0.123; s.y += 0.31; s.z += 0.77; }
+  for (auto& u : cb.u) u.z += 0.05;
+  EngineOptions eo = a->options();
+  eo.sort_interval = 0;
+  EngineOptions ea = eo;
+  Engine A(a->contact(), a->cell(), snapshot(*a, 0).s, snapshot(*a, 0).u, ctl, ea);
+  Engine B(a->contact(), a->cell(), cb.s, cb.u, ctl, eo);
+  A.run(3000);
+  B.run(3000);
+  double worst = 0;
+  for (std::size_t i = 0; i < A.size(); ++i) {
+    worst = std::max(worst, std::abs(A.forces()[i].x - B.forces()[i].x) + std::abs(A.forces()[i].y - B.forces()[i].y) +
+                                std::abs(A.forces()[i].z - B.forces()[i].z));
+    CHECK(B.velocities()[i].z - A.velocities()[i].z == Approx(0.05).margin(1e-9));
+  }
+  CHECK(worst < 1e-8);
+}
+
+TEST_CASE("stress tensor: virial of a hand-built configuration equals the analytic value") {
+  HertzContact c;
+  LeesEdwardsCell cell;
+  cell.L1 = cell.L2 = cell.L3 = 6.0;
+  const double h = 0.01;  // overlap along the (1,1,0)/sqrt2 direction
+  const double d = 1.0 - h;
+  std::vector<Vec3> r{{2.0, 2.0, 2.0}, {2.0 + d / std::sqrt(2.0), 2.0 + d / std::sqrt(2.0), 2.0}};
+  std::vector<Vec3> s{cell.to_scaled(r[0]), cell.to_scaled(r[1])}, u{{0.1, 0, 0}, {0, 0, 0}};
+  EngineOptions eo;
+  Engine e(c, cell, s, u, CellControl{}, eo);
+  Mat3 contact_part;
+  Mat3 sig = e.compute_stress(&contact_part);
+  const double F = c.elastic_force(h) + c.viscous_coeff() * std::pow(h, 0.25) * (0.1 / std::sqrt(2.0));
+  const double V = 216.0;
+  CHECK(contact_part(0, 1) == Approx(F * d * 0.5 / V).epsilon(1e-10));
+  CHECK(contact_part(0, 0) == Approx(F * d * 0.5 / V).epsilon(1e-10));
+  CHECK(contact_part(2, 2) == Approx(0.0).margin(1e-15));
+  CHECK(sig(0, 0) - contact_part(0, 0) == Approx(0.01 / V).epsilon(1e-12));  // kinetic m u u / V
+}
+
+TEST_CASE("stress tensor: the contact part equals -(1/V) dE/d(strain) on a random packing") {
+  const Engine& p = packing256();
+  Configuration c0 = snapshot(p, 0);
+  for (auto& u : c0.u) u = {0, 0, 0};  // elastic forces only
+  auto energy = [&](int comp, double eps) {
+    LeesEdwardsCell cell = c0.cell;
+    if (comp == 0) cell.L1 *= 1 + eps;
+    if (comp == 1) cell.L2 *= 1 + eps;
+    if (comp == 2) cell.L3 *= 1 + eps;
+    if (comp == 3) cell.tilt += eps * cell.L2;  // simple shear x1 += eps x2
+    EngineOptions eo;
+    Engine e(c0.contact, cell, c0.s, c0.u, CellControl{}, eo);
+    return e.potential_energy();
+  };
+  EngineOptions eo;
+  Engine e0(c0.contact, c0.cell, c0.s, c0.u, CellControl{}, eo);
+  Mat3 sc;
+  e0.compute_stress(&sc);
+  const double V = c0.cell.volume(), eps = 1e-7;
+  const int idx[4][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}};
+  for (int comp = 0; comp < 4; ++comp) {
+    const double dEde = (energy(comp, eps) - energy(comp, -eps)) / (2 * eps);
+    INFO("component " << comp << ": -dE/de / V = " << -dEde / V << ", virial = " << sc(idx[comp][0], idx[comp][1]));
+    CHECK(-dEde / V == Approx(sc(idx[comp][0], idx[comp][1])).epsilon(1e-5).margin(1e-7));
+  }
+}
+
+TEST_CASE("neighbour list never misses a contact under shear, compression and rebuilds") {
+  HertzContact c;
+  CellControl ctl;
+  ctl.shear_rate = 2.0;   // fast shear: several Lees-Edwards flips
+  for (int a = 0; a < 3; ++a) ctl.rate_axis[a] = -2e-3;  // compressing
+  auto e = gas_engine(64, 0.33, 0.5, 11, c, ctl, 2e-3);
+  NeighborList brute;
+  long missed = 0, checks = 0;
+  const long flips0 = e->cell().flips;
+  for (int k = 0; k < 1500; ++k) {
+    e->step();
+    brute.build_brute(e->scaled(), e->cell(), 1.0);
+    const std::size_t in_contact_brute = brute.pairs();
+    const std::size_t in_contact_engine = e->contacts().size();
+    missed += static_cast<long>(in_contact_brute) - static_cast<long>(in_contact_engine);
+    ++checks;
+  }
+  INFO("flips " << e->cell().flips - flips0 << ", list builds " << e->neighbor_builds());
+  CHECK(missed == 0);
+  CHECK(e->cell().flips - flips0 >= 2);
+  CHECK(e->neighbor_builds() > 10);
+}
+
+TEST_CASE("procedure O at N = 256: equilibrium criteria met, random close packing, isostatic backbone") {
+  const Engine& e = packing256();
+  EquilibriumState eq = equilibrium(e, EquilibriumTolerances{});
+  CHECK(eq.reached);
+  CHECK(eq.max_force < 1e-4);
+  CHECK(eq.max_stress_error < 1e-4);
+  CHECK(eq.kinetic_per_grain < 1e-8);
+  PackingStats st = analyze(e);
+  INFO("phi = " << st.phi << ", z_backbone = " << st.z_backbone << ", rattlers " << st.rattler_fraction);
+  CHECK(st.phi > 0.62);
+  CHECK(st.phi < 0.65);
+  CHECK(st.z_backbone == Approx(6.0).margin(0.3));
+  CHECK(st.rattler_fraction < 0.05);
+}
+
+TEST_CASE("a restart from a configuration file reproduces the run bit for bit") {
+  HertzContact c;
+  CellControl ctl;
+  ctl.shear_rate = 0.05;
+  ctl.stress_axis[1] = true;
+  const Engine& p = packing256();
+  Configuration c0 = snapshot(p, 3);
+  EngineOptions eo = p.options();
+  eo.sort_interval = 700;
+  Engine A(c0.contact, c0.cell, c0.s, c0.u, ctl, eo);
+  A.run(2000);
+  Engine B(c0.contact, c0.cell, c0.s, c0.u, ctl, eo);
+  B.run(1000);
+  const std::string path = (std::filesystem::temp_directory_path() / "fl_restart.cfg").string();
+  write_configuration(path, snapshot(B, 3));
+  Configuration r = read_configuration(path);
+  Engine C(r.contact, r.cell, r.s, r.u, r.control, eo);
+  C.restore(r.time, r.steps, r.erate, r.gdot, r.stress, &r.f);
+  C.run(1000);
+  bool same = A.cell().L2 == C.cell().L2 && A.cell().tilt == C.cell().tilt;
+  for (std::size_t i = 0; i < A.size(); ++i)
+    same = same && A.scaled()[i].x == C.scaled()[i].x && A.scaled()[i].y == C.scaled()[i].y &&
+           A.velocities()[i].z == C.velocities()[i].z;
+  CHECK(same);
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("LAMMPS data files round-trip") {
+  const Engine& p = packing256();
+  Configuration c0 = snapshot(p, 3);
+  c0.cell.tilt = 0.7;
+  const std::string path = (std::filesystem::temp_directory_path() / "fl_rt.data").string();
+  write_lammps_data(path, c0);
+  Configuration r = read_any(path);
+  REQUIRE(r.s.size() == c0.s.size());
+  CHECK_FALSE(r.has_material);
+  CHECK(r.cell.tilt == Approx(0.7));
+  double worst = 0;
+  for (std::size_t i = 0; i < r.s.size(); ++i) {
+    const Vec3 a = c0.cell.to_real({wrap01(c0.s[i].x), wrap01(c0.s[i].y), wrap01(c0.s[i].z)});
+    const Vec3 b = r.cell.to_real(r.s[i]);
+    worst = std::max(worst, std::abs(a.x - b.x) + std::abs(a.y - b.y) + std::abs(a.z - b.z));
+  }
+  CHECK(worst < 1e-12);
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("corrupt configuration files are errors, not crashes") {
+  const auto dir = std::filesystem::temp_directory_path();
+  const Engine& p = packing256();
+  const std::string good = (dir / "fl_good.cfg").string();
+  write_configuration(good, snapshot(p, 3));
+  std::string text;
+  { std::ifstream f(good); std::stringstream ss; ss << f.rdbuf(); text = ss.str(); }
+  auto write = [&](const std::string& name, const std::string& t) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << t;
+    return path;
+  };
+  CHECK_THROWS_WITH(read_configuration(write("fl_trunc.cfg", text.substr(0, text.size() / 2))), Catch::Contains("truncated"));
+  std::string nan = text;
+  nan.replace(nan.find("grains") + 70, 5, "nan  ");
+  CHECK_THROWS(read_configuration(write("fl_nan.cfg", nan)));
+  CHECK_THROWS_WITH(read_configuration(write("fl_junk.cfg", "hello\n")), Catch::Contains("not a frictionless"));
+  CHECK_THROWS(read_any((dir / "does-not-exist.cfg").string()));
+}
+
+TEST_CASE("engine rejects bad parameters") {
+  HertzContact c;
+  LeesEdwardsCell cell;
+  cell.L1 = cell.L2 = cell.L3 = 5;
+  std::vector<Vec3> one{{0.5, 0.5, 0.5}};
+  CHECK_THROWS_WITH(Engine(c, cell, one, one, CellControl{}, EngineOptions{}), Catch::Contains("at least 2"));
+  std::vector<Vec3> two{{0.1, 0.1, 0.1}, {0.5, 0.5, 0.5}};
+  c.kappa = -1;
+  CHECK_THROWS_WITH(Engine(c, cell, two, two, CellControl{}, EngineOptions{}), Catch::Contains("kappa"));
+}
+
+TEST_CASE("scenes: unknown keys and out-of-range values are errors that name the key") {
+  const auto dir = std::filesystem::temp_directory_path();
+  Scene s;
+  const std::string p1 = (dir / "fl_scene1.toml").string();
+  std::ofstream(p1) << "procedure = \"prepare\"\n[material]\nkapa = 3\n";
+  CHECK_THROWS_WITH(load_scene(p1, s), Catch::Contains("material.kapa"));
+  const std::string p2 = (dir / "fl_scene2.toml").string();
+  std::ofstream(p2) << "[system]\nN = 1\n";
+  Scene s2;
+  CHECK_THROWS_WITH(load_scene(p2, s2), Catch::Contains("system.N"));
+  const std::string p3 = (dir / "fl_scene3.toml").string();
+  std::ofstream(p3) << "[material]\nkappa = 3.9e4\n[system]\nN = 500\n";
+  Scene s3;
+  load_scene(p3, s3);
+  CHECK(s3.kappa == 3.9e4);
+  CHECK(s3.N == 500);
+  // the printed scene is itself a valid scene with the same values
+  const std::string p4 = (dir / "fl_scene4.toml").string();
+  std::ofstream(p4) << scene_toml(s3);
+  Scene s4;
+  load_scene(p4, s4);
+  CHECK(s4.kappa == 3.9e4);
+  CHECK(s4.N == 500);
+  CHECK(s4.zeta == s3.zeta);
+}
