@@ -74,8 +74,17 @@ void write_configuration(const std::string& path, const Configuration& c) {
 }
 
 Configuration read_configuration(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error("cannot read configuration '" + path + "'");
+  std::ifstream fin(path);
+  if (!fin) throw std::runtime_error("cannot read configuration '" + path + "'");
+  std::stringstream all;
+  all << fin.rdbuf();
+  const std::string text = all.str();
+  if (text.size() < 4 || text.compare(text.size() - 4, 4, "end\n") != 0) {
+    if (text.rfind("# frictionless granular configuration v1", 0) != 0)
+      throw std::runtime_error(path + ": not a frictionless configuration file (bad first line)");
+    throw std::runtime_error(path + ": truncated (the file does not end with the 'end' line)");
+  }
+  std::istringstream f(text);
   Configuration c;
   std::string line;
   int ln = 0;
