@@ -230,6 +230,9 @@ int main(int argc, char** argv) {
   an->add_option("--damping-convention", a_conv, "tangent | secant (LAMMPS files)")->capture_default_str();
   an->add_option("--gdot", a_gdot, "LAMMPS files: shear rate of the streaming velocity to subtract")->capture_default_str();
   an->add_flag("--json", json_out, "print JSON");
+  std::string a_contacts, a_grains;
+  an->add_option("--contacts", a_contacts, "write the contact list (CSV: i, j, positions, force) to this file");
+  an->add_option("--grains", a_grains, "write the grains (CSV: x1, x2, x3, contacts, rattler) to this file");
 
   auto* be = app.add_subcommand("bench", "particle-steps per second of the shear step on a dense packing");
   std::string b_file;
@@ -287,6 +290,25 @@ int main(int argc, char** argv) {
       bool lmp = false;
       auto e = engine_from(a_file, &m, ctl, eo, &lmp);
       PackingStats st = analyze(*e);
+      if (!a_contacts.empty()) {
+        CsvWriter w(a_contacts, {{"i", "1"}, {"j", "1"}, {"x1_i", "a"}, {"x2_i", "a"}, {"x3_i", "a"}, {"x1_j", "a"},
+                                 {"x2_j", "a"}, {"x3_j", "a"}, {"force", "P a^2"}, {"overlap", "a"}});
+        for (const auto& c : e->contacts()) {
+          const Vec3 ri = e->cell().to_real({wrap01(e->scaled()[c.i].x), wrap01(e->scaled()[c.i].y), wrap01(e->scaled()[c.i].z)});
+          // the partner as seen from i (minimum image), so that the segment has the contact's length
+          const Vec3 rj{ri.x + c.n.x * (1 - c.overlap), ri.y + c.n.y * (1 - c.overlap), ri.z + c.n.z * (1 - c.overlap)};
+          w.row({double(c.i), double(c.j), ri.x, ri.y, ri.z, rj.x, rj.y, rj.z, c.force, c.overlap});
+        }
+      }
+      if (!a_grains.empty()) {
+        std::vector<int> deg(e->size(), 0);
+        for (const auto& c : e->contacts()) if (c.force > 0) { ++deg[c.i]; ++deg[c.j]; }
+        CsvWriter w(a_grains, {{"x1", "a"}, {"x2", "a"}, {"x3", "a"}, {"contacts", "1"}, {"rattler", "0/1"}});
+        for (std::size_t i = 0; i < e->size(); ++i) {
+          const Vec3 r = e->cell().to_real({wrap01(e->scaled()[i].x), wrap01(e->scaled()[i].y), wrap01(e->scaled()[i].z)});
+          w.row({r.x, r.y, r.z, double(deg[i]), double(st.is_rattler[i])});
+        }
+      }
       json j{{"file", a_file}, {"format", lmp ? "lammps" : "frictionless"}, {"N", st.N}, {"kappa", e->contact().kappa},
              {"zeta", e->contact().zeta}, {"phi", st.phi}, {"contacts", st.contacts}, {"z", st.z},
              {"z_backbone", st.z_backbone}, {"rattler_fraction", st.rattler_fraction}, {"sigma", mat_json(st.sigma)},

@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Draw a slice of a bead pack and its contact network (tutorial 2).
+
+Usage: plot_pack.py GRAINS.csv CONTACTS.csv OUT.png [--slab 1.0]
+GRAINS.csv and CONTACTS.csv from `granular analyze pack.cfg --grains G.csv --contacts C.csv`.
+Left: grains cut by the plane x3 = L3/2 (circles of the cut radius), rattlers in red.
+Right: the force network of a slab of thickness --slab around that plane, line width ~ force.
+"""
+import argparse
+import csv
+import math
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+from matplotlib.patches import Circle
+
+
+def read(path):
+    with open(path) as f:
+        r = csv.reader(f)
+        header = [h.split(" [")[0] for h in next(r)]
+        rows = [[float(v) for v in row] for row in r]
+    return {h: [row[k] for row in rows] for k, h in enumerate(header)}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("grains")
+    ap.add_argument("contacts")
+    ap.add_argument("out")
+    ap.add_argument("--slab", type=float, default=1.0)
+    a = ap.parse_args()
+    g, c = read(a.grains), read(a.contacts)
+    z0 = 0.5 * (min(g["x3"]) + max(g["x3"]))
+    fig, ax = plt.subplots(1, 2, figsize=(12, 6))
+    for x, y, z, rat in zip(g["x1"], g["x2"], g["x3"], g["rattler"]):
+        dz = abs(z - z0)
+        if dz < 0.5:
+            rc = math.sqrt(0.25 - dz * dz)
+            ax[0].add_patch(Circle((x, y), rc, fc="tab:red" if rat else "tab:blue", ec="k", lw=0.3, alpha=0.8))
+    ax[0].set_aspect("equal")
+    ax[0].autoscale_view()
+    ax[0].set_title("slice x3 = L3/2 (red: rattlers)")
+    fmean = sum(f for f in c["force"] if f > 0) / max(1, sum(1 for f in c["force"] if f > 0))
+    for xi, yi, zi, xj, yj, zj, f in zip(c["x1_i"], c["x2_i"], c["x3_i"], c["x1_j"], c["x2_j"], c["x3_j"], c["force"]):
+        if f > 0 and abs(0.5 * (zi + zj) - z0) < 0.5 * a.slab:
+            ax[1].plot([xi, xj], [yi, yj], "k-", lw=1.5 * f / fmean, solid_capstyle="round")
+    ax[1].set_aspect("equal")
+    ax[1].set_title("force network (width ~ normal force / mean force)")
+    for axx in ax:
+        axx.set_xlabel("x1 [a]")
+        axx.set_ylabel("x2 [a]")
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=110)
+    print("wrote", a.out)
+
+
+if __name__ == "__main__":
+    main()
