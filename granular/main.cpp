@@ -121,6 +121,13 @@ int do_prepare(Scene& s, bool json_out) {
   j["zeta"] = o.contact.zeta;
   j["damping_convention"] = to_string(o.contact.convention);
   j["seed"] = s.seed;
+  if (s.young > 0) {
+    j["young_Pa"] = s.young; j["poisson"] = s.poisson; j["pressure_Pa"] = s.pressure;
+  }
+  if (s.pressure > 0 && s.diameter > 0 && s.density > 0) {
+    const double m = s.density * M_PI * std::pow(s.diameter, 3) / 6.0;
+    j["time_unit_s"] = std::sqrt(m / (s.diameter * s.pressure));  // sqrt(m/(aP))
+  }
   j["equilibrium"] = r.eq.reached;
   j["phi"] = st.phi;
   j["z"] = st.z;

@@ -17,6 +17,11 @@ std::vector<SceneKey> scene_keys(Scene& s) {
       {"material", "damping_convention", "K in Eq. 2: tangent dF/dh, or secant F/h (reproduces the paper's e_N)",
        &s.damping_convention, -inf, inf, {"tangent", "secant"}},
       {"material", "clamp", "clamp the total normal force at >= 0", &s.clamp},
+      {"physical", "young", "Young modulus E [Pa]; with pressure, sets kappa = (E/(1-nu^2)/P)^(2/3) (0: use kappa)", &s.young, 0.0, 1e15},
+      {"physical", "poisson", "Poisson ratio nu", &s.poisson, 0.0, 0.5},
+      {"physical", "pressure", "confining pressure P [Pa]", &s.pressure, 0.0, 1e15},
+      {"physical", "diameter", "grain diameter a [m] (for the time unit only)", &s.diameter, 0.0, 1e3},
+      {"physical", "density", "grain material density [kg/m^3] (for the time unit only)", &s.density, 0.0, 1e6},
       {"system", "N", "number of grains", &s.N, 2, 1e8},
       {"system", "seed", "random seed of the initial gas", &s.seed, 0, 9.2e18},
       {"system", "phi0", "solid fraction of the initial random gas", &s.phi0, 1e-3, 0.35},
@@ -60,6 +65,10 @@ void validate_scene(Scene& s) {
         }
       }
     }, k.ptr);
+  }
+  if (s.young > 0) {
+    if (!(s.pressure > 0)) throw std::invalid_argument("scene key 'physical.young' needs 'physical.pressure' > 0");
+    s.kappa = std::pow(s.young / (1 - s.poisson * s.poisson) / s.pressure, 2.0 / 3.0);
   }
   if (s.restitution != -1 && !(s.restitution > 0 && s.restitution < 1))
     throw std::invalid_argument("scene key 'material.restitution' must be in (0, 1) (or -1 to use zeta)");

@@ -15,6 +15,8 @@ struct Scene {
   double kappa = 8.4e3, zeta = 0.98, restitution = -1;  // restitution in (0,1) overrides zeta
   std::string damping_convention = "secant";
   bool clamp = false;
+  // [physical] (optional: sets kappa from material constants; a and density give the time unit)
+  double young = 0, poisson = 0.3, pressure = 0, diameter = 0, density = 0;
   // [system]
   long N = 256;
   long seed = 1;
