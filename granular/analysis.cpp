@@ -18,21 +18,20 @@ PackingStats analyze(const Engine& e) {
   }
   st.contacts = carrying;
   st.mean_force = carrying ? fsum / carrying : 0.0;
-  // recursive removal of grains with fewer than 4 force-carrying contacts
+  // recursive removal of grains with fewer than 4 force-carrying contacts (queue, O(contacts))
+  std::vector<std::vector<int>> adj(n);
+  for (const auto& c : cs)
+    if (c.force > 0) { adj[c.i].push_back(c.j); adj[c.j].push_back(c.i); }
   std::vector<char> rat(n, 0);
-  bool changed = true;
-  while (changed) {
-    changed = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!rat[i] && deg[i] < 4) {
-        rat[i] = 1;
-        changed = true;
-        for (const auto& c : cs) {
-          if (c.force <= 0) continue;
-          if (c.i == static_cast<int>(i) && !rat[c.j]) --deg[c.j];
-          if (c.j == static_cast<int>(i) && !rat[c.i]) --deg[c.i];
-        }
-      }
+  std::vector<int> queue;
+  for (std::size_t i = 0; i < n; ++i)
+    if (deg[i] < 4) { rat[i] = 1; queue.push_back(static_cast<int>(i)); }
+  while (!queue.empty()) {
+    const int i = queue.back();
+    queue.pop_back();
+    for (int j : adj[i]) {
+      if (rat[j]) continue;
+      if (--deg[j] < 4) { rat[j] = 1; queue.push_back(j); }
     }
   }
   for (const auto& c : cs)

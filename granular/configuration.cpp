@@ -35,6 +35,7 @@ Configuration snapshot(const Engine& e, unsigned long long seed) {
   c.s = e.scaled();
   c.u = e.velocities();
   c.f = e.forces();
+  c.a = e.accelerations();
   c.time = e.time();
   c.steps = e.steps();
   for (int a = 0; a < 3; ++a) c.erate[a] = e.strain_rate(a);
@@ -63,11 +64,13 @@ void write_configuration(const std::string& path, const Configuration& c) {
   o << "control " << k.stress_axis[0] << k.stress_axis[1] << k.stress_axis[2] << k.stress_shear;
   for (int a = 0; a < 3; ++a) o << " " << hex(k.target_axis[a]) << " " << hex(k.rate_axis[a]);
   o << " " << hex(k.shear_rate) << " " << hex(k.tau) << " " << hex(k.relax_time) << " " << hex(k.max_rate) << "\n";
-  o << "grains  # s1 s2 s3 (scaled positions) u1 u2 u3 (peculiar velocities) f1 f2 f3 (forces of the last step)\n";
+  o << "grains  # s1 s2 s3 (scaled positions) u1 u2 u3 (peculiar velocities) f1 f2 f3 (forces) a1 a2 a3 (accelerations), last step\n";
   for (std::size_t i = 0; i < c.s.size(); ++i) {
     const Vec3 f = i < c.f.size() ? c.f[i] : Vec3{0, 0, 0};
+    const Vec3 a = i < c.a.size() ? c.a[i] : f;
     o << hex(c.s[i].x) << " " << hex(c.s[i].y) << " " << hex(c.s[i].z) << " " << hex(c.u[i].x) << " " << hex(c.u[i].y)
-      << " " << hex(c.u[i].z) << " " << hex(f.x) << " " << hex(f.y) << " " << hex(f.z) << "\n";
+      << " " << hex(c.u[i].z) << " " << hex(f.x) << " " << hex(f.y) << " " << hex(f.z) << " " << hex(a.x) << " "
+      << hex(a.y) << " " << hex(a.z) << "\n";
   }
   o << "end\n";
   write_file_atomic(path, o.str());
@@ -109,10 +112,11 @@ Configuration read_configuration(const std::string& path) {
     if (t.empty()) continue;
     if (in_grains) {
       if (t[0] == "end") { ended = true; break; }
-      if (t.size() != 9) throw std::runtime_error(path + ":" + std::to_string(ln) + ": expected 9 numbers per grain");
+      if (t.size() != 12) throw std::runtime_error(path + ":" + std::to_string(ln) + ": expected 12 numbers per grain");
       c.s.push_back({parse_num(t[0], path, ln), parse_num(t[1], path, ln), parse_num(t[2], path, ln)});
       c.u.push_back({parse_num(t[3], path, ln), parse_num(t[4], path, ln), parse_num(t[5], path, ln)});
       c.f.push_back({parse_num(t[6], path, ln), parse_num(t[7], path, ln), parse_num(t[8], path, ln)});
+      c.a.push_back({parse_num(t[9], path, ln), parse_num(t[10], path, ln), parse_num(t[11], path, ln)});
       continue;
     }
     const std::string& k = t[0];

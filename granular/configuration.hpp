@@ -19,6 +19,7 @@ struct Configuration {
   CellControl control;
   std::vector<Vec3> s, u;  // scaled positions, peculiar velocities
   std::vector<Vec3> f;     // forces of the last step (our format; empty otherwise)
+  std::vector<Vec3> a;     // accelerations of the last step (our format; empty otherwise)
   double time = 0;
   long steps = 0;
   double erate[3] = {0, 0, 0};

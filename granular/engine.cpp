@@ -43,7 +43,7 @@ Engine::Engine(const HertzContact& contact, const LeesEdwardsCell& cell, std::ve
 }
 
 void Engine::restore(double time, long steps, const double erate[3], double gdot, const Mat3& stress,
-                     const std::vector<Vec3>* forces) {
+                     const std::vector<Vec3>* forces, const std::vector<Vec3>* accelerations) {
   time_ = time;
   steps_ = steps;
   for (int k = 0; k < 3; ++k) erate_[k] = erate[k];
@@ -52,15 +52,26 @@ void Engine::restore(double time, long steps, const double erate[3], double gdot
   if (forces && forces->size() == s_.size()) {
     // the forces of the last step (evaluated with the predicted velocities): exact continuation
     f_ = *forces;
-    const double e1 = erate_[0], e2 = erate_[1], e3 = erate_[2], gd = gdot_;
-    for (std::size_t i = 0; i < s_.size(); ++i) {
-      const Vec3& v = u_[i];
-      a_[i] = {f_[i].x - (e1 * v.x + gd * v.y), f_[i].y - e2 * v.y, f_[i].z - e3 * v.z};
+    if (accelerations && accelerations->size() == s_.size()) {
+      a_ = *accelerations;  // as computed at the end of the last step (before the control update)
+    } else {
+      const double e1 = erate_[0], e2 = erate_[1], e3 = erate_[2], gd = gdot_;
+      for (std::size_t i = 0; i < s_.size(); ++i) {
+        const Vec3& v = u_[i];
+        a_[i] = {f_[i].x - (e1 * v.x + gd * v.y), f_[i].y - e2 * v.y, f_[i].z - e3 * v.z};
+      }
     }
   } else {
     refresh_forces();
     stress_ = stress;
   }
+}
+
+void Engine::set_control(const CellControl& c) {
+  control_ = c;
+  for (int k = 0; k < 3; ++k)
+    if (!control_.stress_axis[k]) erate_[k] = control_.rate_axis[k];
+  if (!control_.stress_shear) gdot_ = control_.shear_rate;
 }
 
 bool Engine::need_stress() const {
@@ -112,14 +123,15 @@ struct PairParams {
 };
 
 // Hertz + viscous forces over the half list for grains [i0, i1) (paper Eqs. 1-2); accumulates
-// forces into fo and sum F d n (x) n into S[6] (xx yy zz xy xz yz). Templated on the features the
+// forces into fo, sum F d n (x) n into S[0..5] (xx yy zz xy xz yz) and the number of overlapping
+// pairs into S[6]. Templated on the features the
 // scene uses, so that an undamped or unclamped run pays nothing for them.
 // Forces on grains j >= jsplit (another thread's range) go to fbuf instead of fo.
 template <bool Damping, bool Clamp>
 void pair_forces(const Vec3* __restrict s, const Vec3* __restrict u, Vec3* __restrict fo, Vec3* __restrict fbuf,
                  int jsplit, const std::size_t* __restrict start, const int* __restrict nb, int i0, int i1,
                  const PairParams& P, double* __restrict S) {
-  double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
+  double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, ncont = 0;
   const double L1 = P.L1, L2 = P.L2, L3 = P.L3, tilt = P.tilt, ke = P.ke, cv = P.cv;
   for (int i = i0; i < i1; ++i) {
     const Vec3 si = s[i];
@@ -149,6 +161,7 @@ void pair_forces(const Vec3* __restrict s, const Vec3* __restrict u, Vec3* __res
         F += cv * std::sqrt(sh) * hdot;  // F_v = c_v h^{1/4} hdot
       }
       if constexpr (Clamp) F = F > 0 ? F : 0;
+      ncont += 1;
       const double fx = F * nx, fy = F * ny, fz = F * nz;
       fix -= fx; fiy -= fy; fiz -= fz;
       Vec3* fj = j < jsplit ? fo : fbuf;
@@ -159,7 +172,7 @@ void pair_forces(const Vec3* __restrict s, const Vec3* __restrict u, Vec3* __res
     }
     fo[i].x += fix; fo[i].y += fiy; fo[i].z += fiz;
   }
-  S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz;
+  S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz; S[6] += ncont;
 }
 
 void pair_forces_dispatch(bool damping, bool clamp, const Vec3* s, const Vec3* u, Vec3* fo, Vec3* fbuf, int jsplit,
@@ -181,7 +194,7 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
   const PairParams P{cell_.L1, cell_.L2, cell_.L3, cell_.tilt, erate_[0], erate_[1], erate_[2], gdot_, ke_coef_, cv_coef_};
   const bool clamp = contact_.clamp;
   const bool damping = cv_coef_ != 0.0;
-  double S[6] = {0, 0, 0, 0, 0, 0};
+  double S[7] = {0, 0, 0, 0, 0, 0, 0};
   if (opt_.threads <= 1) {
     std::fill(f_.begin(), f_.end(), Vec3{0, 0, 0});
     pair_forces_dispatch(damping, clamp, s_.data(), uu.data(), f_.data(), nullptr, n, start.data(), nb.data(), 0, n,
@@ -197,7 +210,7 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
       const std::size_t target = total * static_cast<std::size_t>(t) / nt;
       b[t] = t == nt ? n : static_cast<int>(std::lower_bound(start.begin(), start.begin() + n, target) - start.begin());
     }
-    std::vector<std::array<double, 6>> Sl(nt, std::array<double, 6>{0, 0, 0, 0, 0, 0});
+    std::vector<std::array<double, 7>> Sl(nt, std::array<double, 7>{0, 0, 0, 0, 0, 0, 0});
 #pragma omp parallel num_threads(nt)
     {
       const int t = omp_get_thread_num();
@@ -215,7 +228,7 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
         }
     }
     for (int t = 0; t < nt; ++t)
-      for (int q = 0; q < 6; ++q) S[q] += Sl[t][q];
+      for (int q = 0; q < 7; ++q) S[q] += Sl[t][q];
 #else
     std::fill(f_.begin(), f_.end(), Vec3{0, 0, 0});
     pair_forces_dispatch(damping, clamp, s_.data(), uu.data(), f_.data(), nullptr, n, start.data(), nb.data(), 0, n,
@@ -223,6 +236,7 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
 #endif
   }
   contact_stress_sum_ << S[0], S[3], S[4], S[3], S[1], S[5], S[4], S[5], S[2];
+  overlapping_pairs_ = static_cast<long>(S[6]);
 }
 
 void Engine::refresh_forces() {

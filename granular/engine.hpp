@@ -59,6 +59,8 @@ public:
   const LeesEdwardsCell& cell() const { return cell_; }
   const HertzContact& contact() const { return contact_; }
   CellControl& control() { return control_; }
+  // Replace the control law: held axes and a held shear take their fixed rates now.
+  void set_control(const CellControl& c);
   const CellControl& control() const { return control_; }
   const EngineOptions& options() const { return opt_; }
   double time() const { return time_; }
@@ -67,16 +69,21 @@ public:
   double shear_rate() const { return gdot_; }
   // Restore dynamical state exactly (restart files).
   void restore(double time, long steps, const double erate[3], double gdot, const Mat3& stress,
-               const std::vector<Vec3>* forces = nullptr);
+               const std::vector<Vec3>* forces = nullptr, const std::vector<Vec3>* accelerations = nullptr);
+  const std::vector<Vec3>& accelerations() const { return a_; }
 
   // ---- observables
   const Mat3& stress() const { return stress_; }  // as of the last step (if computed)
+  // Whether stress() is updated every step (a stress control or always_stress needs it).
+  bool stress_every_step() const { return need_stress(); }
   Mat3 compute_stress(Mat3* contact_part = nullptr) const;  // recomputed from the current state
   double kinetic_energy() const;                             // sum m u^2 / 2
   double max_force_residual() const;                         // max_i |F_i| (contact forces)
   double solid_fraction() const;
   double potential_energy() const;                           // sum of Hertz energies
   long neighbor_builds() const { return nl_.builds(); }
+  // Pairs with a positive overlap at the last force evaluation (counted in the force loop: free).
+  long overlapping_pairs() const { return overlapping_pairs_; }
   std::size_t neighbor_pairs() const { return nl_.pairs(); }
   // Contacts (pairs with overlap > 0): i, j, normal force (elastic + viscous), overlap.
   struct ContactRecord { int i, j; double force, overlap; Vec3 n; };
@@ -112,6 +119,7 @@ private:
   Mat3 stress_ = Mat3::Zero();
   Mat3 contact_stress_sum_ = Mat3::Zero();  // sum F d n n of the last force evaluation
   double time_ = 0;
+  long overlapping_pairs_ = 0;
   long steps_ = 0;
   double ke_coef_, cv_coef_;
 };

@@ -3,11 +3,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <atomic>
 #include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
 
 #include "analysis.hpp"
 #include "common/io.hpp"
+#include "common/statistics.hpp"
 #include "configuration.hpp"
+#include "procedure_d.hpp"
 #include "procedure_o.hpp"
 #include "scene.hpp"
 
@@ -195,7 +201,7 @@ std::unique_ptr<Engine> engine_from(const std::string& path, const HertzContact*
     c.cell.L1 *= R; c.cell.L2 *= R; c.cell.L3 *= R; c.cell.tilt *= R;
   }
   auto e = std::make_unique<Engine>(m, c.cell, c.s, c.u, ctl, eo);
-  if (c.has_dynamics && replicate == 1) e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f);
+  if (c.has_dynamics && replicate == 1) e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
   return e;
 }
 
@@ -259,6 +265,44 @@ int main(int argc, char** argv) {
   be->add_option("--damping-convention", b_conv, "LAMMPS files (the peer deck's default variant A is tangent)")->capture_default_str();
   be->add_flag("--fixed-volume", b_fixed_volume, "hold L2 fixed (default: sigma_22 = P controlled, as the peer deck)");
   be->add_flag("--json", json_out, "print JSON");
+  bool b_series = false;
+  be->add_flag("--averages", b_series, "also time-average mu and phi every 10 steps (blocking errors); for the dt study");
+
+  auto* sh = app.add_subcommand("shear", "procedure D: steady simple shear at constant inertial number I");
+  std::string sh_from, sh_resume, sh_out;
+  ShearOptions so;
+  long sh_threads = 1;
+  double sh_dt = 0;
+  sh->add_option("--from", sh_from, "procedure-O configuration (our format)");
+  sh->add_option("--resume", sh_resume, "continue from this checkpoint (its options are used)");
+  sh->add_option("--I", so.I, "inertial number I = gdot sqrt(m/(aP))")->capture_default_str();
+  sh->add_option("--strain", so.strain, "total shear strain")->capture_default_str();
+  sh->add_flag("--fixed-volume", so.fixed_volume, "hold L2 fixed (default: sigma_22 = P)");
+  sh->add_option("--sample-strain", so.sample_strain, "strain between samples (0: 1e-3, at least every 10 steps)")->capture_default_str();
+  sh->add_option("--dt", sh_dt, "time step (0: default of the material)")->capture_default_str();
+  sh->add_option("--threads", sh_threads, "OpenMP threads")->capture_default_str();
+  sh->add_option("--relax-time", so.relax_time, "cell control relaxation time tau_c")->capture_default_str();
+  sh->add_option("--max-rate", so.max_rate, "largest cell strain rate")->capture_default_str();
+  sh->add_option("--profiles", so.profile_slices, "velocity profile v1(x2) with this many slices (0: none)")->capture_default_str();
+  sh->add_option("--force-distribution", so.force_bins, "p(f) histogram with this many bins on [0, 6] (0: none)")->capture_default_str();
+  sh->add_option("--series", so.series, "write the time series (CSV)");
+  sh->add_option("--checkpoint", so.checkpoint, "checkpoint file (configuration + samples)");
+  sh->add_option("--checkpoint-every", so.checkpoint_strain, "strain between checkpoints")->capture_default_str();
+  sh->add_option("--out", sh_out, "write the final configuration");
+  sh->add_flag("--json", json_out, "print the JSON summary on stdout");
+
+  auto* sw = app.add_subcommand("sweep", "procedure D over a list of I (parallel runs) with the fits of Eqs. 8 and 11");
+  std::string sw_from, sw_list, sw_out;
+  double sw_strain = 5;
+  long sw_jobs = 0;
+  bool sw_fixed = false;
+  sw->add_option("--from", sw_from, "procedure-O configuration")->required();
+  sw->add_option("--I", sw_list, "comma-separated inertial numbers")->required();
+  sw->add_option("--strain", sw_strain, "total strain of each run")->capture_default_str();
+  sw->add_option("--jobs", sw_jobs, "parallel runs (0: all cores)")->capture_default_str();
+  sw->add_flag("--fixed-volume", sw_fixed, "hold L2 fixed");
+  sw->add_option("--out", sw_out, "write the table (CSV)");
+  sw->add_flag("--json", json_out, "print JSON");
 
   try {
     app.parse(argc, argv);
@@ -271,6 +315,117 @@ int main(int argc, char** argv) {
       validate_scene(scene);
       if (print_scene) { std::cout << scene_toml(scene); return 0; }
       return do_prepare(scene, json_out);
+    }
+    if (*sh) {
+      if (sh_from.empty() == sh_resume.empty()) throw std::invalid_argument("give exactly one of --from or --resume");
+      const std::string path = sh_resume.empty() ? sh_from : sh_resume;
+      Configuration c = read_configuration(path);
+      EngineOptions eo;
+      eo.dt = sh_dt > 0 ? sh_dt : default_dt(c.contact);
+      eo.threads = static_cast<int>(sh_threads);
+      auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
+      e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
+      std::vector<Sample> prev;
+      long start_step = -1;
+      if (!sh_resume.empty()) {
+        prev = read_samples(sh_resume, start_step);
+        if (so.checkpoint.empty()) so.checkpoint = sh_resume;
+      }
+      auto prog = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
+      ShearSummary r = procedure_d(*e, so, c.seed, prev, start_step, prog);
+      if (!sh_out.empty()) write_configuration(sh_out, snapshot(*e, c.seed));
+      if (json_out) std::cout << json_text(r.j);
+      else {
+        const json& j = r.j;
+        std::printf("procedure D: N = %zu, I = %g, strain %.3g (transient until %.3g)\n", e->size(), so.I,
+                    j["strain_total"].get<double>(), j["strain_transient"].get<double>());
+        auto num = [&](const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
+        std::printf("  mu* = %.4f +- %.4f (rel. fluct. %.3f, top 1%% %.4f)\n", num("mu"), num("mu_err"), num("mu_rel_fluct"), num("mu_top1"));
+        std::printf("  Phi = %.5f +- %.5f, z = %.3f, delta_e/(m a^2 gdot^2) = %.4g\n", num("phi"), num("phi_err"), num("z"), num("delta_e_norm"));
+        std::printf("  %.1f s\n", num("wall_s"));
+      }
+      return 0;
+    }
+    if (*sw) {
+      std::vector<double> Is;
+      {
+        std::stringstream ss(sw_list);
+        std::string item;
+        while (std::getline(ss, item, ',')) {
+          const double v = std::stod(item);
+          if (!(v > 0)) throw std::invalid_argument("--I: values must be > 0");
+          Is.push_back(v);
+        }
+      }
+      Configuration c = read_configuration(sw_from);
+      std::vector<json> res(Is.size());
+      std::vector<std::string> errs(Is.size());
+      unsigned nt = sw_jobs > 0 ? unsigned(sw_jobs) : std::max(1u, std::thread::hardware_concurrency());
+      std::atomic<std::size_t> next{0};
+      std::mutex mtx;
+      std::vector<std::thread> pool;
+      for (unsigned w = 0; w < std::min<std::size_t>(nt, Is.size()); ++w)
+        pool.emplace_back([&] {
+          for (std::size_t i; (i = next++) < Is.size();) {
+            try {
+              EngineOptions eo;
+              eo.dt = default_dt(c.contact);
+              Engine e(c.contact, c.cell, c.s, c.u, c.control, eo);
+              ShearOptions o;
+              o.I = Is[i];
+              o.strain = sw_strain;
+              o.fixed_volume = sw_fixed;
+              res[i] = procedure_d(e, o, c.seed).j;
+            } catch (const std::exception& ex) { errs[i] = ex.what(); }
+            std::lock_guard<std::mutex> lk(mtx);
+            std::fprintf(stderr, "[sweep] I = %g done\n", Is[i]);
+          }
+        });
+      for (auto& th : pool) th.join();
+      for (std::size_t i = 0; i < Is.size(); ++i)
+        if (!errs[i].empty()) throw std::runtime_error("I = " + std::to_string(Is[i]) + ": " + errs[i]);
+      // fits on I <= 0.01 (paper Eqs. 8 and 11)
+      std::vector<double> x, ym, em, yp, ep;
+      for (std::size_t i = 0; i < Is.size(); ++i) {
+        if (Is[i] > 0.01 || !res[i]["mu"].is_number()) continue;
+        x.push_back(Is[i]);
+        ym.push_back(res[i]["mu"].get<double>());
+        em.push_back(std::max(res[i]["mu_err"].get<double>(), 1e-6));
+        const double ph = res[i]["phi"].get<double>();
+        yp.push_back(1.0 / ph);
+        ep.push_back(std::max(res[i]["phi_err"].get<double>(), 1e-7) / (ph * ph));
+      }
+      json fits;
+      if (x.size() >= 4) {
+        fl::FitResult fm = fl::fit_power_law(x, ym, em), fp = fl::fit_power_law(x, yp, ep);
+        fits["mu0"] = fm.params[0]; fits["mu0_err"] = fm.errors[0];
+        fits["c"] = fm.params[1]; fits["c_err"] = fm.errors[1];
+        fits["alpha"] = fm.params[2]; fits["alpha_err"] = fm.errors[2];
+        fits["phi0"] = 1.0 / fp.params[0]; fits["phi0_err"] = fp.errors[0] / (fp.params[0] * fp.params[0]);
+        fits["e"] = fp.params[1]; fits["nu"] = fp.params[2]; fits["nu_err"] = fp.errors[2];
+      } else {
+        fits["note"] = "fits need at least 4 values of I <= 0.01";
+      }
+      if (!sw_out.empty()) {
+        CsvWriter w(sw_out, {{"I", "1"}, {"mu", "1"}, {"mu_err", "1"}, {"mu_top1", "1"}, {"phi", "1"}, {"phi_err", "1"},
+                             {"z", "1"}, {"delta_e_norm", "1"}, {"strain_transient", "1"}, {"wall", "s"}});
+        for (std::size_t i = 0; i < Is.size(); ++i) {
+          auto n = [&](const char* k) { return res[i][k].is_number() ? res[i][k].get<double>() : NAN; };
+          w.row({Is[i], n("mu"), n("mu_err"), n("mu_top1"), n("phi"), n("phi_err"), n("z"), n("delta_e_norm"),
+                 n("strain_transient"), n("wall_s")});
+        }
+      }
+      json out{{"runs", res}, {"fits", fits}};
+      if (json_out) std::cout << json_text(out);
+      else {
+        std::printf("%10s %10s %10s %10s %10s %8s\n", "I", "mu*", "err", "Phi", "err", "z");
+        for (std::size_t i = 0; i < Is.size(); ++i) {
+          auto n = [&](const char* k) { return res[i][k].is_number() ? res[i][k].get<double>() : NAN; };
+          std::printf("%10.3g %10.4f %10.4f %10.5f %10.5f %8.3f\n", Is[i], n("mu"), n("mu_err"), n("phi"), n("phi_err"), n("z"));
+        }
+        std::cout << "fits (I <= 0.01): " << fits.dump() << "\n";
+      }
+      return 0;
     }
     if (*col) {
       HertzContact c;
@@ -338,8 +493,18 @@ int main(int argc, char** argv) {
       e->control().shear_rate = b_I;
       e->run(std::min<long>(200, b_steps));  // warm-up
       const long b0 = e->neighbor_builds();
+      std::vector<double> mus, phis;
       auto t0 = std::chrono::steady_clock::now();
-      e->run(b_steps);
+      if (b_series) {
+        mus.reserve(b_steps / 10 + 1);
+        for (long k = 0; k < b_steps; k += 10) {
+          e->run(10);
+          mus.push_back(std::abs(e->stress()(0, 1)) / e->stress()(1, 1));
+          phis.push_back(e->solid_fraction());
+        }
+      } else {
+        e->run(b_steps);
+      }
       const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double pps = double(e->size()) * b_steps / w;
       json j{{"N", e->size()}, {"steps", b_steps}, {"threads", b_threads}, {"dt", b_dt}, {"I", b_I},
@@ -347,6 +512,11 @@ int main(int argc, char** argv) {
              {"ns_per_particle_step", 1e9 / pps}, {"neighbor_builds", e->neighbor_builds() - b0},
              {"pairs_in_list", e->neighbor_pairs()}, {"mu", std::abs(e->stress()(0, 1)) / e->stress()(1, 1)},
              {"phi", e->solid_fraction()}};
+      if (b_series && mus.size() >= 2) {
+        auto bm = fl::blocking_error(mus), bp = fl::blocking_error(phis);
+        j["mu_mean"] = bm.mean; j["mu_err"] = bm.error; j["phi_mean"] = bp.mean; j["phi_err"] = bp.error;
+        j["strain"] = b_I * b_dt * b_steps;
+      }
       if (json_out) std::cout << json_text(j);
       else std::printf("N = %zu, %ld steps, %ld thread(s): %.3g particle-steps/s (%.1f ns per particle-step), %ld list builds\n",
                        e->size(), b_steps, b_threads, pps, 1e9 / pps, long(e->neighbor_builds() - b0));

@@ -29,6 +29,9 @@ add_test(NAME "slider cli: --json prints one JSON object with the contract keys"
 frictionless_test(test_granular test_granular.cpp)
 target_link_libraries(test_granular PRIVATE granular_engine)
 
+frictionless_test(test_shear test_shear.cpp)
+target_link_libraries(test_shear PRIVATE granular_engine)
+
 function(granular_cli_fails name regex)
   add_test(NAME "granular cli: ${name}" COMMAND granular ${ARGN})
   set_tests_properties("granular cli: ${name}" PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")

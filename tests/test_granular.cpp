@@ -281,7 +281,7 @@ TEST_CASE("a restart from a configuration file reproduces the run bit for bit") 
   write_configuration(path, snapshot(B, 3));
   Configuration r = read_configuration(path);
   Engine C(r.contact, r.cell, r.s, r.u, r.control, eo);
-  C.restore(r.time, r.steps, r.erate, r.gdot, r.stress, &r.f);
+  C.restore(r.time, r.steps, r.erate, r.gdot, r.stress, &r.f, &r.a);
   C.run(1000);
   bool same = A.cell().L2 == C.cell().L2 && A.cell().tilt == C.cell().tilt;
   for (std::size_t i = 0; i < A.size(); ++i)

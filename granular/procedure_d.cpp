@@ -1,0 +1,282 @@
+#include "procedure_d.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "analysis.hpp"
+#include "common/statistics.hpp"
+#include "configuration.hpp"
+
+namespace fl::granular {
+
+namespace {
+
+constexpr int kSampleFields = 17;
+
+double* fields(Sample& s) { return &s.strain; }
+const double* fields(const Sample& s) { return &s.strain; }
+
+Sample take_sample(const Engine& e, double strain, int profile_slices, std::vector<double>* profile, int force_bins,
+                   std::vector<double>* hist) {
+  Sample q{};
+  q.strain = strain;
+  q.t = e.time();
+  // the stress of the step (as the sigma_22 control saw it), or recomputed when no control needs it
+  const Mat3 st = e.stress_every_step() ? e.stress() : e.compute_stress();
+  q.s11 = st(0, 0); q.s22 = st(1, 1); q.s33 = st(2, 2); q.s12 = st(0, 1); q.s13 = st(0, 2); q.s23 = st(1, 2);
+  q.phi = e.solid_fraction();
+  q.de = e.kinetic_energy() / e.size();
+  PackingStats ps = analyze(e);
+  q.z = ps.z;
+  q.rattlers = ps.rattler_fraction;
+  // fabric F = <n (x) n> over force-carrying contacts (paper Eq. 17)
+  Mat3 F = Mat3::Zero();
+  long nc = 0;
+  const auto cs = e.contacts();
+  double fsum = 0;
+  for (const auto& c : cs) {
+    if (c.force <= 0) continue;
+    Eigen::Vector3d n(c.n.x, c.n.y, c.n.z);
+    F += n * n.transpose();
+    ++nc;
+    fsum += c.force;
+  }
+  if (nc) F /= double(nc);
+  q.F12 = F(0, 1); q.F11_F22 = F(0, 0) - F(1, 1); q.F33 = F(2, 2) - 1.0 / 3.0; q.F13 = F(0, 2); q.F23 = F(1, 2);
+  if (profile_slices > 0 && profile) {
+    // v1(x2) in slices; a grain overlapping a slice boundary counts in each slice it overlaps (paper)
+    const auto& cell = e.cell();
+    std::vector<double> sum(profile_slices, 0.0), cnt(profile_slices, 0.0);
+    const double w = cell.L2 / profile_slices;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      const Vec3& s0 = e.scaled()[i];
+      const double y = cell.L2 * (s0.y - std::floor(s0.y));
+      const double v1 = e.velocities()[i].x + e.shear_rate() * y;  // lab velocity, affine origin at x2 = 0
+      const int k0 = int(std::floor((y - 0.5) / w)), k1 = int(std::floor((y + 0.5) / w));
+      for (int k = k0; k <= k1; ++k) {
+        const int kk = ((k % profile_slices) + profile_slices) % profile_slices;
+        // periodic images: the image's velocity differs by gdot L2
+        const double shift = k < 0 ? -1.0 : (k >= profile_slices ? 1.0 : 0.0);
+        sum[kk] += v1 - shift * e.shear_rate() * cell.L2;
+        cnt[kk] += 1;
+      }
+    }
+    profile->resize(profile_slices);
+    for (int k = 0; k < profile_slices; ++k) (*profile)[k] = cnt[k] > 0 ? sum[k] / cnt[k] : 0.0;
+  }
+  if (force_bins > 0 && hist && nc) {
+    hist->assign(force_bins, 0.0);
+    const double fmean = fsum / nc, fmax = 6.0;
+    for (const auto& c : cs) {
+      if (c.force <= 0) continue;
+      const int b = int(c.force / fmean / fmax * force_bins);
+      if (b < force_bins) (*hist)[b] += 1.0 / (nc * fmax / force_bins);
+    }
+  }
+  return q;
+}
+
+json stats_of(const std::vector<double>& x) {
+  json j;
+  if (x.size() < 2) return j;
+  BlockingResult b = blocking_error(x);
+  RunningStats r;
+  for (double v : x) r.add(v);
+  j["mean"] = b.mean;
+  j["err"] = b.error;
+  j["plateau"] = b.plateau;
+  j["rel_fluct"] = b.mean != 0 ? r.stddev() / std::abs(b.mean) : 0.0;
+  j["top1"] = top_fraction_mean(x, 0.01);
+  return j;
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Engine& e, unsigned long long seed,
+                      const std::vector<Sample>& samples, long start_step) {
+  write_configuration(path, snapshot(e, seed));
+  std::ostringstream o;
+  o << "# frictionless shear samples v1\nstart_step " << start_step << "\n";
+  char b[40];
+  for (const auto& s : samples) {
+    for (int k = 0; k < kSampleFields; ++k) {
+      std::snprintf(b, sizeof b, "%a", fields(s)[k]);
+      o << (k ? " " : "") << b;
+    }
+    o << "\n";
+  }
+  write_file_atomic(path + ".samples", o.str());
+}
+
+std::vector<Sample> read_samples(const std::string& path, long& start_step) {
+  std::ifstream f(path + ".samples");
+  if (!f) throw std::runtime_error("cannot read '" + path + ".samples' (the checkpoint's samples)");
+  std::string line, key;
+  std::getline(f, line);
+  if (line.rfind("# frictionless shear samples v1", 0) != 0) throw std::runtime_error(path + ".samples: bad header");
+  f >> key >> start_step;
+  if (key != "start_step") throw std::runtime_error(path + ".samples: missing start_step");
+  std::vector<Sample> out;
+  while (std::getline(f, line)) {
+    if (line.empty()) continue;
+    std::istringstream is(line);
+    Sample s{};
+    for (int k = 0; k < kSampleFields; ++k) {
+      std::string t;
+      if (!(is >> t)) throw std::runtime_error(path + ".samples: short line");
+      fields(s)[k] = std::strtod(t.c_str(), nullptr);
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed, std::vector<Sample> samples,
+                         long start_step, const std::function<void(const std::string&)>& progress) {
+  if (!(o.I > 0) || !std::isfinite(o.I)) throw std::invalid_argument("--I must be > 0");
+  if (!(o.strain > 0) || !std::isfinite(o.strain)) throw std::invalid_argument("--strain must be > 0");
+  auto t0 = std::chrono::steady_clock::now();
+  CellControl c = e.control();
+  for (int a = 0; a < 3; ++a) { c.stress_axis[a] = false; c.rate_axis[a] = 0; c.target_axis[a] = 1.0; }
+  c.stress_axis[1] = !o.fixed_volume;  // sigma_22 = P through L2
+  c.stress_shear = false;
+  c.shear_rate = o.I;                  // gdot = I sqrt(aP/m)
+  c.relax_time = o.relax_time;
+  // the cell must be able to dilate as fast as the shear demands (transient dilatancy ~ gdot)
+  c.max_rate = std::max(o.max_rate, o.I);
+  e.set_control(c);
+  const double dt = e.options().dt;
+  const long step0 = start_step >= 0 ? start_step : e.steps();
+  const long total = std::max<long>(1, std::lround(o.strain / (o.I * dt)));
+  const double ss = o.sample_strain > 0 ? o.sample_strain : 1e-3;
+  const long every = std::max<long>(10, std::lround(ss / (o.I * dt)));
+  const long ck_every =
+      o.checkpoint_strain > 0 ? every * std::max<long>(1, std::lround(o.checkpoint_strain / (o.I * dt) / every)) : 0;
+  std::vector<std::vector<double>> profiles, hists;
+  auto last = std::chrono::steady_clock::now();
+  for (;;) {
+    const long k = e.steps() - step0;
+    if (k % every == 0 && static_cast<long>(samples.size()) == k / every) {
+      std::vector<double> prof, hist;
+      samples.push_back(take_sample(e, k * o.I * dt, o.profile_slices, &prof, o.force_bins, &hist));
+      if (o.profile_slices > 0) profiles.push_back(prof);
+      if (o.force_bins > 0) hists.push_back(hist);
+      const Sample& q = samples.back();
+      for (double v : {q.s11, q.s22, q.phi, q.de})
+        if (!std::isfinite(v)) throw std::runtime_error("the state became non-finite at strain " + std::to_string(q.strain));
+    }
+    if (k >= total) break;
+    if (ck_every > 0 && k > 0 && k % ck_every == 0 && !o.checkpoint.empty()) write_checkpoint(o.checkpoint, e, seed, samples, step0);
+    long next = std::min(total, (k / every + 1) * every);
+    if (ck_every > 0) next = std::min(next, (k / ck_every + 1) * ck_every);
+    e.run(next - k);
+    if (progress) {
+      auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last).count() > 2.0) {
+        last = now;
+        const double el = std::chrono::duration<double>(now - t0).count();
+        const double frac = double(e.steps() - step0) / total;
+        const Sample& q = samples.back();
+        char b[200];
+        std::snprintf(b, sizeof b, "[shear] strain %.4g / %.4g  mu = %.4f  phi = %.5f  z = %.3f  ETA %.0f s", frac * o.strain,
+                      o.strain, std::abs(q.s12) / q.s22, q.phi, q.z, el / std::max(frac, 1e-9) * (1 - frac));
+        progress(b);
+      }
+    }
+  }
+  if (!o.checkpoint.empty()) write_checkpoint(o.checkpoint, e, seed, samples, step0);
+  // ---- steady state and averages
+  std::vector<double> mu, phi, z, de;
+  for (const auto& q : samples) {
+    mu.push_back(std::abs(q.s12) / q.s22);
+    phi.push_back(q.phi);
+    z.push_back(q.z);
+    de.push_back(q.de);
+  }
+  std::size_t d = 0;
+  for (auto* x : {&mu, &phi, &z, &de}) d = std::max(d, transient_end(*x));
+  auto tail = [&](const std::vector<double>& x) { return std::vector<double>(x.begin() + d, x.end()); };
+  auto tailf = [&](auto get) {
+    std::vector<double> v;
+    for (std::size_t i = d; i < samples.size(); ++i) v.push_back(get(samples[i]));
+    return v;
+  };
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / v.size();
+  };
+  const Mat3& st = e.stress();
+  (void)st;
+  ShearSummary out;
+  json& j = out.j;
+  j["N"] = e.size();
+  j["I"] = o.I;
+  j["kappa"] = e.contact().kappa;
+  j["zeta"] = e.contact().zeta;
+  j["damping_convention"] = to_string(e.contact().convention);
+  j["seed"] = seed;
+  j["fixed_volume"] = o.fixed_volume;
+  j["strain_total"] = samples.back().strain;
+  j["strain_transient"] = samples[d].strain;
+  j["samples_steady"] = samples.size() - d;
+  const json smu = stats_of(tail(mu)), sphi = stats_of(tail(phi)), sz = stats_of(tail(z)), sde = stats_of(tail(de));
+  auto g = [](const json& s, const char* k) { return s.contains(k) ? s[k] : json(nullptr); };
+  j["mu"] = g(smu, "mean");
+  j["mu_err"] = g(smu, "err");
+  j["mu_rel_fluct"] = g(smu, "rel_fluct");
+  j["mu_top1"] = g(smu, "top1");
+  j["phi"] = g(sphi, "mean");
+  j["phi_err"] = g(sphi, "err");
+  j["phi_rel_fluct"] = g(sphi, "rel_fluct");
+  j["phi_top1"] = g(sphi, "top1");
+  j["z"] = g(sz, "mean");
+  j["z_err"] = g(sz, "err");
+  j["blocking_plateau"] = smu.contains("plateau") && sphi.contains("plateau") && smu["plateau"].get<bool>() &&
+                          sphi["plateau"].get<bool>();
+  j["delta_e_norm"] = sde.contains("mean") ? json(sde["mean"].get<double>() / (o.I * o.I)) : json(nullptr);
+  j["delta_e_norm_err"] = sde.contains("err") ? json(sde["err"].get<double>() / (o.I * o.I)) : json(nullptr);
+  j["sigma22"] = mean(tailf([](const Sample& q) { return q.s22; }));
+  j["sigma11_rel"] = mean(tailf([](const Sample& q) { return q.s11; })) - 1.0;
+  j["sigma33_rel"] = mean(tailf([](const Sample& q) { return q.s33; })) - 1.0;
+  j["F12"] = mean(tailf([](const Sample& q) { return q.F12; }));
+  j["F11_F22"] = mean(tailf([](const Sample& q) { return q.F11_F22; }));
+  j["F33"] = mean(tailf([](const Sample& q) { return q.F33; }));
+  j["F13"] = mean(tailf([](const Sample& q) { return q.F13; }));
+  j["F23"] = mean(tailf([](const Sample& q) { return q.F23; }));
+  j["rattler_fraction"] = mean(tailf([](const Sample& q) { return q.rattlers; }));
+  if (o.profile_slices > 0 && profiles.size() > d) {
+    std::vector<double> avg(o.profile_slices, 0.0);
+    for (std::size_t i = d; i < profiles.size(); ++i)
+      for (int k = 0; k < o.profile_slices; ++k) avg[k] += profiles[i][k] / (profiles.size() - d);
+    j["velocity_profile_v1"] = avg;
+  }
+  if (o.force_bins > 0 && hists.size() > d) {
+    std::vector<double> avg(o.force_bins, 0.0);
+    for (std::size_t i = d; i < hists.size(); ++i)
+      for (int k = 0; k < o.force_bins; ++k) avg[k] += hists[i][k] / (hists.size() - d);
+    j["pf_bin_width"] = 6.0 / o.force_bins;
+    j["pf"] = avg;
+  }
+  j["dt"] = dt;
+  j["steps"] = e.steps() - step0;
+  j["threads"] = e.options().threads;
+  j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!o.series.empty()) {
+    CsvWriter w(o.series, {{"strain", "1"}, {"t", "sqrt(m/(aP))"}, {"sigma11", "P"}, {"sigma22", "P"}, {"sigma33", "P"},
+                           {"sigma12", "P"}, {"sigma13", "P"}, {"sigma23", "P"}, {"mu", "1"}, {"phi", "1"}, {"z", "1"},
+                           {"delta_e_c", "P a^3"}, {"F12", "1"}, {"F11_F22", "1"}, {"F33", "1"}, {"rattler_fraction", "1"}});
+    for (const auto& q : samples)
+      w.row({q.strain, q.t, q.s11, q.s22, q.s33, q.s12, q.s13, q.s23, std::abs(q.s12) / q.s22, q.phi, q.z, q.de, q.F12,
+             q.F11_F22, q.F33, q.rattlers});
+  }
+  out.samples = std::move(samples);
+  return out;
+}
+
+}  // namespace fl::granular

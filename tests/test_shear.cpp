@@ -1,0 +1,103 @@
+// Procedure D (issue 5): steady shear of a small pack, checkpoints, fixed-volume variant.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "granular/configuration.hpp"
+#include "granular/procedure_d.hpp"
+#include "granular/procedure_o.hpp"
+
+using namespace fl::granular;
+
+namespace {
+const Configuration& pack(std::size_t N) {
+  static std::map<std::size_t, Configuration> cache;
+  if (cache.count(N)) return cache[N];
+  cache[N] = [N] {
+    PrepareOptions o;
+    o.N = N;
+    o.seed = 5;
+    auto r = procedure_o(o);
+    return snapshot(*r.engine, 5);
+  }();
+  return cache[N];
+}
+const Configuration& pack256() { return pack(256); }
+std::unique_ptr<Engine> engine_of(const Configuration& c) {
+  EngineOptions eo;
+  eo.dt = default_dt(c.contact);
+  auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
+  e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
+  return e;
+}
+}  // namespace
+
+TEST_CASE("procedure D at I = 0.1, N = 500: steady state, sigma_22 = P, physical mu and Phi") {
+  auto e = engine_of(pack(500));
+  ShearOptions o;
+  o.I = 0.1;
+  o.strain = 5;
+  ShearSummary s = procedure_d(*e, o, 5);
+  const auto& j = s.j;
+  INFO(j.dump(1));
+  CHECK(j["strain_transient"].get<double>() < 3.0);
+  CHECK(std::abs(j["sigma22"].get<double>() - 1.0) < 1e-2);
+  CHECK(j["mu"].get<double>() > 0.15);
+  CHECK(j["mu"].get<double>() < 0.40);
+  CHECK(j["phi"].get<double>() > 0.59);
+  CHECK(j["phi"].get<double>() < 0.64);
+  CHECK(j["z"].get<double>() > 2.0);
+  CHECK(j["z"].get<double>() < 6.0);  // below the isostatic value in flow (Sec. IV.A)
+  CHECK(j["F12"].get<double>() < 0);  // contacts gather along the compression direction (Sec. IV.C)
+  CHECK(j["mu_top1"].get<double>() > j["mu"].get<double>());
+}
+
+TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one") {
+  const auto dir = std::filesystem::temp_directory_path();
+  ShearOptions o;
+  o.I = 0.1;
+  o.strain = 0.6;
+  auto a = engine_of(pack256());
+  ShearSummary A = procedure_d(*a, o, 5);
+  // interrupted at strain 0.3 (checkpoint), then resumed to 0.6
+  const std::string ck = (dir / "fl_shear.ck").string();
+  ShearOptions o1 = o;
+  o1.strain = 0.3;
+  o1.checkpoint = ck;
+  auto b = engine_of(pack256());
+  procedure_d(*b, o1, 5);
+  Configuration c = read_configuration(ck);
+  long start = -1;
+  auto prev = read_samples(ck, start);
+  auto cb = engine_of(c);
+  ShearSummary B = procedure_d(*cb, o, 5, prev, start);
+  CHECK(A.samples.size() == B.samples.size());
+  CHECK(A.j["mu"].get<double>() == B.j["mu"].get<double>());
+  CHECK(A.j["phi"].get<double>() == B.j["phi"].get<double>());
+  CHECK(A.samples.back().s12 == B.samples.back().s12);
+  std::filesystem::remove(ck);
+  std::filesystem::remove(ck + ".samples");
+}
+
+TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi") {
+  ShearOptions o;
+  o.I = 0.1;
+  o.strain = 5;
+  auto a = engine_of(pack(500));
+  ShearSummary A = procedure_d(*a, o, 5);
+  // the fixed-volume run starts from the controlled run's end, with the mean steady Phi imposed
+  Configuration c = snapshot(*a, 5);
+  const double phi = A.j["phi"].get<double>();
+  c.cell.L2 = c.s.size() * M_PI / 6.0 / phi / (c.cell.L1 * c.cell.L3);
+  auto b = engine_of(c);
+  ShearOptions of = o;
+  of.fixed_volume = true;
+  ShearSummary B = procedure_d(*b, of, 5);
+  const double dmu = std::abs(A.j["mu"].get<double>() - B.j["mu"].get<double>());
+  const double err = std::hypot(A.j["mu_err"].get<double>(), B.j["mu_err"].get<double>());
+  INFO("mu controlled " << A.j["mu"] << " +- " << A.j["mu_err"] << ", fixed volume " << B.j["mu"] << " +- " << B.j["mu_err"]);
+  CHECK(B.j["phi"].get<double>() == Approx(phi).margin(1e-9));
+  CHECK(dmu < 3 * err);
+  CHECK(std::abs(B.j["sigma22"].get<double>() - 1.0) < 0.2);  // the pressure comes out near P
+}
