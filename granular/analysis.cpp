@@ -51,3 +51,65 @@ PackingStats analyze(const Engine& e) {
 }
 
 }  // namespace fl::granular
+
+#include <cmath>
+#include <complex>
+
+namespace fl::granular {
+
+BondOrder bond_order(const Engine& e, double rc) {
+  const std::size_t n = e.size();
+  NeighborList nl;
+  nl.build(e.scaled(), e.cell(), rc);
+  const int L[2] = {4, 6};
+  std::vector<std::vector<std::complex<double>>> q(n, std::vector<std::complex<double>>(4 + 1 + 6 + 1, 0.0));
+  std::vector<int> nb(n, 0);
+  const auto& start = nl.start();
+  const auto& jj = nl.neighbors();
+  auto add = [&](std::size_t i, const Vec3& r) {
+    const double d = std::sqrt(r.x * r.x + r.y * r.y + r.z * r.z);
+    const double theta = std::acos(std::clamp(r.z / d, -1.0, 1.0)), phi = std::atan2(r.y, r.x);
+    int off = 0;
+    for (int l : L) {
+      for (int m = 0; m <= l; ++m) q[i][off + m] += std::sph_legendre(l, m, theta) * std::polar(1.0, m * phi);
+      off += l + 1;
+    }
+    ++nb[i];
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = start[i]; k < start[i + 1]; ++k) {
+      const int j = jj[k];
+      const Vec3& a = e.scaled()[i];
+      const Vec3& b = e.scaled()[j];
+      const Vec3 r = e.cell().min_image({b.x - a.x, b.y - a.y, b.z - a.z});
+      add(i, r);
+      add(j, {-r.x, -r.y, -r.z});
+    }
+  BondOrder bo;
+  bo.Q4.assign(n, 0.0);
+  bo.Q6.assign(n, 0.0);
+  std::size_t fcc = 0, hcp = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (nb[i] == 0) continue;
+    int off = 0;
+    double Q[2];
+    for (int a = 0; a < 2; ++a) {
+      const int l = L[a];
+      double s = std::norm(q[i][off]) ;
+      for (int m = 1; m <= l; ++m) s += 2 * std::norm(q[i][off + m]);  // |q_{l,-m}| = |q_{l,m}|
+      Q[a] = std::sqrt(4 * M_PI / (2 * l + 1) * s) / nb[i];
+      off += l + 1;
+    }
+    bo.Q4[i] = Q[0];
+    bo.Q6[i] = Q[1];
+    if (std::abs(Q[0] - 0.191) < 0.05 && std::abs(Q[1] - 0.574) < 0.05) ++fcc;
+    else if (std::abs(Q[0] - 0.097) < 0.05 && std::abs(Q[1] - 0.485) < 0.05) ++hcp;
+    bo.mean_Q4 += Q[0] / n;
+    bo.mean_Q6 += Q[1] / n;
+  }
+  bo.fcc_fraction = double(fcc) / n;
+  bo.hcp_fraction = double(hcp) / n;
+  return bo;
+}
+
+}  // namespace fl::granular

@@ -21,3 +21,16 @@ struct PackingStats {
 PackingStats analyze(const Engine& e);
 
 }  // namespace fl::granular
+
+namespace fl::granular {
+
+// Local bond-order parameters Q4, Q6 (Steinhardt; paper Appendix, after refs. [VCKB02, ASS05]) of
+// each grain from its neighbours closer than rc, and the fractions of grains whose (Q4, Q6) lies
+// within 0.05 of the fcc (0.191, 0.574) or hcp (0.097, 0.485) values.
+struct BondOrder {
+  std::vector<double> Q4, Q6;
+  double mean_Q4 = 0, mean_Q6 = 0, fcc_fraction = 0, hcp_fraction = 0;
+};
+BondOrder bond_order(const Engine& e, double rc = 1.2);
+
+}  // namespace fl::granular

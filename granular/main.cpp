@@ -244,6 +244,8 @@ int main(int argc, char** argv) {
   an->add_option("--gdot", a_gdot, "LAMMPS files: shear rate of the streaming velocity to subtract")->capture_default_str();
   an->add_flag("--json", json_out, "print JSON");
   std::string a_contacts, a_grains;
+  bool a_bond = false;
+  an->add_flag("--bond-order", a_bond, "local Q4, Q6 and fcc/hcp-like fractions (Appendix); 'ordered' if they exceed 30 %");
   an->add_option("--contacts", a_contacts, "write the contact list (CSV: i, j, positions, force) to this file");
   an->add_option("--grains", a_grains, "write the grains (CSV: x1, x2, x3, contacts, rattler) to this file");
 
@@ -286,6 +288,7 @@ int main(int argc, char** argv) {
   sh->add_option("--profiles", so.profile_slices, "velocity profile v1(x2) with this many slices (0: none)")->capture_default_str();
   sh->add_option("--force-distribution", so.force_bins, "p(f) histogram with this many bins on [0, 6] (0: none)")->capture_default_str();
   sh->add_option("--series", so.series, "write the time series (CSV)");
+  sh->add_flag("--bond-order", so.bond_order, "Q4, Q6 and fcc/hcp-like fractions of the final state (flags 'ordered')");
   sh->add_option("--checkpoint", so.checkpoint, "checkpoint file (configuration + samples)");
   sh->add_option("--checkpoint-every", so.checkpoint_strain, "strain between checkpoints")->capture_default_str();
   sh->add_option("--out", sh_out, "write the final configuration");
@@ -477,6 +480,11 @@ int main(int argc, char** argv) {
              {"sigma_contact", mat_json(st.sigma_contact)}, {"pressure", st.pressure},
              {"mu", std::abs(st.sigma(0, 1)) / st.sigma(1, 1)}, {"max_force_residual", st.max_force_residual},
              {"kinetic_energy_per_grain", st.kinetic_energy_per_grain}, {"gamma", e->cell().gamma()}};
+      if (a_bond) {
+        BondOrder bo = bond_order(*e);
+        j["Q4"] = bo.mean_Q4; j["Q6"] = bo.mean_Q6; j["fcc_fraction"] = bo.fcc_fraction; j["hcp_fraction"] = bo.hcp_fraction;
+        j["ordered"] = bo.fcc_fraction + bo.hcp_fraction > 0.3;
+      }
       if (json_out) std::cout << json_text(j);
       else std::cout << j.dump(2) << "\n";
       return 0;

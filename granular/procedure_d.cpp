@@ -263,6 +263,12 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
     j["pf_bin_width"] = 6.0 / o.force_bins;
     j["pf"] = avg;
   }
+  if (o.bond_order) {
+    BondOrder bo = bond_order(e);
+    j["Q4"] = bo.mean_Q4; j["Q6"] = bo.mean_Q6;
+    j["fcc_fraction"] = bo.fcc_fraction; j["hcp_fraction"] = bo.hcp_fraction;
+    j["ordered"] = bo.fcc_fraction + bo.hcp_fraction > 0.3;
+  }
   j["dt"] = dt;
   j["steps"] = e.steps() - step0;
   j["threads"] = e.options().threads;

@@ -368,3 +368,26 @@ TEST_CASE("scenes: unknown keys and out-of-range values are errors that name the
   CHECK(s4.N == 500);
   CHECK(s4.zeta == s3.zeta);
 }
+
+TEST_CASE("bond order: a perfect fcc crystal is all fcc-like, the random close packing is not") {
+  // fcc, 4 x 4 x 4 cubic cells, nearest-neighbour distance 1 (lattice constant sqrt 2)
+  const int n = 4;
+  const double al = std::sqrt(2.0);
+  LeesEdwardsCell cell;
+  cell.L1 = cell.L2 = cell.L3 = n * al;
+  std::vector<Vec3> s, u;
+  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  for (int i = 0; i < n; ++i) for (int j = 0; j < n; ++j) for (int k = 0; k < n; ++k)
+    for (const auto& b : basis) {
+      s.push_back({(i + b[0] + 0.01) / n, (j + b[1] + 0.01) / n, (k + b[2] + 0.01) / n});
+      u.push_back({0, 0, 0});
+    }
+  Engine e(HertzContact{}, cell, s, u, CellControl{}, EngineOptions{});
+  BondOrder bo = bond_order(e);
+  CHECK(bo.mean_Q4 == Approx(0.1909).epsilon(1e-3));
+  CHECK(bo.mean_Q6 == Approx(0.5745).epsilon(1e-3));
+  CHECK(bo.fcc_fraction == 1.0);
+  BondOrder rcp = bond_order(packing256());
+  INFO("RCP: fcc " << rcp.fcc_fraction << ", hcp " << rcp.hcp_fraction);
+  CHECK(rcp.fcc_fraction + rcp.hcp_fraction < 0.3);
+}
