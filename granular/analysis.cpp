@@ -18,6 +18,11 @@ PackingStats analyze(const Engine& e) {
   }
   st.contacts = carrying;
   st.mean_force = carrying ? fsum / carrying : 0.0;
+  {
+    std::size_t zero = 0;
+    for (int dgi : deg) zero += dgi == 0 ? 1 : 0;
+    st.no_contact_fraction = double(zero) / n;
+  }
   // recursive removal of grains with fewer than 4 force-carrying contacts (queue, O(contacts))
   std::vector<std::vector<int>> adj(n);
   for (const auto& c : cs)

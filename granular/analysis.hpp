@@ -12,6 +12,7 @@ namespace fl::granular {
 struct PackingStats {
   std::size_t N = 0, contacts = 0, backbone_contacts = 0, rattlers = 0;
   double phi = 0, z = 0, z_backbone = 0, rattler_fraction = 0;
+  double no_contact_fraction = 0;  // grains without any force-carrying contact (the p0 of sheared states)
   double max_force_residual = 0, kinetic_energy_per_grain = 0, mean_force = 0;
   Mat3 sigma = Mat3::Zero(), sigma_contact = Mat3::Zero();
   double pressure = 0;

@@ -16,7 +16,7 @@ namespace fl::granular {
 
 namespace {
 
-constexpr int kSampleFields = 17;
+constexpr int kSampleFields = 18;
 
 double* fields(Sample& s) { return &s.strain; }
 const double* fields(const Sample& s) { return &s.strain; }
@@ -34,6 +34,7 @@ Sample take_sample(const Engine& e, double strain, int profile_slices, std::vect
   PackingStats ps = analyze(e);
   q.z = ps.z;
   q.rattlers = ps.rattler_fraction;
+  q.p0 = ps.no_contact_fraction;
   // fabric F = <n (x) n> over force-carrying contacts (paper Eq. 17)
   Mat3 F = Mat3::Zero();
   long nc = 0;
@@ -249,7 +250,10 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
   j["F33"] = mean(tailf([](const Sample& q) { return q.F33; }));
   j["F13"] = mean(tailf([](const Sample& q) { return q.F13; }));
   j["F23"] = mean(tailf([](const Sample& q) { return q.F23; }));
-  j["rattler_fraction"] = mean(tailf([](const Sample& q) { return q.rattlers; }));
+  // p0 of Sec. IV.A: grains carrying no force; the recursive (< 4 contacts) definition of procedure O
+  // removes nearly every grain of a flowing state, and is reported separately
+  j["rattler_fraction"] = mean(tailf([](const Sample& q) { return q.p0; }));
+  j["rattler_fraction_recursive"] = mean(tailf([](const Sample& q) { return q.rattlers; }));
   if (o.profile_slices > 0 && profiles.size() > d) {
     std::vector<double> avg(o.profile_slices, 0.0);
     for (std::size_t i = d; i < profiles.size(); ++i)
@@ -276,10 +280,10 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
   if (!o.series.empty()) {
     CsvWriter w(o.series, {{"strain", "1"}, {"t", "sqrt(m/(aP))"}, {"sigma11", "P"}, {"sigma22", "P"}, {"sigma33", "P"},
                            {"sigma12", "P"}, {"sigma13", "P"}, {"sigma23", "P"}, {"mu", "1"}, {"phi", "1"}, {"z", "1"},
-                           {"delta_e_c", "P a^3"}, {"F12", "1"}, {"F11_F22", "1"}, {"F33", "1"}, {"rattler_fraction", "1"}});
+                           {"delta_e_c", "P a^3"}, {"F12", "1"}, {"F11_F22", "1"}, {"F33", "1"}, {"p0", "1"}, {"rattler_fraction_recursive", "1"}});
     for (const auto& q : samples)
       w.row({q.strain, q.t, q.s11, q.s22, q.s33, q.s12, q.s13, q.s23, std::abs(q.s12) / q.s22, q.phi, q.z, q.de, q.F12,
-             q.F11_F22, q.F33, q.rattlers});
+             q.F11_F22, q.F33, q.p0, q.rattlers});
   }
   out.samples = std::move(samples);
   return out;

@@ -34,7 +34,7 @@ struct ShearOptions {
 };
 
 struct Sample {
-  double strain, t, s11, s22, s33, s12, s13, s23, phi, z, de, F12, F11_F22, F33, F13, F23, rattlers;
+  double strain, t, s11, s22, s33, s12, s13, s23, phi, z, de, F12, F11_F22, F33, F13, F23, rattlers, p0;
 };
 
 struct ShearSummary {
