@@ -1,23 +1,18 @@
 #!/usr/bin/env python3
 """mu_D(I_s) for several profiles and dampings (docs/slider.md figure).
 Usage: plot_slider_sweeps.py OUT.png LABEL=FILE.csv ..."""
-import csv
 import sys
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fl_csv import read_columns as read  # noqa: E402
 
 
-def read(path):
-    with open(path) as f:
-        r = csv.reader(f)
-        header = [h.split(" [")[0] for h in next(r)]
-        cols = {h: [] for h in header}
-        for row in r:
-            for h, v in zip(header, row):
-                cols[h].append(float(v))
-    return cols
 
 
 def main(dst, specs):

@@ -5,22 +5,17 @@ Usage: plot_slider.py TRAJECTORY.csv SWEEP.csv OUT.png [--H 0.1 --lambda 1 --muS
 TRAJECTORY.csv from `slider --timeseries`, SWEEP.csv from `slider --sweep-I ... --sweep-out`.
 """
 import argparse
-import csv
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from fl_csv import read_columns as read  # noqa: E402
 
 
-def read(path):
-    with open(path) as f:
-        r = csv.reader(f)
-        header = [h.split(" [")[0] for h in next(r)]
-        cols = {h: [] for h in header}
-        for row in r:
-            for h, v in zip(header, row):
-                cols[h].append(float(v))
-    return cols
 
 
 def main():

@@ -7,21 +7,17 @@ Left: grains cut by the plane x3 = L3/2 (circles of the cut radius), rattlers in
 Right: the force network of a slab of thickness --slab around that plane, line width ~ force.
 """
 import argparse
-import csv
 import math
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 from matplotlib.patches import Circle
+import os
+import sys
 
-
-def read(path):
-    with open(path) as f:
-        r = csv.reader(f)
-        header = [h.split(" [")[0] for h in next(r)]
-        rows = [[float(v) for v in row] for row in r]
-    return {h: [row[k] for row in rows] for k, h in enumerate(header)}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from fl_csv import read_columns as read  # noqa: E402
 
 
 def main():

@@ -5,11 +5,15 @@ Usage: plot_shear.py SERIES.csv OUT.png [--transient G] [--title T]
 SERIES.csv from `granular shear ... --series SERIES.csv`; --transient draws the end of the
 transient reported by the JSON summary (strain_transient)."""
 import argparse
-import csv
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from fl_csv import read_columns as read  # noqa: E402
 
 
 def main():
@@ -19,11 +23,7 @@ def main():
     ap.add_argument("--transient", type=float, default=None)
     ap.add_argument("--title", default="")
     a = ap.parse_args()
-    with open(a.series) as f:
-        r = csv.reader(f)
-        head = [h.split(" [")[0] for h in next(r)]
-        rows = [[float(v) for v in row] for row in r]
-    col = {h: [row[k] for row in rows] for k, h in enumerate(head)}
+    col = read(a.series)
     fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     ax[0].plot(col["strain"], col["mu"], lw=0.6)
     ax[0].set_ylabel("mu = |sigma12| / sigma22")
