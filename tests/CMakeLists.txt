@@ -9,6 +9,15 @@ function(frictionless_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
+# Tests that take tens of seconds in Release: labelled "slow"; test.sh runs them in the Release
+# pass and leaves them out of the (5x slower) sanitizer pass.
+function(frictionless_slow_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:catch_main>)
+  target_link_libraries(${name} PRIVATE frictionless_common Catch2::Catch2)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS slow)
+endfunction()
+
 frictionless_test(test_common test_integrators.cpp test_events.cpp test_run_loop.cpp test_statistics.cpp test_io.cpp)
 
 frictionless_test(test_slider test_slider.cpp)
@@ -29,7 +38,7 @@ add_test(NAME "slider cli: --json prints one JSON object with the contract keys"
 frictionless_test(test_granular test_granular.cpp)
 target_link_libraries(test_granular PRIVATE granular_engine)
 
-frictionless_test(test_shear test_shear.cpp)
+frictionless_slow_test(test_shear test_shear.cpp)
 target_link_libraries(test_shear PRIVATE granular_engine)
 
 function(granular_cli_fails name regex)
