@@ -339,8 +339,12 @@ void Engine::step() {
     // first-order cell control for the next step
     const double scale = 1.0 / (contact_.kappa * control_.relax_time);
     for (int a = 0; a < 3; ++a)
-      if (control_.stress_axis[a])
-        erate_[a] = std::clamp((stress_(a, a) - control_.target_axis[a]) * scale, -control_.max_rate, control_.max_rate);
+      if (control_.stress_axis[a]) {
+        // far below the target (a gas being compressed) approach at the largest rate, whatever kappa
+        erate_[a] = stress_(a, a) < 0.5 * control_.target_axis[a]
+                        ? -control_.max_rate
+                        : std::clamp((stress_(a, a) - control_.target_axis[a]) * scale, -control_.max_rate, control_.max_rate);
+      }
     if (control_.stress_shear)
       gdot_ = std::clamp(-(stress_(0, 1) + control_.tau) * scale, -control_.max_rate, control_.max_rate);
   }
