@@ -78,47 +78,15 @@ int do_prepare(Scene& s, bool json_out) {
     std::fprintf(stderr, "[prepare] step %ld  t = %.1f  phi = %.4f  max|F| = %.2e  max|sigma_aa/P - 1| = %.2e  KE/N = %.2e\n",
                  e.steps(), e.time(), e.solid_fraction(), eq.max_force, eq.max_stress_error, eq.kinetic_per_grain);
   };
-  // The time series is sampled through a progress hook at check intervals that divide it.
-  PrepareResult r;
-  if (series) {
-    // run procedure O with a sampling wrapper: sample every series_interval steps
-    PrepareOptions oo = o;
-    oo.check_interval = static_cast<int>(std::gcd(o.check_interval, s.series_interval));
-    auto t0 = std::chrono::steady_clock::now();
-    std::mt19937_64 rng(o.seed);
-    double L;
-    auto gas = random_gas(o.N, o.phi0, rng, L);
-    LeesEdwardsCell cell; cell.L1 = cell.L2 = cell.L3 = L;
-    std::vector<Vec3> sc(o.N), u(o.N, {0, 0, 0});
-    for (std::size_t i = 0; i < o.N; ++i) sc[i] = cell.to_scaled(gas[i]);
-    CellControl ctl;
-    for (int a = 0; a < 3; ++a) ctl.stress_axis[a] = true;
-    ctl.relax_time = o.relax_time; ctl.max_rate = o.max_rate;
-    EngineOptions eo; eo.dt = o.dt > 0 ? o.dt : default_dt(o.contact); eo.skin = o.skin; eo.threads = o.threads;
-    r.engine = std::make_unique<Engine>(o.contact, cell, std::move(sc), std::move(u), ctl, eo);
-    Engine& e = *r.engine;
-    auto last = std::chrono::steady_clock::now();
-    for (;;) {
-      if (e.steps() % s.series_interval == 0) {
-        const Mat3& st = e.stress();
-        std::vector<double> row{double(e.steps()), e.time(), e.solid_fraction(), st(0, 0), st(1, 1), st(2, 2),
-                                e.kinetic_energy() / e.size(), e.max_force_residual()};
-        if (s.series_contacts) { PackingStats ps = analyze(e); row.push_back(ps.z); row.push_back(ps.rattler_fraction); }
-        series->row(row);
-      }
-      e.run(oo.check_interval);
-      if (e.steps() % o.check_interval == 0) {
-        r.eq = equilibrium(e, o.tol);
-        if (r.eq.reached || e.steps() >= o.max_steps) break;
-        auto now = std::chrono::steady_clock::now();
-        if (std::chrono::duration<double>(now - last).count() > 2.0) { progress(e, r.eq); last = now; }
-      }
-    }
-    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    series->close();
-  } else {
-    r = procedure_o(o, progress);
-  }
+  auto sample = [&](const Engine& e) {
+    const Mat3& st = e.stress();
+    std::vector<double> row{double(e.steps()), e.time(), e.solid_fraction(), st(0, 0), st(1, 1), st(2, 2),
+                            e.kinetic_energy() / e.size(), e.max_force_residual()};
+    if (s.series_contacts) { PackingStats ps = analyze(e); row.push_back(ps.z); row.push_back(ps.rattler_fraction); }
+    series->row(row);
+  };
+  PrepareResult r = series ? procedure_o(o, progress, sample, s.series_interval) : procedure_o(o, progress);
+  if (series) series->close();
   Engine& e = *r.engine;
   PackingStats st = analyze(e);
   json j;

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 namespace fl::granular {
@@ -55,7 +56,8 @@ std::vector<Vec3> random_gas(std::size_t N, double phi0, std::mt19937_64& rng, d
 
 double default_dt(const HertzContact& c) { return c.contact_period(10.0) / 40.0; }
 
-PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(const Engine&, const EquilibriumState&)>& progress) {
+PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(const Engine&, const EquilibriumState&)>& progress,
+                          const std::function<void(const Engine&)>& sample, long sample_interval) {
   auto t0 = std::chrono::steady_clock::now();
   if (o.N < 2) throw std::invalid_argument("N must be >= 2");
   std::mt19937_64 rng(o.seed);
@@ -77,8 +79,12 @@ PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(cons
   res.engine = std::make_unique<Engine>(o.contact, cell, std::move(s), std::move(u), ctl, eo);
   Engine& e = *res.engine;
   auto last = std::chrono::steady_clock::now();
+  const bool sampling = sample && sample_interval > 0;
+  const long chunk = sampling ? std::gcd(static_cast<long>(o.check_interval), sample_interval) : o.check_interval;
   for (;;) {
-    e.run(o.check_interval);
+    if (sampling && e.steps() % sample_interval == 0) sample(e);
+    e.run(chunk);
+    if (e.steps() % o.check_interval != 0) continue;
     res.eq = equilibrium(e, o.tol);
     if (res.eq.reached) break;
     if (e.steps() >= o.max_steps) break;

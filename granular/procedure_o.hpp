@@ -49,8 +49,10 @@ struct PrepareResult {
   double wall_s = 0;
 };
 
-// progress(engine, eq) is called about every 2 s of wall time (may be empty).
+// progress(engine, eq) is called about every 2 s of wall time (may be empty); sample(engine) every
+// sample_interval steps from step 0 (none when sample is empty or sample_interval <= 0).
 PrepareResult procedure_o(const PrepareOptions& o,
-                          const std::function<void(const Engine&, const EquilibriumState&)>& progress = {});
+                          const std::function<void(const Engine&, const EquilibriumState&)>& progress = {},
+                          const std::function<void(const Engine&)>& sample = {}, long sample_interval = 0);
 
 }  // namespace fl::granular
