@@ -148,8 +148,7 @@ std::unique_ptr<Engine> engine_from(const std::string& path, const HertzContact*
                                     const EngineOptions& eo, bool* from_lammps, int replicate = 1) {
   Configuration c = read_any(path);
   if (from_lammps) *from_lammps = !c.has_material;
-  HertzContact m = c.has_material ? c.contact : (material ? *material : HertzContact{});
-  if (material && !c.has_material) m = *material;
+  const HertzContact m = c.has_material ? c.contact : (material ? *material : HertzContact{});
   if (!c.has_material) {
     // LAMMPS velocities are lab velocities: peculiar = v - G x with G from the control (shear rate)
     for (std::size_t i = 0; i < c.s.size(); ++i) {

@@ -212,8 +212,6 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
     for (double x : v) s += x;
     return v.empty() ? 0.0 : s / v.size();
   };
-  const Mat3& st = e.stress();
-  (void)st;
   ShearSummary out;
   json& j = out.j;
   j["N"] = e.size();

@@ -61,7 +61,6 @@ public:
   long catches() const { return catches_; }
   long corner_impacts() const { return corner_impacts_; }
   ModeTimes mode_times(double t_now) const;
-  double min_normal_force_ratio() const { return min_gap_impact_; }
 
 private:
   enum class Ev { PistonForce, NormalForce, FacetEnd, FacetBegin, CatchUp, Landing, VelocityZero, MissedLanding };
@@ -93,8 +92,6 @@ private:
   long takeoffs_ = 0, landings_ = 0, catches_ = 0, corner_impacts_ = 0;
   ModeTimes times_;
   double t_mode_ = 0;
-  double min_gap_impact_ = 0;
-  int zeno_count_ = 0;
   double v_rest_;
 };
 
