@@ -458,6 +458,8 @@ EventAction RigidSlider::on_event(double t, double* y, std::span<const int> fire
       }
       break;
     }
+    case Ev::MissedLanding:
+      break;  // handled before the switch (the run stops)
   }
   static const bool trace = std::getenv("SLIDER_TRACE") != nullptr;
   if (trace) {
