@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "common/integrator.hpp"
 #include "common/io.hpp"
@@ -19,31 +20,37 @@ using clk = std::chrono::steady_clock;
 namespace {
 struct Sample { double err; long rhs; double wall; };
 
-Sample oscillator(const IntegratorOptions& opt) {
-  const double T = 20 * M_PI;
+// Repeat one run until 50 ms have passed; wall = time per run. once() returns {error, rhs evals}.
+template <class F>
+Sample timed(F once) {
   Sample s{0, 0, 0};
   int reps = 0;
   auto t0 = clk::now();
   do {
-    fl::testing::HarmonicOscillator osc;
-    auto integ = make_integrator(opt);
-    std::vector<double> y{1, 0};
-    double t = 0;
-    StopRules stop; stop.t_end = T;
-    RunResult r = run(osc, *integ, t, y, stop);
-    s.err = std::hypot(y[0] - std::cos(T), y[1] + std::sin(T));
-    s.rhs = r.stats.rhs_evals;
+    auto [err, rhs] = once();
+    s.err = err;
+    s.rhs = rhs;
     ++reps;
   } while (std::chrono::duration<double>(clk::now() - t0).count() < 0.05);
   s.wall = std::chrono::duration<double>(clk::now() - t0).count() / reps;
   return s;
 }
 
+Sample oscillator(const IntegratorOptions& opt) {
+  const double T = 20 * M_PI;
+  return timed([&] {
+    fl::testing::HarmonicOscillator osc;
+    auto integ = make_integrator(opt);
+    std::vector<double> y{1, 0};
+    double t = 0;
+    StopRules stop; stop.t_end = T;
+    RunResult r = run(osc, *integ, t, y, stop);
+    return std::pair<double, long>{std::hypot(y[0] - std::cos(T), y[1] + std::sin(T)), r.stats.rhs_evals};
+  });
+}
+
 Sample ball(const IntegratorOptions& opt) {
-  Sample s{0, 0, 0};
-  int reps = 0;
-  auto t0 = clk::now();
-  do {
+  return timed([&] {
     fl::testing::BouncingBall b;
     auto integ = make_integrator(opt);
     std::vector<double> y{1, 0};
@@ -56,12 +63,8 @@ Sample ball(const IntegratorOptions& opt) {
       fl::testing::BouncingBall::analytic(b.g, b.e, 1.0, k, ta, va);
       worst = std::max(worst, std::abs(b.impact_t[k] - ta));
     }
-    s.err = b.impact_t.size() == 20 ? worst : NAN;
-    s.rhs = r.stats.rhs_evals;
-    ++reps;
-  } while (std::chrono::duration<double>(clk::now() - t0).count() < 0.05);
-  s.wall = std::chrono::duration<double>(clk::now() - t0).count() / reps;
-  return s;
+    return std::pair<double, long>{b.impact_t.size() == 20 ? worst : NAN, r.stats.rhs_evals};
+  });
 }
 }  // namespace
 
