@@ -33,7 +33,7 @@ Engine::Engine(const HertzContact& contact, const LeesEdwardsCell& cell, std::ve
   a_.assign(n, {0, 0, 0});
   upred_ = u_;
   disp_.assign(n, {0, 0, 0});
-  if (opt_.threads > 1) fthread_.assign(opt_.threads, std::vector<Vec3>(n));
+  if (opt_.threads > 1) foreign_.assign(opt_.threads, {});
   id_.resize(n);
   for (std::size_t i = 0; i < n; ++i) id_[i] = static_cast<long>(i);
   for (int k = 0; k < 3; ++k) erate_[k] = control_.stress_axis[k] ? 0.0 : control_.rate_axis[k];
@@ -126,9 +126,9 @@ struct PairParams {
 // forces into fo, sum F d n (x) n into S[0..5] (xx yy zz xy xz yz) and the number of overlapping
 // pairs into S[6]. Templated on the features the
 // scene uses, so that an undamped or unclamped run pays nothing for them.
-// Forces on grains j >= jsplit (another thread's range) go to fbuf instead of fo.
+// Forces on grains j >= jsplit (another thread's range) are appended to `foreign` instead.
 template <bool Damping, bool Clamp>
-void pair_forces(const Vec3* __restrict s, const Vec3* __restrict u, Vec3* __restrict fo, Vec3* __restrict fbuf,
+void pair_forces(const Vec3* __restrict s, const Vec3* __restrict u, Vec3* __restrict fo, std::vector<ForeignForce>* foreign,
                  int jsplit, const std::size_t* __restrict start, const int* __restrict nb, int i0, int i1,
                  const PairParams& P, double* __restrict S) {
   double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, ncont = 0;
@@ -164,8 +164,11 @@ void pair_forces(const Vec3* __restrict s, const Vec3* __restrict u, Vec3* __res
       ncont += 1;
       const double fx = F * nx, fy = F * ny, fz = F * nz;
       fix -= fx; fiy -= fy; fiz -= fz;
-      Vec3* fj = j < jsplit ? fo : fbuf;
-      fj[j].x += fx; fj[j].y += fy; fj[j].z += fz;
+      if (j < jsplit) {
+        fo[j].x += fx; fo[j].y += fy; fo[j].z += fz;
+      } else {
+        foreign->push_back({j, fx, fy, fz});
+      }
       const double Fd = F * d;
       sxx += Fd * nx * nx; syy += Fd * ny * ny; szz += Fd * nz * nz;
       sxy += Fd * nx * ny; sxz += Fd * nx * nz; syz += Fd * ny * nz;
@@ -175,14 +178,15 @@ void pair_forces(const Vec3* __restrict s, const Vec3* __restrict u, Vec3* __res
   S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz; S[6] += ncont;
 }
 
-void pair_forces_dispatch(bool damping, bool clamp, const Vec3* s, const Vec3* u, Vec3* fo, Vec3* fbuf, int jsplit,
-                          const std::size_t* start, const int* nb, int i0, int i1, const PairParams& P, double* S) {
+void pair_forces_dispatch(bool damping, bool clamp, const Vec3* s, const Vec3* u, Vec3* fo,
+                          std::vector<ForeignForce>* foreign, int jsplit, const std::size_t* start, const int* nb,
+                          int i0, int i1, const PairParams& P, double* S) {
   if (damping) {
-    if (clamp) pair_forces<true, true>(s, u, fo, fbuf, jsplit, start, nb, i0, i1, P, S);
-    else pair_forces<true, false>(s, u, fo, fbuf, jsplit, start, nb, i0, i1, P, S);
+    if (clamp) pair_forces<true, true>(s, u, fo, foreign, jsplit, start, nb, i0, i1, P, S);
+    else pair_forces<true, false>(s, u, fo, foreign, jsplit, start, nb, i0, i1, P, S);
   } else {
-    if (clamp) pair_forces<false, true>(s, u, fo, fbuf, jsplit, start, nb, i0, i1, P, S);
-    else pair_forces<false, false>(s, u, fo, fbuf, jsplit, start, nb, i0, i1, P, S);
+    if (clamp) pair_forces<false, true>(s, u, fo, foreign, jsplit, start, nb, i0, i1, P, S);
+    else pair_forces<false, false>(s, u, fo, foreign, jsplit, start, nb, i0, i1, P, S);
   }
 }
 }  // namespace
@@ -201,8 +205,10 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
                          P, S);
   } else {
 #ifdef _OPENMP
-    // Thread t owns grains [b_t, b_{t+1}) (equal pair counts). With a half list (j > i) its
-    // writes outside its range land in [b_{t+1}, N): only that part of its buffer is used.
+    // Thread t owns grains [b_t, b_{t+1}) (equal pair counts) and writes their forces directly.
+    // With a half list (j > i) its contributions to other threads' grains (j >= b_{t+1}: with the
+    // spatial order, the slabs at its boundaries) are appended to a short list, applied after the
+    // barrier by the owners in thread order (deterministic for a given thread count).
     const int nt = opt_.threads;
     std::vector<int> b(nt + 1);
     const std::size_t total = start[n];
@@ -214,18 +220,16 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
 #pragma omp parallel num_threads(nt)
     {
       const int t = omp_get_thread_num();
-      std::vector<Vec3>& fb = fthread_[t];
+      std::vector<ForeignForce>& mine = foreign_[t];
+      mine.clear();
       std::fill(f_.begin() + b[t], f_.begin() + b[t + 1], Vec3{0, 0, 0});
-      std::fill(fb.begin() + b[t + 1], fb.end(), Vec3{0, 0, 0});
 #pragma omp barrier
-      pair_forces_dispatch(damping, clamp, s_.data(), uu.data(), f_.data(), fb.data(), b[t + 1], start.data(),
+      pair_forces_dispatch(damping, clamp, s_.data(), uu.data(), f_.data(), &mine, b[t + 1], start.data(),
                            nb.data(), b[t], b[t + 1], P, Sl[t].data());
 #pragma omp barrier
-      // grains of thread t receive the buffered forces of threads 0 .. t-1
-      for (int i = b[t]; i < b[t + 1]; ++i)
-        for (int q = 0; q < t; ++q) {
-          f_[i].x += fthread_[q][i].x; f_[i].y += fthread_[q][i].y; f_[i].z += fthread_[q][i].z;
-        }
+      for (int q = 0; q < t; ++q)
+        for (const ForeignForce& ff : foreign_[q])
+          if (ff.j >= b[t] && ff.j < b[t + 1]) { f_[ff.j].x += ff.fx; f_[ff.j].y += ff.fy; f_[ff.j].z += ff.fz; }
     }
     for (int t = 0; t < nt; ++t)
       for (int q = 0; q < 7; ++q) S[q] += Sl[t][q];

@@ -25,6 +25,8 @@ namespace fl::granular {
 
 using Mat3 = Eigen::Matrix3d;
 
+struct ForeignForce { int j; double fx, fy, fz; };  // a force on another thread's grain
+
 struct CellControl {
   bool stress_axis[3] = {false, false, false};  // true: sigma_aa driven to target_axis[a]
   double target_axis[3] = {1.0, 1.0, 1.0};
@@ -111,7 +113,7 @@ private:
   CellControl control_;
   EngineOptions opt_;
   std::vector<Vec3> s_, u_, f_, a_, upred_, disp_;
-  std::vector<std::vector<Vec3>> fthread_;
+  std::vector<std::vector<ForeignForce>> foreign_;  // per thread
   std::vector<long> id_;  // original index of each grain (the engine reorders them)
   NeighborList nl_;
   LeesEdwardsCell cell_at_build_;

@@ -391,3 +391,28 @@ TEST_CASE("bond order: a perfect fcc crystal is all fcc-like, the random close p
   INFO("RCP: fcc " << rcp.fcc_fraction << ", hcp " << rcp.hcp_fraction);
   CHECK(rcp.fcc_fraction + rcp.hcp_fraction < 0.3);
 }
+
+TEST_CASE("two OpenMP threads compute the same forces and stress as one") {
+  Configuration c = snapshot(packing256(), 3);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> g(0.0, 0.05);
+  for (auto& u : c.u) u = {g(rng), g(rng), g(rng)};
+  CellControl ctl;
+  ctl.shear_rate = 0.05;
+  ctl.stress_axis[1] = true;
+  EngineOptions e1, e2;
+  e2.threads = 2;
+  Engine A(c.contact, c.cell, c.s, c.u, ctl, e1), B(c.contact, c.cell, c.s, c.u, ctl, e2);
+  A.run(200);
+  B.run(200);
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < A.size(); ++i) {
+    worst = std::max(worst, std::abs(A.forces()[i].x - B.forces()[i].x) + std::abs(A.forces()[i].y - B.forces()[i].y) +
+                                std::abs(A.forces()[i].z - B.forces()[i].z));
+    scale = std::max(scale, std::abs(A.forces()[i].x) + std::abs(A.forces()[i].y) + std::abs(A.forces()[i].z));
+  }
+  INFO("largest force difference " << worst << " (largest force " << scale << ")");
+  CHECK(worst < 1e-9 * scale);
+  CHECK(B.stress()(0, 1) == Approx(A.stress()(0, 1)).epsilon(1e-9));
+  CHECK(B.overlapping_pairs() == A.overlapping_pairs());
+}
