@@ -1,5 +1,9 @@
 #include "analysis.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
 namespace fl::granular {
 
 PackingStats analyze(const Engine& e) {
@@ -57,9 +61,6 @@ PackingStats analyze(const Engine& e) {
 
 }  // namespace fl::granular
 
-#include <cmath>
-#include <complex>
-
 namespace fl::granular {
 
 BondOrder bond_order(const Engine& e, double rc) {
@@ -100,7 +101,7 @@ BondOrder bond_order(const Engine& e, double rc) {
     double Q[2];
     for (int a = 0; a < 2; ++a) {
       const int l = L[a];
-      double s = std::norm(q[i][off]) ;
+      double s = std::norm(q[i][off]);
       for (int m = 1; m <= l; ++m) s += 2 * std::norm(q[i][off + m]);  // |q_{l,-m}| = |q_{l,m}|
       Q[a] = std::sqrt(4 * M_PI / (2 * l + 1) * s) / nb[i];
       off += l + 1;
