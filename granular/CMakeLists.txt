@@ -1,7 +1,7 @@
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(toml11 REQUIRED)
 add_library(granular_engine STATIC hertz_contact.cpp neighbor_list.cpp engine.cpp analysis.cpp configuration.cpp
-  procedure_o.cpp procedure_d.cpp scene.cpp)
+  procedure_o.cpp procedure_d.cpp procedure_s.cpp scene.cpp)
 target_include_directories(granular_engine PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granular_engine PUBLIC frictionless_common OpenMP::OpenMP_CXX toml11::toml11)
 target_compile_options(granular_engine PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -59,6 +59,36 @@ PackingStats analyze(const Engine& e) {
   return st;
 }
 
+Fabric fabric(const std::vector<Engine::ContactRecord>& contacts) {
+  Fabric fb;
+  double fsum = 0;
+  for (const auto& c : contacts) {
+    if (c.force <= 0) continue;
+    Eigen::Vector3d n(c.n.x, c.n.y, c.n.z);
+    fb.F += n * n.transpose();
+    ++fb.contacts;
+    fsum += c.force;
+  }
+  if (fb.contacts) {
+    fb.F /= double(fb.contacts);
+    fb.mean_force = fsum / fb.contacts;
+  }
+  return fb;
+}
+
+std::vector<double> force_distribution(const std::vector<Engine::ContactRecord>& contacts, int bins, double fmax) {
+  std::vector<double> h(std::max(bins, 0), 0.0);
+  const Fabric fb = fabric(contacts);
+  if (bins <= 0 || fb.contacts == 0) return h;
+  const double w = fmax / bins;
+  for (const auto& c : contacts) {
+    if (c.force <= 0) continue;
+    const int b = int(c.force / fb.mean_force / w);
+    if (b < bins) h[b] += 1.0 / (fb.contacts * w);
+  }
+  return h;
+}
+
 }  // namespace fl::granular
 
 namespace fl::granular {

@@ -21,6 +21,18 @@ struct PackingStats {
 
 PackingStats analyze(const Engine& e);
 
+// Fabric tensor F = <n (x) n> over the force-carrying contacts (paper Eq. 17) and their mean force.
+struct Fabric {
+  Mat3 F = Mat3::Zero();
+  long contacts = 0;
+  double mean_force = 0;
+};
+Fabric fabric(const std::vector<Engine::ContactRecord>& contacts);
+
+// p(f), f = F_N / <F_N> over the force-carrying contacts (paper Sec. IV.B): a histogram of `bins`
+// bins on [0, fmax), normalised as a density (sum p * width = fraction of contacts below fmax).
+std::vector<double> force_distribution(const std::vector<Engine::ContactRecord>& contacts, int bins, double fmax = 6.0);
+
 }  // namespace fl::granular
 
 namespace fl::granular {

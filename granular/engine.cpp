@@ -350,7 +350,7 @@ void Engine::step() {
                         : std::clamp((stress_(a, a) - control_.target_axis[a]) * scale, -control_.max_rate, control_.max_rate);
       }
     if (control_.stress_shear)
-      gdot_ = std::clamp(-(stress_(0, 1) + control_.tau) * scale, -control_.max_rate, control_.max_rate);
+      gdot_ = std::clamp((stress_(0, 1) + control_.tau) * scale, -control_.max_rate, control_.max_rate);
   }
 }
 

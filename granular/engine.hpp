@@ -10,8 +10,9 @@
 // Cell control (first-order, overdamped): for a stress-controlled axis
 //   e_a = clamp( (sigma_aa - P_a) / (kappa P tau_c), +-rate_max ),  and e_a = -rate_max while
 //   sigma_aa < P_a / 2 (a dilute gas is compressed at the largest rate, whatever kappa),
-// and for a stress-controlled shear gdot = clamp( -(sigma_12 - tau) / (kappa P tau_c), ... )
-// (sigma_12 < 0 under positive shear with this sign convention). tau_c and rate_max are in units
+// and for a stress-controlled shear (procedure S) gdot = clamp( (sigma_12 + tau) / (kappa P tau_c), ... ):
+// sigma_12 < 0 under positive shear with this sign convention, so a too negative sigma_12 (more shear
+// stress than tau) slows the shear down, and sigma_12 -> -tau. tau_c and rate_max are in units
 // of sqrt(m/(aP)); docs/granular.md shows the results do not depend on them.
 #include <Eigen/Dense>
 #include <cstdint>

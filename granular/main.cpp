@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <atomic>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -15,6 +17,7 @@
 #include "configuration.hpp"
 #include "procedure_d.hpp"
 #include "procedure_o.hpp"
+#include "procedure_s.hpp"
 #include "scene.hpp"
 
 using namespace fl;
@@ -172,6 +175,36 @@ std::unique_ptr<Engine> engine_from(const std::string& path, const HertzContact*
   return e;
 }
 
+// Engine continuing a configuration of our format exactly (forces, accelerations, cell rates), with
+// the time step dt (0: the material's default) and OpenMP threads.
+std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int threads) {
+  EngineOptions eo;
+  eo.dt = dt > 0 ? dt : default_dt(c.contact);
+  eo.threads = threads;
+  auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
+  if (c.has_dynamics) e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
+  return e;
+}
+
+// Runs job(i) for i in [0, n) on `jobs` threads (0: all cores); the first exception is rethrown
+// with the job's label.
+void parallel_jobs(std::size_t n, long jobs, const std::function<void(std::size_t)>& job,
+                   const std::function<std::string(std::size_t)>& label) {
+  const unsigned nt = jobs > 0 ? unsigned(jobs) : std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::string> errs(n);
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  for (unsigned w = 0; w < std::min<std::size_t>(nt, n); ++w)
+    pool.emplace_back([&] {
+      for (std::size_t i; (i = next++) < n;) {
+        try { job(i); } catch (const std::exception& ex) { errs[i] = ex.what(); }
+      }
+    });
+  for (auto& th : pool) th.join();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!errs[i].empty()) throw std::runtime_error(label(i) + ": " + errs[i]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -274,6 +307,36 @@ int main(int argc, char** argv) {
   sw->add_option("--out", sw_out, "write the table (CSV)");
   sw->add_flag("--json", json_out, "print JSON");
 
+  auto* st = app.add_subcommand("static", "procedure S: stepwise shear stress tau at sigma_aa = P, mu_stat = tau_max / P");
+  std::vector<std::string> st_from;
+  std::string st_table, st_out;
+  StaticOptions sto;
+  long st_threads = 1, st_jobs = 0;
+  double st_dt = 0;
+  st->add_option("--from", st_from, "procedure-O configuration(s) (our format); several: run in parallel, fit Eq. 13")
+      ->required();
+  st->add_option("--tau-step", sto.tau_step, "shear stress increment delta tau [P]")->capture_default_str();
+  st->add_option("--tau-limit", sto.tau_limit, "stop once this tau [P] is in equilibrium (mu_stat is then a lower bound)")
+      ->capture_default_str();
+  st->add_option("--budget", sto.step_budget, "steps allowed at each tau before it counts as failed (paper: 5e7)")
+      ->capture_default_str();
+  st->add_option("--check-interval", sto.check_interval, "steps between equilibrium tests")->capture_default_str();
+  st->add_option("--force-tol", sto.tol.force, "equilibrium: max net force on a grain [P a^2]")->capture_default_str();
+  st->add_option("--stress-tol", sto.tol.stress, "equilibrium: stress error (relative on sigma_aa, |sigma12 + tau|/P)")
+      ->capture_default_str();
+  st->add_option("--kinetic-tol", sto.tol.kinetic, "equilibrium: kinetic energy per grain [P a^3]")->capture_default_str();
+  st->add_option("--relax-time", sto.relax_time, "cell control relaxation time tau_c [sqrt(m/(aP))]")->capture_default_str();
+  st->add_option("--max-rate", sto.max_rate, "largest cell strain rate [sqrt(aP/m)]")->capture_default_str();
+  st->add_option("--dt", st_dt, "time step (0: default of the material)")->capture_default_str();
+  st->add_option("--threads", st_threads, "OpenMP threads per run")->capture_default_str();
+  st->add_option("--jobs", st_jobs, "runs in parallel (0: all cores)")->capture_default_str();
+  st->add_option("--table", st_table, "write the per-tau table of every run (CSV, column 'sample' = seed)");
+  st->add_option("--force-distribution", sto.force_bins, "p(f) at tau_max with this many bins on [0, 6) (0: none)")
+      ->capture_default_str();
+  st->add_flag("--bond-order", sto.bond_order, "Q4, Q6, fcc/hcp-like fractions at tau = 0 and tau_max ('ordered' flag)");
+  st->add_option("--out", st_out, "write the equilibrium state at tau_max (one --from only)");
+  st->add_flag("--json", json_out, "print the JSON summary on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -290,11 +353,7 @@ int main(int argc, char** argv) {
       if (sh_from.empty() == sh_resume.empty()) throw std::invalid_argument("give exactly one of --from or --resume");
       const std::string path = sh_resume.empty() ? sh_from : sh_resume;
       Configuration c = read_configuration(path);
-      EngineOptions eo;
-      eo.dt = sh_dt > 0 ? sh_dt : default_dt(c.contact);
-      eo.threads = static_cast<int>(sh_threads);
-      auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
-      e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
+      auto e = continue_engine(c, sh_dt, static_cast<int>(sh_threads));
       std::vector<Sample> prev;
       long start_step = -1;
       if (!sh_resume.empty()) {
@@ -316,6 +375,81 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (*st) {
+      if (!st_out.empty() && st_from.size() != 1) throw std::invalid_argument("--out needs exactly one --from");
+      std::vector<Configuration> cfgs;
+      for (const auto& f : st_from) cfgs.push_back(read_configuration(f));
+      std::vector<StaticResult> res(cfgs.size());
+      std::mutex mtx;
+      auto prog = [&](const std::string& m) {
+        std::lock_guard<std::mutex> lk(mtx);
+        std::fprintf(stderr, "%s\n", m.c_str());
+      };
+      parallel_jobs(
+          cfgs.size(), st_jobs,
+          [&](std::size_t i) {
+            auto e = continue_engine(cfgs[i], st_dt, static_cast<int>(st_threads));
+            res[i] = procedure_s(*e, sto, cfgs[i].seed, prog);
+          },
+          [&](std::size_t i) { return st_from[i]; });
+      if (!st_table.empty()) {
+        CsvWriter w(st_table, static_table_columns());
+        for (std::size_t i = 0; i < res.size(); ++i)
+          for (const auto& r : res[i].records) w.row(static_table_row(cfgs[i].seed, cfgs[i].s.size(), r));
+      }
+      if (!st_out.empty()) write_configuration(st_out, res[0].at_max);
+      json out;
+      if (res.size() == 1) out = res[0].j;
+      else {
+        out["runs"] = json::array();
+        for (auto& r : res) out["runs"].push_back(r.j);
+        // per size: mean, standard deviation (Table IV's Delta mu_stat) and standard error
+        std::map<long, fl::RunningStats> byN, phiN;
+        for (auto& r : res) {
+          byN[r.j["N"].get<long>()].add(r.j["mu_stat"].get<double>());
+          phiN[r.j["N"].get<long>()].add(r.j["phi_at_tau_max"].get<double>());
+        }
+        std::vector<double> Ns, ys, es;
+        bool all_replicated = true;
+        out["by_N"] = json::array();
+        for (auto& [n, rs] : byN) {
+          const double sd = rs.count() > 1 ? rs.stddev() : NAN;
+          out["by_N"].push_back({{"N", n}, {"samples", rs.count()}, {"mu_stat_mean", rs.mean()},
+                                 {"mu_stat_std", number_or_null(sd)},
+                                 {"mu_stat_sem", number_or_null(sd / std::sqrt(double(rs.count())))},
+                                 {"phi_at_tau_max_mean", phiN[n].mean()}});
+          Ns.push_back(double(n));
+          ys.push_back(rs.mean());
+          es.push_back(sd / std::sqrt(double(rs.count())));
+          all_replicated = all_replicated && rs.count() > 1 && sd > 0;
+        }
+        if (Ns.size() >= 2 && all_replicated) {
+          // paper Eq. 13: mu_stat = mu_inf + d N^{-1/2}, weighted by the standard errors of the means
+          const fl::FitResult f = fl::fit_inverse_sqrt(Ns, ys, es);
+          out["fit"] = {{"mu_inf", f.params[0]}, {"mu_inf_err", f.errors[0]}, {"d", f.params[1]},
+                        {"d_err", f.errors[1]}, {"chi2", f.chi2}, {"dof", f.dof}};
+        } else {
+          out["fit"] = {{"note", "the fit of Eq. 13 needs at least 2 sizes with at least 2 samples each"}};
+        }
+      }
+      if (json_out) std::cout << json_text(out);
+      else {
+        std::printf("procedure S: %zu run(s), delta tau = %g P, budget %ld steps per tau\n", res.size(), sto.tau_step,
+                    sto.step_budget);
+        std::printf("%6s %8s %8s %9s %9s %9s %7s %8s %8s\n", "N", "seed", "mu_stat", "phi_iso", "phi_max", "gamma_max",
+                    "z_max", "steps", "wall_s");
+        for (auto& r : res) {
+          const json& j = r.j;
+          std::printf("%6ld %8llu %8.4f %9.5f %9.5f %9.5f %7.3f %8ld %8.1f%s\n", j["N"].get<long>(),
+                      j["seed"].get<unsigned long long>(), j["mu_stat"].get<double>(), j["phi_iso"].get<double>(),
+                      j["phi_at_tau_max"].get<double>(), j["gamma_at_tau_max"].get<double>(),
+                      j["z_at_tau_max"].get<double>(), j["steps"].get<long>(), j["wall_s"].get<double>(),
+                      j["failed"].get<bool>() ? "" : "  (tau limit reached: lower bound)");
+        }
+        if (out.contains("by_N")) std::cout << "by N: " << out["by_N"].dump() << "\nfit (Eq. 13): " << out["fit"].dump() << "\n";
+      }
+      return 0;
+    }
     if (*sw) {
       std::vector<double> Is;
       {
@@ -329,31 +463,20 @@ int main(int argc, char** argv) {
       }
       Configuration c = read_configuration(sw_from);
       std::vector<json> res(Is.size());
-      std::vector<std::string> errs(Is.size());
-      unsigned nt = sw_jobs > 0 ? unsigned(sw_jobs) : std::max(1u, std::thread::hardware_concurrency());
-      std::atomic<std::size_t> next{0};
       std::mutex mtx;
-      std::vector<std::thread> pool;
-      for (unsigned w = 0; w < std::min<std::size_t>(nt, Is.size()); ++w)
-        pool.emplace_back([&] {
-          for (std::size_t i; (i = next++) < Is.size();) {
-            try {
-              EngineOptions eo;
-              eo.dt = default_dt(c.contact);
-              Engine e(c.contact, c.cell, c.s, c.u, c.control, eo);
-              ShearOptions o;
-              o.I = Is[i];
-              o.strain = sw_strain;
-              o.fixed_volume = sw_fixed;
-              res[i] = procedure_d(e, o, c.seed).j;
-            } catch (const std::exception& ex) { errs[i] = ex.what(); }
+      parallel_jobs(
+          Is.size(), sw_jobs,
+          [&](std::size_t i) {
+            auto e = continue_engine(c, 0, 1);
+            ShearOptions o;
+            o.I = Is[i];
+            o.strain = sw_strain;
+            o.fixed_volume = sw_fixed;
+            res[i] = procedure_d(*e, o, c.seed).j;
             std::lock_guard<std::mutex> lk(mtx);
             std::fprintf(stderr, "[sweep] I = %g done\n", Is[i]);
-          }
-        });
-      for (auto& th : pool) th.join();
-      for (std::size_t i = 0; i < Is.size(); ++i)
-        if (!errs[i].empty()) throw std::runtime_error("I = " + std::to_string(Is[i]) + ": " + errs[i]);
+          },
+          [&](std::size_t i) { return "I = " + std::to_string(Is[i]); });
       // fits on I <= 0.01 (paper Eqs. 8 and 11)
       std::vector<double> x, ym, em, yp, ep;
       for (std::size_t i = 0; i < Is.size(); ++i) {

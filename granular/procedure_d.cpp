@@ -36,18 +36,9 @@ Sample take_sample(const Engine& e, double strain, int profile_slices, std::vect
   q.rattlers = ps.rattler_fraction;
   q.p0 = ps.no_contact_fraction;
   // fabric F = <n (x) n> over force-carrying contacts (paper Eq. 17)
-  Mat3 F = Mat3::Zero();
-  long nc = 0;
   const auto cs = e.contacts();
-  double fsum = 0;
-  for (const auto& c : cs) {
-    if (c.force <= 0) continue;
-    Eigen::Vector3d n(c.n.x, c.n.y, c.n.z);
-    F += n * n.transpose();
-    ++nc;
-    fsum += c.force;
-  }
-  if (nc) F /= double(nc);
+  const Fabric fb = fabric(cs);
+  const Mat3& F = fb.F;
   q.F12 = F(0, 1); q.F11_F22 = F(0, 0) - F(1, 1); q.F33 = F(2, 2) - 1.0 / 3.0; q.F13 = F(0, 2); q.F23 = F(1, 2);
   if (profile_slices > 0 && profile) {
     // v1(x2) in slices; a grain overlapping a slice boundary counts in each slice it overlaps (paper)
@@ -70,15 +61,7 @@ Sample take_sample(const Engine& e, double strain, int profile_slices, std::vect
     profile->resize(profile_slices);
     for (int k = 0; k < profile_slices; ++k) (*profile)[k] = cnt[k] > 0 ? sum[k] / cnt[k] : 0.0;
   }
-  if (force_bins > 0 && hist && nc) {
-    hist->assign(force_bins, 0.0);
-    const double fmean = fsum / nc, fmax = 6.0;
-    for (const auto& c : cs) {
-      if (c.force <= 0) continue;
-      const int b = int(c.force / fmean / fmax * force_bins);
-      if (b < force_bins) (*hist)[b] += 1.0 / (nc * fmax / force_bins);
-    }
-  }
+  if (force_bins > 0 && hist) *hist = force_distribution(cs, force_bins);
   return q;
 }
 

@@ -16,6 +16,8 @@ EquilibriumState equilibrium(const Engine& e, const EquilibriumTolerances& tol) 
   for (int a = 0; a < 3; ++a)
     if (e.control().stress_axis[a])
       st.max_stress_error = std::max(st.max_stress_error, std::abs(s(a, a) / e.control().target_axis[a] - 1.0));
+  // procedure S: sigma_12 = -tau (sign convention of the engine), error in units of P = 1
+  if (e.control().stress_shear) st.max_stress_error = std::max(st.max_stress_error, std::abs(s(0, 1) + e.control().tau));
   st.reached = st.max_force < tol.force && st.max_stress_error < tol.stress && st.kinetic_per_grain < tol.kinetic;
   return st;
 }

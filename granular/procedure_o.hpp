@@ -17,6 +17,8 @@ struct EquilibriumTolerances {
   double kinetic = 1e-8;  // P a^3 per grain
 };
 
+// The equilibrium test of procedures O and S: every stress-controlled component at its target
+// (diagonal: relative error; shear, when controlled: |sigma_12 + tau| / P), forces, kinetic energy.
 struct EquilibriumState {
   double max_force, max_stress_error, kinetic_per_grain;
   bool reached;

@@ -41,6 +41,9 @@ target_link_libraries(test_granular PRIVATE granular_engine)
 frictionless_slow_test(test_shear test_shear.cpp)
 target_link_libraries(test_shear PRIVATE granular_engine)
 
+frictionless_slow_test(test_static test_static.cpp)
+target_link_libraries(test_static PRIVATE granular_engine)
+
 function(granular_cli_fails name regex)
   add_test(NAME "granular cli: ${name}" COMMAND granular ${ARGN})
   set_tests_properties("granular cli: ${name}" PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")

@@ -416,3 +416,27 @@ TEST_CASE("two OpenMP threads compute the same forces and stress as one") {
   CHECK(B.stress()(0, 1) == Approx(A.stress()(0, 1)).epsilon(1e-9));
   CHECK(B.overlapping_pairs() == A.overlapping_pairs());
 }
+
+TEST_CASE("stress-controlled shear: sigma_12 is driven to -tau with sigma_aa = P (procedure S control law)") {
+  PrepareOptions po;
+  po.N = 128;
+  po.seed = 3;
+  auto r = procedure_o(po);
+  REQUIRE(r.eq.reached);
+  Engine* e = r.engine.get();
+  const double gamma0 = e->cell().gamma();
+  CellControl k = e->control();
+  for (int a = 0; a < 3; ++a) { k.stress_axis[a] = true; k.target_axis[a] = 1.0; }
+  k.stress_shear = true;
+  k.tau = 0.02;
+  k.relax_time = 0.02;
+  e->set_control(k);
+  EquilibriumTolerances tol;
+  EquilibriumState eq{};
+  long n = 0;
+  for (; n < 400000 && !(eq = equilibrium(*e, tol)).reached; n += 100) e->run(100);
+  INFO("steps " << n << ", sigma12 = " << e->stress()(0, 1));
+  REQUIRE(eq.reached);
+  CHECK(std::abs(e->stress()(0, 1) + 0.02) < tol.stress);
+  CHECK(e->cell().gamma() > gamma0);  // positive shear stress tau -> positive strain
+}

@@ -1,0 +1,172 @@
+#include "procedure_s.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "analysis.hpp"
+
+namespace fl::granular {
+
+namespace {
+
+TauRecord record(const Engine& e, double tau, double gamma0, long steps) {
+  const PackingStats ps = analyze(e);
+  const Fabric fb = fabric(e.contacts());
+  const Mat3& st = e.stress();
+  return {tau, ps.phi, e.cell().gamma() - gamma0, ps.z, ps.z_backbone, ps.rattler_fraction, fb.F(0, 1),
+          st(0, 0), st(1, 1), st(2, 2), st(0, 1), steps, e.time()};
+}
+
+json bond_json(const Engine& e) {
+  const BondOrder bo = bond_order(e);
+  return {{"Q4", bo.mean_Q4}, {"Q6", bo.mean_Q6}, {"fcc_fraction", bo.fcc_fraction},
+          {"hcp_fraction", bo.hcp_fraction}, {"ordered", bo.fcc_fraction + bo.hcp_fraction > 0.3}};
+}
+
+void check_options(const StaticOptions& o) {
+  auto pos = [](double v, const char* name) {
+    if (!(v > 0) || !std::isfinite(v)) throw std::invalid_argument(std::string(name) + " must be > 0");
+  };
+  pos(o.tau_step, "--tau-step");
+  if (o.tau_step > 0.5) throw std::invalid_argument("--tau-step must be <= 0.5 (in units of P)");
+  pos(o.tau_limit, "--tau-limit");
+  pos(o.relax_time, "--relax-time");
+  pos(o.max_rate, "--max-rate");
+  pos(o.tol.force, "--force-tol");
+  pos(o.tol.stress, "--stress-tol");
+  pos(o.tol.kinetic, "--kinetic-tol");
+  if (o.check_interval < 1) throw std::invalid_argument("--check-interval must be >= 1");
+  if (o.step_budget < o.check_interval) throw std::invalid_argument("--budget must be >= --check-interval");
+  if (o.force_bins < 0) throw std::invalid_argument("--force-distribution must be >= 0");
+}
+
+}  // namespace
+
+StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long seed,
+                         const std::function<void(const std::string&)>& progress) {
+  check_options(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  CellControl c = e.control();
+  for (int a = 0; a < 3; ++a) { c.stress_axis[a] = true; c.target_axis[a] = 1.0; c.rate_axis[a] = 0; }
+  c.stress_shear = true;  // gdot = clamp((sigma_12 + tau) / (kappa P tau_c), +-rate_max): sigma_12 -> -tau
+  c.tau = 0;
+  c.relax_time = o.relax_time;
+  c.max_rate = o.max_rate;
+  e.set_control(c);
+  const long step0 = e.steps();
+  const double gamma0 = e.cell().gamma();
+  const double phi_iso = e.solid_fraction();
+
+  StaticResult res;
+  json& j = res.j;
+  json bond0;
+  if (o.bond_order) bond0 = bond_json(e);
+  std::vector<double> pf;
+  json bond_max;
+  bool failed = false;
+  double failed_tau = 0, failed_strain = 0;
+  EquilibriumState last_eq{};
+  auto last = std::chrono::steady_clock::now();
+  // tau_k = k delta tau, k = 0, 1, ...: k = 0 relaxes the residual sigma_12 of the isotropic state
+  for (long k = 0;; ++k) {
+    const double tau = k * o.tau_step;
+    if (tau > o.tau_limit * (1 + 1e-12)) break;
+    c.tau = tau;
+    e.set_control(c);
+    const long s0 = e.steps();
+    const double g0 = e.cell().gamma();
+    bool reached = false;
+    while (e.steps() - s0 < o.step_budget) {
+      e.run(o.check_interval);
+      last_eq = equilibrium(e, o.tol);
+      if (last_eq.reached) { reached = true; break; }
+      if (!std::isfinite(last_eq.max_force + last_eq.kinetic_per_grain + last_eq.max_stress_error))
+        throw std::runtime_error("the state became non-finite at tau/P = " + std::to_string(tau) + " (dt too large?)");
+      if (progress) {
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last).count() > 2.0) {
+          last = now;
+          char b[320];
+          std::snprintf(b, sizeof b,
+                        "[static seed %llu] tau/P = %.4f  step %ld / %ld  gamma = %.5f  gdot = %.1e  phi = %.5f  "
+                        "sigma_aa - P = %+.1e %+.1e %+.1e  sigma12 = %+.4f  max|F| = %.1e  KE/N = %.1e",
+                        seed, tau, e.steps() - s0, o.step_budget, e.cell().gamma() - gamma0, e.shear_rate(),
+                        e.solid_fraction(), e.stress()(0, 0) - 1, e.stress()(1, 1) - 1, e.stress()(2, 2) - 1,
+                        e.stress()(0, 1), last_eq.max_force, last_eq.kinetic_per_grain);
+          progress(b);
+        }
+      }
+    }
+    if (!reached) {
+      failed = true;
+      failed_tau = tau;
+      failed_strain = e.cell().gamma() - g0;
+      break;
+    }
+    res.records.push_back(record(e, tau, gamma0, e.steps() - s0));
+    res.at_max = snapshot(e, seed);
+    if (o.force_bins > 0) pf = force_distribution(e.contacts(), o.force_bins);
+    if (o.bond_order) bond_max = bond_json(e);
+    if (progress) {
+      const TauRecord& r = res.records.back();
+      char b[200];
+      std::snprintf(b, sizeof b, "[static seed %llu] tau/P = %.4f in equilibrium after %ld steps: gamma = %.4f  phi = %.5f  z = %.3f",
+                    seed, tau, r.steps, r.gamma, r.phi, r.z);
+      progress(b);
+    }
+  }
+  if (res.records.empty())
+    throw std::runtime_error("the configuration did not reach equilibrium at tau = 0 within the step budget "
+                             "(is it a procedure-O state? raise --budget)");
+  const TauRecord& m = res.records.back();
+  j["N"] = e.size();
+  j["kappa"] = e.contact().kappa;
+  j["zeta"] = e.contact().zeta;
+  j["damping_convention"] = to_string(e.contact().convention);
+  j["seed"] = seed;
+  j["mu_stat"] = m.tau;  // |tau_max| / P
+  j["tau_step"] = o.tau_step;
+  j["tau_steps"] = static_cast<long>(res.records.size()) - 1;  // equilibrated increments above tau = 0
+  j["failed"] = failed;  // false: tau_limit was reached in equilibrium (mu_stat is then a lower bound)
+  j["failed_tau"] = failed ? json(failed_tau) : json(nullptr);
+  j["strain_in_failed_tau"] = failed ? json(failed_strain) : json(nullptr);
+  j["phi_iso"] = phi_iso;
+  j["phi_at_tau0"] = res.records.front().phi;
+  j["phi_at_tau_max"] = m.phi;
+  j["gamma_at_tau_max"] = m.gamma;
+  j["z_at_tau_max"] = m.z;
+  j["z_backbone_at_tau_max"] = m.z_backbone;
+  j["rattler_fraction_at_tau_max"] = m.rattlers;
+  j["F12_at_tau_max"] = m.F12;
+  j["sigma_at_tau_max"] = {m.sigma11, m.sigma22, m.sigma33, m.sigma12};
+  if (o.force_bins > 0) {
+    j["pf_bin_width"] = 6.0 / o.force_bins;
+    j["pf_at_tau_max"] = pf;
+  }
+  if (o.bond_order) {
+    j["bond_order_tau0"] = bond0;
+    j["bond_order_tau_max"] = bond_max;
+    j["ordered"] = bond_max["ordered"];
+  }
+  j["dt"] = e.options().dt;
+  j["step_budget"] = o.step_budget;
+  j["steps"] = e.steps() - step0;
+  j["threads"] = e.options().threads;
+  j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+std::vector<Column> static_table_columns() {
+  return {{"sample", "seed"}, {"N", "1"}, {"tau", "P"}, {"phi", "1"}, {"gamma", "1"}, {"z", "1"}, {"z_backbone", "1"},
+          {"rattler_fraction", "1"}, {"F12", "1"}, {"sigma11", "P"}, {"sigma22", "P"}, {"sigma33", "P"},
+          {"sigma12", "P"}, {"steps", "1"}, {"t", "sqrt(m/(aP))"}};
+}
+
+std::vector<double> static_table_row(unsigned long long seed, std::size_t N, const TauRecord& r) {
+  return {double(seed), double(N), r.tau, r.phi, r.gamma, r.z, r.z_backbone, r.rattlers, r.F12,
+          r.sigma11, r.sigma22, r.sigma33, r.sigma12, double(r.steps), r.t};
+}
+
+}  // namespace fl::granular

@@ -1,0 +1,56 @@
+#pragma once
+// Procedure S (paper Sec. II.B.3 and III.E): the quasistatic, stress-controlled counterpart of D.
+// From a procedure-O configuration, the shear stress tau = |sigma_12| is raised in steps
+// delta tau = 0.005 P with sigma_11 = sigma_22 = sigma_33 = P held by the cell; gdot is not
+// imposed but follows the first-order law of the engine (engine.hpp) that drives sigma_12 to -tau.
+// At each tau the pack is run until it is in equilibrium with the procedure-O tolerances, or until
+// a step budget is spent (paper: 5e7 steps). The largest tau reached in equilibrium gives
+//   mu_stat = |tau_max| / P        (paper Sec. III.E.1).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/io.hpp"
+#include "configuration.hpp"
+#include "engine.hpp"
+#include "procedure_o.hpp"
+
+namespace fl::granular {
+
+struct StaticOptions {
+  double tau_step = 0.005;      // delta tau / P
+  double tau_limit = 1.0;       // stop (without failure) once this tau / P is in equilibrium
+  long step_budget = 2000000;   // steps allowed at each tau before it counts as failed
+  EquilibriumTolerances tol;    // procedure O's
+  // cell control: tau_c = 0.02 equilibrates each tau 5x faster than procedure O's 0.1 and is still
+  // stable (docs/granular.md, procedure S)
+  double relax_time = 0.02, max_rate = 1e-3;
+  int check_interval = 100;     // steps between equilibrium tests
+  int force_bins = 0;           // > 0: p(f) of the state at tau_max, bins on [0, 6)
+  bool bond_order = false;      // Q4, Q6, fcc/hcp-like fractions at tau = 0 and tau_max (Appendix)
+};
+
+// One equilibrated state of the staircase.
+struct TauRecord {
+  double tau, phi, gamma, z, z_backbone, rattlers, F12;
+  double sigma11, sigma22, sigma33, sigma12;
+  long steps;   // steps spent at this tau
+  double t;     // engine time at equilibrium
+};
+
+struct StaticResult {
+  json j;                        // the summary (keys of the contract)
+  std::vector<TauRecord> records;
+  Configuration at_max;          // the equilibrium state at tau_max (for --out)
+};
+
+// e: engine built from a procedure-O configuration (its control is replaced here).
+// progress: called about every 2 s with a line of text.
+StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long seed,
+                         const std::function<void(const std::string&)>& progress = {});
+
+// The per-tau table as CSV (one file; `sample` = the seed, so several runs can share a file).
+std::vector<Column> static_table_columns();
+std::vector<double> static_table_row(unsigned long long seed, std::size_t N, const TauRecord& r);
+
+}  // namespace fl::granular

@@ -1,0 +1,81 @@
+// Procedure S (issue 6): stress-controlled quasistatic shear of small packs.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <map>
+
+#include "granular/analysis.hpp"
+#include "granular/configuration.hpp"
+#include "granular/procedure_o.hpp"
+#include "granular/procedure_s.hpp"
+
+using namespace fl::granular;
+
+namespace {
+Configuration pack(std::size_t N, unsigned long long seed) {
+  PrepareOptions o;
+  o.N = N;
+  o.seed = seed;
+  auto r = procedure_o(o);
+  REQUIRE(r.eq.reached);
+  return snapshot(*r.engine, seed);
+}
+std::unique_ptr<Engine> engine_of(const Configuration& c) {
+  EngineOptions eo;
+  eo.dt = default_dt(c.contact);
+  auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
+  e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
+  return e;
+}
+
+// The CI check of the issue, for one seed: every recorded tau is an equilibrium with the
+// procedure-O tolerances, mu_stat lies in broad physical bounds, Phi stays near Phi_iso.
+void check_staircase(unsigned long long seed) {
+  const Configuration c = pack(256, seed);
+  auto e = engine_of(c);
+  StaticOptions o;
+  o.tau_step = 0.01;      // coarser than the paper's 0.005 P to keep CI short
+  o.step_budget = 500000;
+  const StaticResult r = procedure_s(*e, o, seed);
+  const auto& j = r.j;
+  INFO(j.dump(1));
+  REQUIRE(r.records.size() >= 2);
+  for (const auto& q : r.records) {
+    INFO("tau = " << q.tau);
+    CHECK(std::abs(q.sigma11 - 1) < o.tol.stress);
+    CHECK(std::abs(q.sigma22 - 1) < o.tol.stress);
+    CHECK(std::abs(q.sigma33 - 1) < o.tol.stress);
+    CHECK(std::abs(q.sigma12 + q.tau) < o.tol.stress);  // sigma_12 = -tau (sign convention)
+    // No dilatancy (Sec. III.E.2): the pack never expands beyond a few 1e-3. It may compact: seed 1
+    // starts loose (Phi_iso = 0.6310, seed 2: 0.6374) and jumps by +7e-3 in one rearrangement at
+    // tau = 0.15 P (docs/validation.md, procedure S) - not an ordering (fcc + hcp-like < 20 %).
+    CHECK(q.phi - j["phi_iso"].get<double>() > -3e-3);
+    CHECK(q.phi - j["phi_iso"].get<double>() < 1e-2);
+  }
+  // the saved state at tau_max, rebuilt independently, is an equilibrium of procedure O's tolerances
+  auto m = engine_of(r.at_max);
+  m->refresh_forces();
+  CHECK(m->max_force_residual() < o.tol.force);
+  CHECK(m->kinetic_energy() / m->size() < o.tol.kinetic);
+  const PackingStats ps = analyze(*m);
+  CHECK(std::abs(ps.sigma(0, 1) + j["mu_stat"].get<double>()) < 2 * o.tol.stress);
+  CHECK(j["failed"].get<bool>());
+  CHECK(j["mu_stat"].get<double>() >= 0.05);  // Table IV, N = 256: 0.246 +- 0.022 over 4 samples
+  CHECK(j["mu_stat"].get<double>() <= 0.5);
+  CHECK(j["gamma_at_tau_max"].get<double>() > 0);  // the pack strained along the applied stress
+  CHECK(j["z_backbone_at_tau_max"].get<double>() >= 6.0);  // isostatic backbone or more
+}
+}  // namespace
+
+TEST_CASE("procedure S, N = 256, seed 1: equilibria, mu_stat within bounds, no dilatancy") { check_staircase(1); }
+TEST_CASE("procedure S, N = 256, seed 2: equilibria, mu_stat within bounds, no dilatancy") { check_staircase(2); }
+
+TEST_CASE("procedure S rejects bad options with the option's name") {
+  const Configuration c = pack(64, 4);
+  auto e = engine_of(c);
+  StaticOptions o;
+  o.tau_step = -0.01;
+  CHECK_THROWS_WITH(procedure_s(*e, o, 4), Catch::Contains("--tau-step"));
+  o = StaticOptions{};
+  o.step_budget = 10;
+  CHECK_THROWS_WITH(procedure_s(*e, o, 4), Catch::Contains("--budget"));
+}
