@@ -377,6 +377,7 @@ int main(int argc, char** argv) {
     }
     if (*st) {
       if (!st_out.empty() && st_from.size() != 1) throw std::invalid_argument("--out needs exactly one --from");
+      check_static_options(sto);
       std::vector<Configuration> cfgs;
       for (const auto& f : st_from) cfgs.push_back(read_configuration(f));
       std::vector<StaticResult> res(cfgs.size());

@@ -25,7 +25,9 @@ json bond_json(const Engine& e) {
           {"hcp_fraction", bo.hcp_fraction}, {"ordered", bo.fcc_fraction + bo.hcp_fraction > 0.3}};
 }
 
-void check_options(const StaticOptions& o) {
+}  // namespace
+
+void check_static_options(const StaticOptions& o) {
   auto pos = [](double v, const char* name) {
     if (!(v > 0) || !std::isfinite(v)) throw std::invalid_argument(std::string(name) + " must be > 0");
   };
@@ -42,11 +44,10 @@ void check_options(const StaticOptions& o) {
   if (o.force_bins < 0) throw std::invalid_argument("--force-distribution must be >= 0");
 }
 
-}  // namespace
 
 StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long seed,
                          const std::function<void(const std::string&)>& progress) {
-  check_options(o);
+  check_static_options(o);
   const auto t0 = std::chrono::steady_clock::now();
   CellControl c = e.control();
   for (int a = 0; a < 3; ++a) { c.stress_axis[a] = true; c.target_axis[a] = 1.0; c.rate_axis[a] = 0; }

@@ -44,6 +44,9 @@ struct StaticResult {
   Configuration at_max;          // the equilibrium state at tau_max (for --out)
 };
 
+// Throws std::invalid_argument naming the command-line option of a bad value.
+void check_static_options(const StaticOptions& o);
+
 // e: engine built from a procedure-O configuration (its control is replaced here).
 // progress: called about every 2 s with a line of text.
 StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long seed,

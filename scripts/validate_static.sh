@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Documented validation of procedure S (not CI): packs prepared with procedure O, then
+# `granular static` on all of them in parallel, with the per-size means and the fit of Eq. 13.
+# Usage: scripts/validate_static.sh [N:samples ...]   (default: 256:4 500:4)
+# Samples alternate between kappa2 = 8.4e3 and kappa1 = 3.9e4, as Table IV aggregates both.
+# Extra options for `granular static` via STATIC_OPTS (e.g. STATIC_OPTS="--budget 8000000");
+# output directory via OUT (default docs/data/static). N = 256 and 500, 4 samples each: ~25 min on 2 cores.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$here/scripts/setup.sh" "$here/build" >/dev/null
+g="$here/build/granular/granular"
+d="${OUT:-$here/docs/data/static}"
+mkdir -p "$d"
+specs=("$@")
+[ ${#specs[@]} -eq 0 ] && specs=(256:4 500:4)
+tag="$(printf '%s_' "${specs[@]}" | tr ':' 'x')"
+tag="${tag%_}"
+jobs="$(nproc)"
+packs=()
+prep_cmds=()
+for spec in "${specs[@]}"; do
+  N="${spec%%:*}"; S="${spec##*:}"
+  for ((k = 0; k < S; ++k)); do
+    kappa=$([ $((k % 2)) -eq 0 ] && echo 8.4e3 || echo 3.9e4)
+    seed=$((k + 1))
+    p="$d/O_N${N}_k${kappa}_s${seed}.cfg"
+    packs+=("$p")
+    [ -f "$p" ] || prep_cmds+=("$g prepare --N $N --kappa $kappa --seed $seed --out $p --json > ${p%.cfg}.json 2>/dev/null")
+  done
+done
+echo "[validate_static] preparing ${#prep_cmds[@]} pack(s) with procedure O"
+if [ ${#prep_cmds[@]} -gt 0 ]; then printf '%s\n' "${prep_cmds[@]}" | xargs -P "$jobs" -I{} bash -c '{}'; fi
+from=()
+for p in "${packs[@]}"; do from+=(--from "$p"); done
+echo "[validate_static] procedure S on ${#packs[@]} pack(s), $jobs at a time"
+# shellcheck disable=SC2086
+"$g" static "${from[@]}" --jobs "$jobs" --bond-order --force-distribution 30 ${STATIC_OPTS:-} \
+  --table "$d/S_${tag}.csv" --json > "$d/S_${tag}.json" 2> "$d/S_${tag}.log"
+python3 - "$d/S_${tag}.json" <<'PY' | tee "$d/S_${tag}.txt"
+import json, sys
+j = json.load(open(sys.argv[1]))
+runs = j["runs"] if "runs" in j else [j]
+print("%6s %8s %5s %8s %9s %9s %9s %6s %7s %10s %8s" % ("N", "kappa", "seed", "mu_stat", "phi_iso", "phi_max", "gamma_max",
+      "z_max", "ordered", "steps", "wall_s"))
+for r in runs:
+    bo = r.get("bond_order_tau_max", {})
+    print("%6d %8.3g %5d %8.3f %9.5f %9.5f %9.4f %6.3f %7s %10d %8.0f" % (r["N"], r["kappa"], r["seed"], r["mu_stat"],
+          r["phi_iso"], r["phi_at_tau_max"], r["gamma_at_tau_max"], r["z_at_tau_max"], bo.get("ordered", "-"),
+          r["steps"], r["wall_s"]))
+for b in j.get("by_N", []):
+    print("N = %d: <mu_stat> = %.4f, std %s, sem %s (%d samples), <phi at tau_max> = %.5f" % (b["N"], b["mu_stat_mean"],
+          b["mu_stat_std"], b["mu_stat_sem"], b["samples"], b["phi_at_tau_max_mean"]))
+if "fit" in j: print("fit of Eq. 13:", json.dumps(j["fit"]))
+PY
