@@ -286,6 +286,7 @@ int main(int argc, char** argv) {
   sh->add_option("--relax-time", so.relax_time, "cell control relaxation time tau_c")->capture_default_str();
   sh->add_option("--max-rate", so.max_rate, "largest cell strain rate")->capture_default_str();
   sh->add_option("--profiles", so.profile_slices, "velocity profile v1(x2) with this many slices (0: none)")->capture_default_str();
+  sh->add_option("--profile-series", so.profile_series, "with --profiles: write every sample's profile (CSV)");
   sh->add_option("--force-distribution", so.force_bins, "p(f) histogram with this many bins on [0, 6] (0: none)")->capture_default_str();
   sh->add_option("--series", so.series, "write the time series (CSV)");
   sh->add_flag("--bond-order", so.bond_order, "Q4, Q6 and fcc/hcp-like fractions of the final state (flags 'ordered')");
@@ -295,13 +296,18 @@ int main(int argc, char** argv) {
   sh->add_flag("--json", json_out, "print the JSON summary on stdout");
 
   auto* sw = app.add_subcommand("sweep", "procedure D over a list of I (parallel runs) with the fits of Eqs. 8 and 11");
-  std::string sw_from, sw_list, sw_out;
-  double sw_strain = 5;
+  std::string sw_from, sw_list, sw_out, sw_strain = "5", sw_series;
   long sw_jobs = 0;
   bool sw_fixed = false;
+  ShearOptions swo;
   sw->add_option("--from", sw_from, "procedure-O configuration")->required();
   sw->add_option("--I", sw_list, "comma-separated inertial numbers")->required();
-  sw->add_option("--strain", sw_strain, "total strain of each run")->capture_default_str();
+  sw->add_option("--strain", sw_strain, "total strain of each run: one value, or one per I (comma-separated)")
+      ->capture_default_str();
+  sw->add_option("--profiles", swo.profile_slices, "velocity profiles with this many slices (0: none)")->capture_default_str();
+  sw->add_option("--force-distribution", swo.force_bins, "p(f) histogram with this many bins (0: none)")->capture_default_str();
+  sw->add_flag("--bond-order", swo.bond_order, "Q4, Q6, fcc/hcp-like fractions of each final state");
+  sw->add_option("--series-dir", sw_series, "write each run's time series to DIR/D_I<I>.csv");
   sw->add_option("--jobs", sw_jobs, "parallel runs (0: all cores)")->capture_default_str();
   sw->add_flag("--fixed-volume", sw_fixed, "hold L2 fixed");
   sw->add_option("--out", sw_out, "write the table (CSV)");
@@ -462,6 +468,14 @@ int main(int argc, char** argv) {
           Is.push_back(v);
         }
       }
+      std::vector<double> strains;
+      {
+        std::stringstream ss(sw_strain);
+        std::string item;
+        while (std::getline(ss, item, ',')) strains.push_back(std::stod(item));
+        if (strains.size() == 1) strains.assign(Is.size(), strains[0]);
+        if (strains.size() != Is.size()) throw std::invalid_argument("--strain: give one value or one per --I value");
+      }
       Configuration c = read_configuration(sw_from);
       std::vector<json> res(Is.size());
       std::mutex mtx;
@@ -469,10 +483,20 @@ int main(int argc, char** argv) {
           Is.size(), sw_jobs,
           [&](std::size_t i) {
             auto e = continue_engine(c, 0, 1);
-            ShearOptions o;
+            ShearOptions o = swo;
             o.I = Is[i];
-            o.strain = sw_strain;
+            o.strain = strains[i];
             o.fixed_volume = sw_fixed;
+            if (!sw_series.empty()) {
+              std::ostringstream name;
+              name << sw_series << "/D_I" << Is[i] << ".csv";
+              o.series = name.str();
+              if (o.profile_slices > 0) {
+                std::ostringstream pn;
+                pn << sw_series << "/profiles_I" << Is[i] << ".csv";
+                o.profile_series = pn.str();
+              }
+            }
             res[i] = procedure_d(*e, o, c.seed).j;
             std::lock_guard<std::mutex> lk(mtx);
             std::fprintf(stderr, "[sweep] I = %g done\n", Is[i]);
@@ -501,12 +525,17 @@ int main(int argc, char** argv) {
         fits["note"] = "fits need at least 4 values of I <= 0.01";
       }
       if (!sw_out.empty()) {
-        CsvWriter w(sw_out, {{"I", "1"}, {"mu", "1"}, {"mu_err", "1"}, {"mu_top1", "1"}, {"phi", "1"}, {"phi_err", "1"},
-                             {"z", "1"}, {"delta_e_norm", "1"}, {"strain_transient", "1"}, {"wall", "s"}});
+        const std::vector<std::string> keys{"N", "kappa", "zeta", "mu", "mu_err", "mu_rel_fluct", "mu_top1", "phi",
+                                            "phi_err", "phi_rel_fluct", "phi_top1", "z", "z_err", "delta_e_norm",
+                                            "delta_e_norm_err", "F12", "F11_F22", "F33", "rattler_fraction",
+                                            "strain_transient", "strain_total", "steps", "wall_s"};
+        std::vector<Column> cols{{"I", "1"}};
+        for (const auto& k : keys) cols.push_back({k, k == "wall_s" ? "s" : "1"});
+        CsvWriter w(sw_out, cols);
         for (std::size_t i = 0; i < Is.size(); ++i) {
-          auto n = [&](const char* k) { return res[i][k].is_number() ? res[i][k].get<double>() : NAN; };
-          w.row({Is[i], n("mu"), n("mu_err"), n("mu_top1"), n("phi"), n("phi_err"), n("z"), n("delta_e_norm"),
-                 n("strain_transient"), n("wall_s")});
+          std::vector<double> row{Is[i]};
+          for (const auto& k : keys) row.push_back(res[i][k].is_number() ? res[i][k].get<double>() : NAN);
+          w.row(row);
         }
       }
       json out{{"runs", res}, {"fits", fits}};

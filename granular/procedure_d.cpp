@@ -141,14 +141,22 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
   const long every = std::max<long>(10, std::lround(ss / (o.I * dt)));
   const long ck_every =
       o.checkpoint_strain > 0 ? every * std::max<long>(1, std::lround(o.checkpoint_strain / (o.I * dt) / every)) : 0;
+  // profiles and p(f) of the samples taken in this invocation (a resumed run starts them anew):
+  // profiles[i] belongs to samples[first_own + i]
   std::vector<std::vector<double>> profiles, hists;
+  std::vector<double> profile_strain, profile_L2;
+  const std::size_t first_own = samples.size();
   auto last = std::chrono::steady_clock::now();
   for (;;) {
     const long k = e.steps() - step0;
     if (k % every == 0 && static_cast<long>(samples.size()) == k / every) {
       std::vector<double> prof, hist;
       samples.push_back(take_sample(e, k * o.I * dt, o.profile_slices, &prof, o.force_bins, &hist));
-      if (o.profile_slices > 0) profiles.push_back(prof);
+      if (o.profile_slices > 0) {
+        profiles.push_back(prof);
+        profile_strain.push_back(k * o.I * dt);
+        profile_L2.push_back(e.cell().L2);
+      }
       if (o.force_bins > 0) hists.push_back(hist);
       const Sample& q = samples.back();
       for (double v : {q.s11, q.s22, q.phi, q.de})
@@ -235,16 +243,28 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
   // removes nearly every grain of a flowing state, and is reported separately
   j["rattler_fraction"] = mean(tailf([](const Sample& q) { return q.p0; }));
   j["rattler_fraction_recursive"] = mean(tailf([](const Sample& q) { return q.rattlers; }));
-  if (o.profile_slices > 0 && profiles.size() > d) {
+  const std::size_t own0 = d > first_own ? d - first_own : 0;  // first own sample of the steady state
+  if (o.profile_slices > 0 && profiles.size() > own0) {
     std::vector<double> avg(o.profile_slices, 0.0);
-    for (std::size_t i = d; i < profiles.size(); ++i)
-      for (int k = 0; k < o.profile_slices; ++k) avg[k] += profiles[i][k] / (profiles.size() - d);
+    for (std::size_t i = own0; i < profiles.size(); ++i)
+      for (int k = 0; k < o.profile_slices; ++k) avg[k] += profiles[i][k] / (profiles.size() - own0);
     j["velocity_profile_v1"] = avg;
   }
-  if (o.force_bins > 0 && hists.size() > d) {
+  if (o.profile_slices > 0 && !o.profile_series.empty()) {
+    // instantaneous profiles (Figs. 3-4): slice k spans x2 in [k, k+1) L2 / K
+    std::vector<Column> cols{{"strain", "1"}, {"L2", "a"}};
+    for (int k = 0; k < o.profile_slices; ++k) cols.push_back({"v1_" + std::to_string(k), "sqrt(aP/m)"});
+    CsvWriter w(o.profile_series, cols);
+    for (std::size_t i = 0; i < profiles.size(); ++i) {
+      std::vector<double> row{profile_strain[i], profile_L2[i]};
+      row.insert(row.end(), profiles[i].begin(), profiles[i].end());
+      w.row(row);
+    }
+  }
+  if (o.force_bins > 0 && hists.size() > own0) {
     std::vector<double> avg(o.force_bins, 0.0);
-    for (std::size_t i = d; i < hists.size(); ++i)
-      for (int k = 0; k < o.force_bins; ++k) avg[k] += hists[i][k] / (hists.size() - d);
+    for (std::size_t i = own0; i < hists.size(); ++i)
+      for (int k = 0; k < o.force_bins; ++k) avg[k] += hists[i][k] / (hists.size() - own0);
     j["pf_bin_width"] = 6.0 / o.force_bins;
     j["pf"] = avg;
   }

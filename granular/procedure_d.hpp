@@ -26,6 +26,7 @@ struct ShearOptions {
   int threads = 1;
   double relax_time = 0.01, max_rate = 1e-3;  // sigma_22 control (faster than procedure O's: the shear drives it)
   int profile_slices = 0;         // > 0: average velocity profile v1(x2) over the steady state
+  std::string profile_series;     // with profile_slices: every sample's profile (CSV; this invocation's samples)
   bool bond_order = false;        // Q4, Q6, fcc/hcp fractions of the final state (Appendix)
   int force_bins = 0;             // > 0: p(f), f = F_N / <F_N>, histogram at the samples of the steady state
   std::string series;             // CSV time series (empty: none written; the summary still uses the samples)
