@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
   bool a_bond = false;
   an->add_flag("--bond-order", a_bond, "local Q4, Q6 and fcc/hcp-like fractions (Appendix); 'ordered' if they exceed 30 %");
   an->add_option("--contacts", a_contacts, "write the contact list (CSV: i, j, positions, force) to this file");
-  an->add_option("--grains", a_grains, "write the grains (CSV: x1, x2, x3, contacts, rattler) to this file");
+  an->add_option("--grains", a_grains, "write the grains (CSV: x1, x2, x3, contacts, rattler; Q4, Q6 with --bond-order) to this file");
 
   auto* be = app.add_subcommand("bench", "particle-steps per second of the shear step on a dense packing");
   std::string b_file;
@@ -340,7 +340,9 @@ int main(int argc, char** argv) {
   st->add_option("--force-distribution", sto.force_bins, "p(f) at tau_max with this many bins on [0, 6) (0: none)")
       ->capture_default_str();
   st->add_flag("--bond-order", sto.bond_order, "Q4, Q6, fcc/hcp-like fractions at tau = 0 and tau_max ('ordered' flag)");
+  std::string st_out_dir;
   st->add_option("--out", st_out, "write the equilibrium state at tau_max (one --from only)");
+  st->add_option("--out-dir", st_out_dir, "write each run's state at tau_max to DIR/<name of --from>.tau_max.cfg");
   st->add_flag("--json", json_out, "print the JSON summary on stdout");
 
   try {
@@ -405,6 +407,12 @@ int main(int argc, char** argv) {
           for (const auto& r : res[i].records) w.row(static_table_row(cfgs[i].seed, cfgs[i].s.size(), r));
       }
       if (!st_out.empty()) write_configuration(st_out, res[0].at_max);
+      if (!st_out_dir.empty())
+        for (std::size_t i = 0; i < res.size(); ++i) {
+          std::string name = st_from[i].substr(st_from[i].find_last_of('/') + 1);
+          if (name.size() > 4 && name.substr(name.size() - 4) == ".cfg") name.resize(name.size() - 4);
+          write_configuration(st_out_dir + "/" + name + ".tau_max.cfg", res[i].at_max);
+        }
       json out;
       if (res.size() == 1) out = res[0].j;
       else {
@@ -588,10 +596,19 @@ int main(int argc, char** argv) {
       if (!a_grains.empty()) {
         std::vector<int> deg(e->size(), 0);
         for (const auto& c : e->contacts()) if (c.force > 0) { ++deg[c.i]; ++deg[c.j]; }
-        CsvWriter w(a_grains, {{"x1", "a"}, {"x2", "a"}, {"x3", "a"}, {"contacts", "1"}, {"rattler", "0/1"}});
+        std::vector<Column> cols{{"x1", "a"}, {"x2", "a"}, {"x3", "a"}, {"contacts", "1"}, {"rattler", "0/1"}};
+        BondOrder bo;
+        if (a_bond) {
+          bo = bond_order(*e);
+          cols.push_back({"Q4", "1"});
+          cols.push_back({"Q6", "1"});
+        }
+        CsvWriter w(a_grains, cols);
         for (std::size_t i = 0; i < e->size(); ++i) {
           const Vec3 r = e->cell().to_real({wrap01(e->scaled()[i].x), wrap01(e->scaled()[i].y), wrap01(e->scaled()[i].z)});
-          w.row({r.x, r.y, r.z, double(deg[i]), double(st.is_rattler[i])});
+          std::vector<double> row{r.x, r.y, r.z, double(deg[i]), double(st.is_rattler[i])};
+          if (a_bond) { row.push_back(bo.Q4[i]); row.push_back(bo.Q6[i]); }
+          w.row(row);
         }
       }
       json j{{"file", a_file}, {"format", lmp ? "lammps" : "frictionless"}, {"N", st.N}, {"kappa", e->contact().kappa},

@@ -34,7 +34,7 @@ from=()
 for p in "${packs[@]}"; do from+=(--from "$p"); done
 echo "[validate_static] procedure S on ${#packs[@]} pack(s), $jobs at a time"
 # shellcheck disable=SC2086
-"$g" static "${from[@]}" --jobs "$jobs" --bond-order --force-distribution 30 ${STATIC_OPTS:-} \
+"$g" static "${from[@]}" --jobs "$jobs" --bond-order --force-distribution 30 --out-dir "$d" ${STATIC_OPTS:-} \
   --table "$d/S_${tag}.csv" --json > "$d/S_${tag}.json" 2> "$d/S_${tag}.log"
 python3 - "$d/S_${tag}.json" <<'PY' | tee "$d/S_${tag}.txt"
 import json, sys
