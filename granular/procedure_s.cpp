@@ -91,9 +91,9 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
           last = now;
           char b[320];
           std::snprintf(b, sizeof b,
-                        "[static seed %llu] tau/P = %.4f  step %ld / %ld  gamma = %.5f  gdot = %.1e  phi = %.5f  "
+                        "[static N = %zu, seed %llu] tau/P = %.4f  step %ld / %ld  gamma = %.5f  gdot = %.1e  phi = %.5f  "
                         "sigma_aa - P = %+.1e %+.1e %+.1e  sigma12 = %+.4f  max|F| = %.1e  KE/N = %.1e",
-                        seed, tau, e.steps() - s0, o.step_budget, e.cell().gamma() - gamma0, e.shear_rate(),
+                        e.size(), seed, tau, e.steps() - s0, o.step_budget, e.cell().gamma() - gamma0, e.shear_rate(),
                         e.solid_fraction(), e.stress()(0, 0) - 1, e.stress()(1, 1) - 1, e.stress()(2, 2) - 1,
                         e.stress()(0, 1), last_eq.max_force, last_eq.kinetic_per_grain);
           progress(b);
@@ -113,8 +113,8 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
     if (progress) {
       const TauRecord& r = res.records.back();
       char b[200];
-      std::snprintf(b, sizeof b, "[static seed %llu] tau/P = %.4f in equilibrium after %ld steps: gamma = %.4f  phi = %.5f  z = %.3f",
-                    seed, tau, r.steps, r.gamma, r.phi, r.z);
+      std::snprintf(b, sizeof b, "[static N = %zu, seed %llu] tau/P = %.4f in equilibrium after %ld steps: gamma = %.4f  phi = %.5f  z = %.3f",
+                    e.size(), seed, tau, r.steps, r.gamma, r.phi, r.z);
       progress(b);
     }
   }

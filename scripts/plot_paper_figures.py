@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Analogues of the paper's Figures 2-10 and 14-16, drawn from our own outputs.
+"""Analogues of the paper's Figures 2-10 and 14-17, drawn from our own outputs.
 
 Usage: plot_paper_figures.py [--sweep-dir DIR] [--static-dir DIR] [--out-dir DIR]
 
@@ -15,7 +15,9 @@ import json
 import math
 import os
 import random
+import subprocess
 import sys
+import tempfile
 
 import matplotlib
 matplotlib.use("Agg")
@@ -229,12 +231,48 @@ def force_distributions(runs, static_runs, out_dir):
     save(fig, out_dir, "fig15_force_distribution.png")
 
 
+def crystal(static_dir, static_runs, out_dir, granular):
+    """Fig. 17 analogue: the most ordered small S sample at tau_max, grains coloured by local Q6."""
+    cands = []
+    for r in static_runs:
+        bo = r.get("bond_order_tau_max")
+        if bo is None:
+            continue
+        name = "O_N%d_k%s_s%d.tau_max.cfg" % (r["N"], ("%.1e" % r["kappa"]).replace("e+0", "e"), r["seed"])
+        path = os.path.join(static_dir, name)
+        if os.path.exists(path):
+            cands.append((bo["fcc_fraction"] + bo["hcp_fraction"], r, path))
+    if not cands or not os.path.exists(granular):
+        skipped.append("fig17 (no tau_max states with bond order, or no granular binary)")
+        return
+    frac, r, path = max(cands, key=lambda c: (c[1]["N"] == min(x[1]["N"] for x in cands), c[0]))
+    with tempfile.TemporaryDirectory() as t:
+        g = os.path.join(t, "grains.csv")
+        subprocess.run([granular, "analyze", path, "--bond-order", "--grains", g, "--json"], check=True,
+                       stdout=subprocess.DEVNULL)
+        c = read_columns(g)
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4.6))
+    for a, (u, v) in zip(ax, (("x1", "x2"), ("x1", "x3"))):
+        sc = a.scatter(c[u], c[v], c=c["Q6"], s=60, cmap="viridis", vmin=0.25, vmax=0.6, edgecolors="k", linewidths=0.3)
+        a.set_xlabel(u)
+        a.set_ylabel(v)
+        a.set_aspect("equal")
+    fig.colorbar(sc, ax=ax, label="local Q6 (fcc 0.574, hcp 0.485)")
+    fig.suptitle("procedure S, N = %d, kappa = %.2g, seed %d at tau_max: fcc + hcp-like fraction %.2f (%s)"
+                 % (r["N"], r["kappa"], r["seed"], frac, "ordered" if frac > 0.3 else "not ordered"), fontsize=9)
+    path = os.path.join(out_dir, "fig17_bond_order.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    drawn.append(path)
+
+
 def main():
     here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sweep-dir", default=os.path.join(here, "docs", "data", "sweep"))
     ap.add_argument("--static-dir", default=os.path.join(here, "docs", "data", "static"))
     ap.add_argument("--out-dir", default=os.path.join(here, "docs", "figures"))
+    ap.add_argument("--granular", default=os.path.join(here, "build", "granular", "granular"))
     a = ap.parse_args()
     os.makedirs(a.out_dir, exist_ok=True)
     runs, fits = load_sweep(a.sweep_dir)
@@ -250,6 +288,7 @@ def main():
     versus_I(runs, fits, "z", "z_err", "coordination number z", "fig14_z_vs_I.png", a.out_dir)
     force_distributions(runs, static_runs, a.out_dir)
     versus_I(runs, fits, "F12", None, "fabric F12", "fig16_F12_vs_I.png", a.out_dir)
+    crystal(a.static_dir, static_runs, a.out_dir, a.granular)
     for p in drawn:
         print("drew", os.path.relpath(p))
     for s in skipped:
