@@ -46,6 +46,15 @@ Configuration snapshot(const Engine& e, unsigned long long seed) {
   return c;
 }
 
+std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int threads) {
+  EngineOptions eo;
+  eo.dt = dt > 0 ? dt : default_dt(c.contact);
+  eo.threads = threads;
+  auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
+  if (c.has_dynamics) e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
+  return e;
+}
+
 void write_configuration(const std::string& path, const Configuration& c) {
   std::ostringstream o;
   o << "# frictionless granular configuration v1 (numbers are C99 hex floats: exact restart)\n";

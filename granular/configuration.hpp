@@ -6,6 +6,7 @@
 // - LAMMPS data files (atom_style sphere, triclinic box with xy tilt, Velocities section), read
 //   and written, so LAMMPS and OVITO can open our states and we can open theirs.
 // - Extended XYZ trajectories (OVITO), one frame per call.
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -33,6 +34,10 @@ struct Configuration {
 Configuration snapshot(const Engine& e, unsigned long long seed);
 void write_configuration(const std::string& path, const Configuration& c);
 Configuration read_configuration(const std::string& path);  // throws std::runtime_error with the reason
+
+// Engine continuing a configuration of our format exactly (forces, accelerations, cell rates and
+// stress restored), with time step dt (0: the material's default_dt) and OpenMP threads.
+std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt = 0, int threads = 1);
 
 void write_lammps_data(const std::string& path, const Configuration& c);
 Configuration read_lammps_data(const std::string& path);

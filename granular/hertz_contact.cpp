@@ -91,4 +91,6 @@ double zeta_for_restitution(double e_N, DampingConvention conv, double kappa) {
   return 0.5 * (lo + hi);
 }
 
+double default_dt(const HertzContact& c) { return c.contact_period(10.0) / 40.0; }
+
 }  // namespace fl::granular

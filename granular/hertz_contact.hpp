@@ -55,4 +55,8 @@ CollisionResult collide(const HertzContact& c, double v0 = 1.0);
 // zeta giving a requested e_N in (0, 1) for the convention (bisection on collide()).
 double zeta_for_restitution(double e_N, DampingConvention conv, double kappa = 8.4e3);
 
+// Default time step: 1/40 of the linearised contact period at a contact force of 10 P a^2
+// (docs/granular.md, time step study).
+double default_dt(const HertzContact& c);
+
 }  // namespace fl::granular

@@ -175,17 +175,6 @@ std::unique_ptr<Engine> engine_from(const std::string& path, const HertzContact*
   return e;
 }
 
-// Engine continuing a configuration of our format exactly (forces, accelerations, cell rates), with
-// the time step dt (0: the material's default) and OpenMP threads.
-std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int threads) {
-  EngineOptions eo;
-  eo.dt = dt > 0 ? dt : default_dt(c.contact);
-  eo.threads = threads;
-  auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
-  if (c.has_dynamics) e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
-  return e;
-}
-
 // Runs job(i) for i in [0, n) on `jobs` threads (0: all cores); the first exception is rethrown
 // with the job's label.
 void parallel_jobs(std::size_t n, long jobs, const std::function<void(std::size_t)>& job,

@@ -56,8 +56,6 @@ std::vector<Vec3> random_gas(std::size_t N, double phi0, std::mt19937_64& rng, d
   return r;
 }
 
-double default_dt(const HertzContact& c) { return c.contact_period(10.0) / 40.0; }
-
 PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(const Engine&, const EquilibriumState&)>& progress,
                           const std::function<void(const Engine&)>& sample, long sample_interval) {
   auto t0 = std::chrono::steady_clock::now();

@@ -28,9 +28,6 @@ EquilibriumState equilibrium(const Engine& e, const EquilibriumTolerances& tol);
 // Random sequential placement of N non-overlapping unit spheres in a cube at solid fraction phi0.
 std::vector<Vec3> random_gas(std::size_t N, double phi0, std::mt19937_64& rng, double& L);
 
-// Default time step: 1/40 of the linearised contact period at a contact force of 10 P a^2.
-double default_dt(const HertzContact& c);
-
 struct PrepareOptions {
   std::size_t N = 256;
   unsigned long long seed = 1;

@@ -24,13 +24,7 @@ const Configuration& pack(std::size_t N) {
   return cache[N];
 }
 const Configuration& pack256() { return pack(256); }
-std::unique_ptr<Engine> engine_of(const Configuration& c) {
-  EngineOptions eo;
-  eo.dt = default_dt(c.contact);
-  auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
-  e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
-  return e;
-}
+std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 }  // namespace
 
 TEST_CASE("procedure D at I = 0.1, N = 500: steady state, sigma_22 = P, physical mu and Phi") {

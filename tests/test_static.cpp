@@ -19,13 +19,7 @@ Configuration pack(std::size_t N, unsigned long long seed) {
   REQUIRE(r.eq.reached);
   return snapshot(*r.engine, seed);
 }
-std::unique_ptr<Engine> engine_of(const Configuration& c) {
-  EngineOptions eo;
-  eo.dt = default_dt(c.contact);
-  auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
-  e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
-  return e;
-}
+std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 
 // The CI check of the issue, for one seed: every recorded tau is an equilibrium with the
 // procedure-O tolerances, mu_stat lies in broad physical bounds, Phi stays near Phi_iso.
