@@ -494,7 +494,13 @@ int main(int argc, char** argv) {
                 o.profile_series = pn.str();
               }
             }
-            res[i] = procedure_d(*e, o, c.seed).j;
+            char tag[48];
+            std::snprintf(tag, sizeof tag, "[sweep I = %g] ", Is[i]);
+            auto prog = [&, tag = std::string(tag)](const std::string& m) {
+              std::lock_guard<std::mutex> lk(mtx);
+              std::fprintf(stderr, "%s%s\n", tag.c_str(), m.c_str());
+            };
+            res[i] = procedure_d(*e, o, c.seed, {}, -1, prog).j;
             std::lock_guard<std::mutex> lk(mtx);
             std::fprintf(stderr, "[sweep] I = %g done\n", Is[i]);
           },
