@@ -407,33 +407,50 @@ int main(int argc, char** argv) {
       else {
         out["runs"] = json::array();
         for (auto& r : res) out["runs"].push_back(r.j);
-        // per size: mean, standard deviation (Table IV's Delta mu_stat) and standard error
-        std::map<long, fl::RunningStats> byN, phiN;
-        for (auto& r : res) {
-          byN[r.j["N"].get<long>()].add(r.j["mu_stat"].get<double>());
-          phiN[r.j["N"].get<long>()].add(r.j["phi_at_tau_max"].get<double>());
-        }
-        std::vector<double> Ns, ys, es;
-        bool all_replicated = true;
-        out["by_N"] = json::array();
-        for (auto& [n, rs] : byN) {
-          const double sd = rs.count() > 1 ? rs.stddev() : NAN;
-          out["by_N"].push_back({{"N", n}, {"samples", rs.count()}, {"mu_stat_mean", rs.mean()},
-                                 {"mu_stat_std", number_or_null(sd)},
-                                 {"mu_stat_sem", number_or_null(sd / std::sqrt(double(rs.count())))},
-                                 {"phi_at_tau_max_mean", phiN[n].mean()}});
-          Ns.push_back(double(n));
-          ys.push_back(rs.mean());
-          es.push_back(sd / std::sqrt(double(rs.count())));
-          all_replicated = all_replicated && rs.count() > 1 && sd > 0;
-        }
-        if (Ns.size() >= 2 && all_replicated) {
-          // paper Eq. 13: mu_stat = mu_inf + d N^{-1/2}, weighted by the standard errors of the means
-          const fl::FitResult f = fl::fit_inverse_sqrt(Ns, ys, es);
-          out["fit"] = {{"mu_inf", f.params[0]}, {"mu_inf_err", f.errors[0]}, {"d", f.params[1]},
-                        {"d_err", f.errors[1]}, {"chi2", f.chi2}, {"dof", f.dof}};
-        } else {
-          out["fit"] = {{"note", "the fit of Eq. 13 needs at least 2 sizes with at least 2 samples each"}};
+        // per size: mean, standard deviation (Table IV's Delta mu_stat) and standard error; with
+        // --bond-order, shear-ordered samples (Appendix: a crystal, another material state) are
+        // left out of by_N and of the fit, and listed in by_N_all with them
+        auto table = [&](bool skip_ordered, json& fit) {
+          std::map<long, fl::RunningStats> byN, phiN;
+          for (auto& r : res) {
+            if (skip_ordered && r.j.value("ordered", false)) continue;
+            byN[r.j["N"].get<long>()].add(r.j["mu_stat"].get<double>());
+            phiN[r.j["N"].get<long>()].add(r.j["phi_at_tau_max"].get<double>());
+          }
+          std::vector<double> Ns, ys, es;
+          bool all_replicated = true;
+          json t = json::array();
+          for (auto& [n, rs] : byN) {
+            const double sd = rs.count() > 1 ? rs.stddev() : NAN;
+            t.push_back({{"N", n}, {"samples", rs.count()}, {"mu_stat_mean", rs.mean()},
+                         {"mu_stat_std", number_or_null(sd)},
+                         {"mu_stat_sem", number_or_null(sd / std::sqrt(double(rs.count())))},
+                         {"phi_at_tau_max_mean", phiN[n].mean()}});
+            Ns.push_back(double(n));
+            ys.push_back(rs.mean());
+            es.push_back(sd / std::sqrt(double(rs.count())));
+            all_replicated = all_replicated && rs.count() > 1 && sd > 0;
+          }
+          if (Ns.size() >= 2 && all_replicated) {
+            // paper Eq. 13: mu_stat = mu_inf + d N^{-1/2}, weighted by the standard errors of the means
+            const fl::FitResult f = fl::fit_inverse_sqrt(Ns, ys, es);
+            fit = {{"mu_inf", f.params[0]}, {"mu_inf_err", f.errors[0]}, {"d", f.params[1]},
+                   {"d_err", f.errors[1]}, {"chi2", f.chi2}, {"dof", f.dof}, {"sizes", Ns.size()}};
+          } else {
+            fit = {{"note", "the fit of Eq. 13 needs at least 2 sizes with at least 2 samples each"}};
+          }
+          return t;
+        };
+        json fit;
+        out["by_N"] = table(sto.bond_order, fit);
+        out["fit"] = fit;
+        if (sto.bond_order) {
+          json fit_all;
+          out["by_N_all"] = table(false, fit_all);
+          out["fit_all"] = fit_all;
+          long n_ordered = 0;
+          for (auto& r : res) n_ordered += r.j.value("ordered", false) ? 1 : 0;
+          out["ordered_samples_left_out"] = n_ordered;
         }
       }
       if (json_out) std::cout << json_text(out);

@@ -36,19 +36,4 @@ echo "[validate_static] procedure S on ${#packs[@]} pack(s), $jobs at a time"
 # shellcheck disable=SC2086
 "$g" static "${from[@]}" --jobs "$jobs" --bond-order --force-distribution 30 --out-dir "$d" ${STATIC_OPTS:-} \
   --table "$d/S_${tag}.csv" --json > "$d/S_${tag}.json" 2> "$d/S_${tag}.log"
-python3 - "$d/S_${tag}.json" <<'PY' | tee "$d/S_${tag}.txt"
-import json, sys
-j = json.load(open(sys.argv[1]))
-runs = j["runs"] if "runs" in j else [j]
-print("%6s %8s %5s %8s %9s %9s %9s %6s %7s %10s %8s" % ("N", "kappa", "seed", "mu_stat", "phi_iso", "phi_max", "gamma_max",
-      "z_max", "ordered", "steps", "wall_s"))
-for r in runs:
-    bo = r.get("bond_order_tau_max", {})
-    print("%6d %8.3g %5d %8.3f %9.5f %9.5f %9.4f %6.3f %7s %10d %8.0f" % (r["N"], r["kappa"], r["seed"], r["mu_stat"],
-          r["phi_iso"], r["phi_at_tau_max"], r["gamma_at_tau_max"], r["z_at_tau_max"], bo.get("ordered", "-"),
-          r["steps"], r["wall_s"]))
-for b in j.get("by_N", []):
-    print("N = %d: <mu_stat> = %.4f, std %s, sem %s (%d samples), <phi at tau_max> = %.5f" % (b["N"], b["mu_stat_mean"],
-          b["mu_stat_std"], b["mu_stat_sem"], b["samples"], b["phi_at_tau_max_mean"]))
-if "fit" in j: print("fit of Eq. 13:", json.dumps(j["fit"]))
-PY
+python3 "$here/scripts/static_summary.py" "$d/S_${tag}.json" | tee "$d/S_${tag}.txt"
