@@ -15,7 +15,7 @@ specs=("$@")
 [ ${#specs[@]} -eq 0 ] && specs=(256:4 500:4)
 tag="$(printf '%s_' "${specs[@]}" | tr ':' 'x')"
 tag="${tag%_}"
-jobs="$(nproc)"
+jobs="${JOBS:-$(nproc)}"
 packs=()
 prep_cmds=()
 for spec in "${specs[@]}"; do
