@@ -313,7 +313,8 @@ int main(int argc, char** argv) {
   st->add_option("--tau-step", sto.tau_step, "shear stress increment delta tau [P]")->capture_default_str();
   st->add_option("--tau-limit", sto.tau_limit, "stop once this tau [P] is in equilibrium (mu_stat is then a lower bound)")
       ->capture_default_str();
-  st->add_option("--budget", sto.step_budget, "steps allowed at each tau before it counts as failed (paper: 5e7)")
+  double st_budget = double(sto.step_budget);  // a double so that 5e7 is accepted
+  st->add_option("--budget", st_budget, "steps allowed at each tau before it counts as failed (paper: 5e7)")
       ->capture_default_str();
   st->add_option("--check-interval", sto.check_interval, "steps between equilibrium tests")->capture_default_str();
   st->add_option("--force-tol", sto.tol.force, "equilibrium: max net force on a grain [P a^2]")->capture_default_str();
@@ -374,6 +375,9 @@ int main(int argc, char** argv) {
     }
     if (*st) {
       if (!st_out.empty() && st_from.size() != 1) throw std::invalid_argument("--out needs exactly one --from");
+      if (!(st_budget >= 1 && st_budget <= 1e15) || st_budget != std::floor(st_budget))
+        throw std::invalid_argument("--budget must be a whole number of steps >= 1");
+      sto.step_budget = static_cast<long>(st_budget);
       check_static_options(sto);
       std::vector<Configuration> cfgs;
       for (const auto& f : st_from) cfgs.push_back(read_configuration(f));

@@ -53,6 +53,7 @@ granular_cli_fails("negative kappa is an error" "material.kappa" prepare --kappa
 granular_cli_fails("a missing file is an error" "cannot read" analyze /nonexistent.cfg)
 granular_cli_fails("collide reports a sticking pair" "sticks" collide --zeta 0.98 --damping-convention tangent)
 granular_cli_fails("shear needs --from or --resume" "exactly one of --from or --resume" shear --I 0.1)
+granular_cli_fails("static rejects a fractional budget" "--budget must be a whole number" static --from ${CMAKE_CURRENT_SOURCE_DIR}/data/none.cfg --budget 2.5)
 granular_cli_fails("static rejects a negative tau step" "--tau-step must be > 0" static --from ${CMAKE_CURRENT_SOURCE_DIR}/data/none.cfg --tau-step -1)
 add_test(NAME "granular cli: prepare, shear, sweep and static print the contract JSON keys"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
