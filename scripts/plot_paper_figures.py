@@ -46,6 +46,17 @@ def load_sweep(sweep_dir):
     return sorted(runs, key=lambda r: r["I"]), fits
 
 
+# the paper's Table III (N = 1372, kappa1) and its fits (N = 4000, kappa1; Tables V, VI)
+PAPER_TABLE3 = {"mu": {3.2e-4: 0.1209, 3.2e-3: 0.1457, 3.2e-2: 0.2123},
+                "phi": {3.2e-4: 0.6365, 3.2e-3: 0.6322, 3.2e-2: 0.6197}}
+PAPER_FIT = {"mu": lambda x: 0.101 + 0.40 * x ** 0.38, "phi": lambda x: 1.0 / (1.0 / 0.6398 + 0.1786 * x ** 0.39)}
+
+
+def controlled(r):
+    """False where the sigma_22 control failed (mean sigma_22 off P by more than 5 %): not plotted as data."""
+    return r.get("sigma22") is None or abs(r["sigma22"] - 1.0) < 0.05
+
+
 def versus_I(runs, fits, key, err, ylabel, name, out_dir, logy=False, fit=None, title=""):
     groups = {}
     for r in runs:
@@ -59,11 +70,22 @@ def versus_I(runs, fits, key, err, ylabel, name, out_dir, logy=False, fit=None, 
         I = [r["I"] for r in rs]
         y = [r[key] for r in rs]
         e = [r[err] if err and r.get(err) is not None else 0 for r in rs]
-        ax.errorbar(I, y, yerr=e, fmt="o", ms=4, capsize=2, label="ours, N = %d, kappa = %.2g" % (N, kappa))
+        ok = [controlled(r) for r in rs]
+        ax.errorbar([x for x, k in zip(I, ok) if k], [v for v, k in zip(y, ok) if k],
+                    yerr=[v for v, k in zip(e, ok) if k], fmt="o", ms=4, capsize=2,
+                    label="ours, N = %d, kappa = %.2g" % (N, kappa))
+        if not all(ok):
+            ax.plot([x for x, k in zip(I, ok) if not k], [v for v, k in zip(y, ok) if not k], "x", color="r",
+                    label="sigma22 control failed (excluded)")
         fp = fits.get((N, kappa), {})
         if fit and all(k in fp for k in fit[0]):
             xs = [10 ** (math.log10(min(I)) + k * (math.log10(max(I)) - math.log10(min(I))) / 100) for k in range(101)]
             ax.plot(xs, [fit[1](fp, x) for x in xs], "-", lw=1, label="fit on I <= 0.01 (%s)" % fit[2])
+    if key in PAPER_TABLE3:
+        t = PAPER_TABLE3[key]
+        ax.plot(list(t), list(t.values()), "s", mfc="none", color="gray", label="paper Table III (N = 1372)")
+        xs = [10 ** (-5 + 4 * k / 100) for k in range(101)]
+        ax.plot(xs, [PAPER_FIT[key](x) for x in xs], "--", color="gray", lw=0.8, label="paper fit (N = 4000)")
     ax.set_xscale("log")
     if logy:
         ax.set_yscale("log")
@@ -132,7 +154,13 @@ def size_series(sweep_dir, runs, out_dir):
         return []
     I0 = pts[0]["I"]
     pts += [r for r in runs if abs(r["I"] - I0) < 1e-12 * I0 + 1e-15 and r["kappa"] == pts[0]["kappa"]]
-    pts.sort(key=lambda r: r["N"])
+    bad = [r["N"] for r in pts if not controlled(r)]
+    pts = sorted([r for r in pts if controlled(r)], key=lambda r: r["N"])
+    if bad:
+        skipped.append("size series points N = %s (sigma22 control failed)" % bad)
+    if len(pts) < 2:
+        skipped.append("fig06/fig08 (fewer than 2 sizes with a working sigma22 control)")
+        return pts
     for key, name, lab in (("mu_rel_fluct", "fig06_dmu_vs_N.png", "Delta mu / mu*"),
                            ("phi_rel_fluct", "fig08_dphi_vs_N.png", "Delta Phi / Phi")):
         fig, ax = plt.subplots(figsize=(5.5, 4))
@@ -152,7 +180,11 @@ def size_series(sweep_dir, runs, out_dir):
 def static_figures(static_dir, sweep_fits, size_pts, out_dir):
     runs = []
     for f in glob.glob(os.path.join(static_dir, "S_*.json")):
-        j = json.load(open(f))
+        try:
+            j = json.load(open(f))
+        except ValueError:
+            skipped.append("%s (not a complete JSON file: a run in progress?)" % f)
+            continue
         runs += j["runs"] if "runs" in j else [j]
     if not runs:
         skipped.append("fig09/fig10 (no static runs)")
