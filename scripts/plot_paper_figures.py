@@ -146,18 +146,25 @@ def profiles(sweep_dir, out_dir):
 
 
 def size_series(sweep_dir, runs, out_dir):
-    pts = []
+    """Figs. 6 and 8 from size_N*_I*.json plus the sweep run at the same I; of several I, the one
+    with the most sizes where the sigma_22 control held."""
+    groups = {}
     for f in glob.glob(os.path.join(sweep_dir, "size_N*_I*.json")):
-        pts.append(json.load(open(f)))
-    if not pts:
+        try:
+            r = json.load(open(f))
+        except ValueError:
+            continue
+        groups.setdefault((r["I"], r["kappa"]), []).append(r)
+    if not groups:
         skipped.append("fig06/fig08 (no size_N*_I*.json)")
         return []
-    I0 = pts[0]["I"]
-    pts += [r for r in runs if abs(r["I"] - I0) < 1e-12 * I0 + 1e-15 and r["kappa"] == pts[0]["kappa"]]
-    bad = [r["N"] for r in pts if not controlled(r)]
-    pts = sorted([r for r in pts if controlled(r)], key=lambda r: r["N"])
-    if bad:
-        skipped.append("size series points N = %s (sigma22 control failed)" % bad)
+    for (I0, kappa), pts in groups.items():
+        pts += [r for r in runs if abs(r["I"] - I0) < 1e-9 * I0 and r["kappa"] == kappa]
+        bad = sorted(r["N"] for r in pts if not controlled(r))
+        if bad:
+            skipped.append("size series I = %g: N = %s (sigma22 control failed)" % (I0, bad))
+    I0, kappa = max(groups, key=lambda k: sum(1 for r in groups[k] if controlled(r)))
+    pts = sorted([r for r in groups[(I0, kappa)] if controlled(r)], key=lambda r: r["N"])
     if len(pts) < 2:
         skipped.append("fig06/fig08 (fewer than 2 sizes with a working sigma22 control)")
         return pts
@@ -239,12 +246,13 @@ def force_distributions(runs, static_runs, out_dir):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     n = 0
     for r in runs:
-        if "pf" in r:
+        if "pf" in r and controlled(r):
             w = r["pf_bin_width"]
             ax.semilogy([(k + 0.5) * w for k in range(len(r["pf"]))], [max(p, 1e-6) for p in r["pf"]], ".-",
                         label="D, I = %.2g" % r["I"])
             n += 1
-    for r in static_runs[:1]:
+    disordered = sorted((r for r in static_runs if not r.get("ordered", False)), key=lambda r: -r["N"])
+    for r in disordered[:1]:  # the largest disordered S sample
         if "pf_at_tau_max" in r:
             w = r["pf_bin_width"]
             ax.semilogy([(k + 0.5) * w for k in range(len(r["pf_at_tau_max"]))],
