@@ -198,13 +198,18 @@ def static_figures(static_dir, sweep_fits, size_pts, out_dir):
         return runs
     byN = {}
     for r in runs:
-        byN.setdefault(r["N"], []).append(r["mu_stat"])
+        if not r.get("ordered", False):  # shear-ordered samples (Appendix) are another material state
+            byN.setdefault(r["N"], []).append(r["mu_stat"])
     Ns = sorted(byN)
     mean = [sum(byN[n]) / len(byN[n]) for n in Ns]
     sd = [math.sqrt(sum((x - m) ** 2 for x in byN[n]) / (len(byN[n]) - 1)) if len(byN[n]) > 1 else 0
           for n, m in zip(Ns, mean)]
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    ax.errorbar(Ns, mean, yerr=sd, fmt="o", capsize=3, label="ours: <mu_stat> +- std (procedure S)")
+    ax.errorbar(Ns, mean, yerr=sd, fmt="o", capsize=3, label="ours: <mu_stat> +- std (procedure S, disordered)")
+    ordered = [r for r in runs if r.get("ordered", False)]
+    if ordered:
+        ax.plot([r["N"] for r in ordered], [r["mu_stat"] for r in ordered], "^", color="C3",
+                label="ours: shear-ordered samples (left out)")
     paper = {256: (0.246, 0.022), 500: (0.210, 0.007), 1372: (0.169, 0.004), 2048: (0.154, 0.004),
              2916: (0.145, 0.007), 4000: (0.136, 0.007), 8788: (0.122, 0.005)}
     ax.errorbar(list(paper), [v[0] for v in paper.values()], yerr=[v[1] for v in paper.values()], fmt="s", mfc="none",
