@@ -231,18 +231,24 @@ def static_figures(static_dir, sweep_fits, size_pts, out_dir):
     save(fig, out_dir, "fig09_mu_stat_vs_N.png")
     tables = glob.glob(os.path.join(static_dir, "S_*.csv"))
     if tables:
-        fig, ax = plt.subplots(figsize=(6, 4.2))
+        ordered = {(r["seed"], r["N"]) for r in runs if r.get("ordered", False)}
+        fig, axs = plt.subplots(1, 2 if ordered else 1, figsize=(11 if ordered else 6, 4.2), squeeze=False)
         for t in tables:
             c = read_columns(t)
             keys = sorted(set(zip(c["sample"], c["N"])))
             for seed, N in keys:
                 idx = [i for i in range(len(c["tau"])) if c["sample"][i] == seed and c["N"][i] == N]
+                ax = axs[0, 1] if (int(seed), int(N)) in ordered else axs[0, 0]
                 ax.plot([c["tau"][i] for i in idx], [c["phi"][i] for i in idx], ".-", lw=0.8,
                         label="N = %d, seed %d" % (N, seed))
-        ax.set_xlabel("tau / P")
-        ax.set_ylabel("Phi")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=6, ncol=2)
+        axs[0, 0].set_title("disordered samples", fontsize=9)
+        if ordered:
+            axs[0, 1].set_title("shear-ordered samples (Appendix)", fontsize=9)
+        for ax in axs[0]:
+            ax.set_xlabel("tau / P")
+            ax.set_ylabel("Phi")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=6, ncol=2)
         save(fig, out_dir, "fig10_phi_vs_tau.png")
     return runs
 
