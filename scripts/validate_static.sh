@@ -4,7 +4,7 @@
 # Usage: scripts/validate_static.sh [N:samples ...]   (default: 256:4 500:4)
 # Samples alternate between kappa2 = 8.4e3 and kappa1 = 3.9e4, as Table IV aggregates both.
 # Extra options for `granular static` via STATIC_OPTS (e.g. STATIC_OPTS="--budget 8000000");
-# output directory via OUT (default docs/data/static). N = 256 and 500, 4 samples each: ~25 min on 2 cores.
+# output directory via OUT (default docs/data/static); parallel runs via JOBS (default: all cores). N = 256 and 500, 4 samples each: 32 min on 2 cores (measured).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$here/scripts/setup.sh" "$here/build" >/dev/null
