@@ -6,13 +6,13 @@
 
 namespace fl::granular {
 
-PackingStats analyze(const Engine& e) {
+PackingStats analyze(const Engine& e) { return analyze(e, e.contacts()); }
+
+PackingStats analyze(const Engine& e, const std::vector<Engine::ContactRecord>& cs) {
   PackingStats st;
   const std::size_t n = e.size();
   st.N = n;
-  const auto cs = e.contacts();
   std::vector<int> deg(n, 0);
-  std::vector<char> alive;
   std::size_t carrying = 0;
   double fsum = 0;
   for (const auto& c : cs) {
@@ -54,7 +54,7 @@ PackingStats analyze(const Engine& e) {
   st.rattler_fraction = double(st.rattlers) / n;
   st.max_force_residual = e.max_force_residual();
   st.kinetic_energy_per_grain = e.kinetic_energy() / n;
-  st.sigma = e.compute_stress(&st.sigma_contact);
+  st.sigma = e.compute_stress(cs, &st.sigma_contact);
   st.pressure = st.sigma.trace() / 3.0;
   return st;
 }
@@ -146,6 +146,11 @@ BondOrder bond_order(const Engine& e, double rc) {
   bo.fcc_fraction = double(fcc) / n;
   bo.hcp_fraction = double(hcp) / n;
   return bo;
+}
+
+json bond_order_summary(const BondOrder& bo) {
+  return {{"Q4", bo.mean_Q4}, {"Q6", bo.mean_Q6}, {"fcc_fraction", bo.fcc_fraction},
+          {"hcp_fraction", bo.hcp_fraction}, {"ordered", bo.ordered()}};
 }
 
 }  // namespace fl::granular

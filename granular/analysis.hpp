@@ -5,6 +5,7 @@
 // frictionless spheres.
 #include <vector>
 
+#include "common/io.hpp"
 #include "engine.hpp"
 
 namespace fl::granular {
@@ -20,6 +21,8 @@ struct PackingStats {
 };
 
 PackingStats analyze(const Engine& e);
+// The same from e.contacts() already at hand (one walk of the neighbour list serves every measurement).
+PackingStats analyze(const Engine& e, const std::vector<Engine::ContactRecord>& contacts);
 
 // Fabric tensor F = <n (x) n> over the force-carrying contacts (paper Eq. 17) and their mean force.
 struct Fabric {
@@ -43,7 +46,12 @@ namespace fl::granular {
 struct BondOrder {
   std::vector<double> Q4, Q6;
   double mean_Q4 = 0, mean_Q6 = 0, fcc_fraction = 0, hcp_fraction = 0;
+  // A sample counts as shear-ordered (a crystal) when over 30 % of its grains are fcc- or hcp-like
+  // (RCP states: 12-16 %, docs/validation.md).
+  bool ordered() const { return fcc_fraction + hcp_fraction > 0.3; }
 };
 BondOrder bond_order(const Engine& e, double rc = 1.2);
+// The JSON keys of every command that reports bond order: Q4, Q6, fcc_fraction, hcp_fraction, ordered.
+json bond_order_summary(const BondOrder& bo);
 
 }  // namespace fl::granular

@@ -52,15 +52,10 @@ void Engine::restore(double time, long steps, const double erate[3], double gdot
   if (forces && forces->size() == s_.size()) {
     // the forces of the last step (evaluated with the predicted velocities): exact continuation
     f_ = *forces;
-    if (accelerations && accelerations->size() == s_.size()) {
+    if (accelerations && accelerations->size() == s_.size())
       a_ = *accelerations;  // as computed at the end of the last step (before the control update)
-    } else {
-      const double e1 = erate_[0], e2 = erate_[1], e3 = erate_[2], gd = gdot_;
-      for (std::size_t i = 0; i < s_.size(); ++i) {
-        const Vec3& v = u_[i];
-        a_[i] = {f_[i].x - (e1 * v.x + gd * v.y), f_[i].y - e2 * v.y, f_[i].z - e3 * v.z};
-      }
-    }
+    else
+      accelerations_from_forces();
   } else {
     refresh_forces();
     stress_ = stress;
@@ -243,13 +238,19 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
   overlapping_pairs_ = static_cast<long>(S[6]);
 }
 
-void Engine::refresh_forces() {
-  compute_forces(u_);
+// m a = F - m G u (SLLOD) from the current forces and peculiar velocities, outside the step's
+// fused loop (restarts, refresh_forces).
+void Engine::accelerations_from_forces() {
   const double e1 = erate_[0], e2 = erate_[1], e3 = erate_[2], gd = gdot_;
   for (std::size_t i = 0; i < s_.size(); ++i) {
     const Vec3& v = u_[i];
     a_[i] = {f_[i].x - (e1 * v.x + gd * v.y), f_[i].y - e2 * v.y, f_[i].z - e3 * v.z};
   }
+}
+
+void Engine::refresh_forces() {
+  compute_forces(u_);
+  accelerations_from_forces();
   stress_ = compute_stress();
 }
 
@@ -354,9 +355,11 @@ void Engine::step() {
   }
 }
 
-Mat3 Engine::compute_stress(Mat3* contact_part) const {
+Mat3 Engine::compute_stress(Mat3* contact_part) const { return compute_stress(contacts(), contact_part); }
+
+Mat3 Engine::compute_stress(const std::vector<ContactRecord>& cs, Mat3* contact_part) const {
   Mat3 S = Mat3::Zero(), K = Mat3::Zero();
-  for (const auto& c : contacts()) {
+  for (const auto& c : cs) {
     Eigen::Vector3d nn(c.n.x, c.n.y, c.n.z);
     S += c.force * (1.0 - c.overlap) * nn * nn.transpose();
   }

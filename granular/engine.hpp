@@ -92,6 +92,8 @@ public:
   // Contacts (pairs with overlap > 0): i, j, normal force (elastic + viscous), overlap.
   struct ContactRecord { int i, j; double force, overlap; Vec3 n; };
   std::vector<ContactRecord> contacts() const;
+  // compute_stress from contacts() already at hand (saves walking the neighbour list again).
+  Mat3 compute_stress(const std::vector<ContactRecord>& contacts, Mat3* contact_part = nullptr) const;
   Vec3 real_position(std::size_t i) const { return cell_.to_real(s_[i]); }
   // Original index (order of the input) of each grain in engine order.
   const std::vector<long>& ids() const { return id_; }
@@ -102,6 +104,7 @@ public:
 
 private:
   void compute_forces(const std::vector<Vec3>& u_for_damping);
+  void accelerations_from_forces();
   void update_cell(double dt);
   void maybe_rebuild(double max_disp2);
   void rebuild();

@@ -175,6 +175,14 @@ std::unique_ptr<Engine> engine_from(const std::string& path, const HertzContact*
   return e;
 }
 
+// "a,b,c" -> {a, b, c} (std::stod's errors for items that are not numbers).
+std::vector<double> comma_list(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) v.push_back(std::stod(item));
+  return v;
+}
+
 // Runs job(i) for i in [0, n) on `jobs` threads (0: all cores); the first exception is rethrown
 // with the job's label.
 void parallel_jobs(std::size_t n, long jobs, const std::function<void(std::size_t)>& job,
@@ -476,24 +484,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*sw) {
-      std::vector<double> Is;
-      {
-        std::stringstream ss(sw_list);
-        std::string item;
-        while (std::getline(ss, item, ',')) {
-          const double v = std::stod(item);
-          if (!(v > 0)) throw std::invalid_argument("--I: values must be > 0");
-          Is.push_back(v);
-        }
-      }
-      std::vector<double> strains;
-      {
-        std::stringstream ss(sw_strain);
-        std::string item;
-        while (std::getline(ss, item, ',')) strains.push_back(std::stod(item));
-        if (strains.size() == 1) strains.assign(Is.size(), strains[0]);
-        if (strains.size() != Is.size()) throw std::invalid_argument("--strain: give one value or one per --I value");
-      }
+      const std::vector<double> Is = comma_list(sw_list);
+      for (double v : Is)
+        if (!(v > 0)) throw std::invalid_argument("--I: values must be > 0");
+      std::vector<double> strains = comma_list(sw_strain);
+      if (strains.size() == 1) strains.assign(Is.size(), strains[0]);
+      if (strains.size() != Is.size()) throw std::invalid_argument("--strain: give one value or one per --I value");
       Configuration c = read_configuration(sw_from);
       std::vector<json> res(Is.size());
       std::mutex mtx;
@@ -598,11 +594,13 @@ int main(int argc, char** argv) {
       EngineOptions eo;
       bool lmp = false;
       auto e = engine_from(a_file, &m, ctl, eo, &lmp);
-      PackingStats st = analyze(*e);
+      const auto cs = e->contacts();
+      PackingStats st = analyze(*e, cs);
+      const BondOrder bo = a_bond ? bond_order(*e) : BondOrder{};
       if (!a_contacts.empty()) {
         CsvWriter w(a_contacts, {{"i", "1"}, {"j", "1"}, {"x1_i", "a"}, {"x2_i", "a"}, {"x3_i", "a"}, {"x1_j", "a"},
                                  {"x2_j", "a"}, {"x3_j", "a"}, {"force", "P a^2"}, {"overlap", "a"}});
-        for (const auto& c : e->contacts()) {
+        for (const auto& c : cs) {
           const Vec3 ri = e->cell().to_real({wrap01(e->scaled()[c.i].x), wrap01(e->scaled()[c.i].y), wrap01(e->scaled()[c.i].z)});
           // the partner as seen from i (minimum image), so that the segment has the contact's length
           const Vec3 rj{ri.x + c.n.x * (1 - c.overlap), ri.y + c.n.y * (1 - c.overlap), ri.z + c.n.z * (1 - c.overlap)};
@@ -611,11 +609,9 @@ int main(int argc, char** argv) {
       }
       if (!a_grains.empty()) {
         std::vector<int> deg(e->size(), 0);
-        for (const auto& c : e->contacts()) if (c.force > 0) { ++deg[c.i]; ++deg[c.j]; }
+        for (const auto& c : cs) if (c.force > 0) { ++deg[c.i]; ++deg[c.j]; }
         std::vector<Column> cols{{"x1", "a"}, {"x2", "a"}, {"x3", "a"}, {"contacts", "1"}, {"rattler", "0/1"}};
-        BondOrder bo;
         if (a_bond) {
-          bo = bond_order(*e);
           cols.push_back({"Q4", "1"});
           cols.push_back({"Q6", "1"});
         }
@@ -633,11 +629,7 @@ int main(int argc, char** argv) {
              {"sigma_contact", mat_json(st.sigma_contact)}, {"pressure", st.pressure},
              {"mu", std::abs(st.sigma(0, 1)) / st.sigma(1, 1)}, {"max_force_residual", st.max_force_residual},
              {"kinetic_energy_per_grain", st.kinetic_energy_per_grain}, {"gamma", e->cell().gamma()}};
-      if (a_bond) {
-        BondOrder bo = bond_order(*e);
-        j["Q4"] = bo.mean_Q4; j["Q6"] = bo.mean_Q6; j["fcc_fraction"] = bo.fcc_fraction; j["hcp_fraction"] = bo.hcp_fraction;
-        j["ordered"] = bo.fcc_fraction + bo.hcp_fraction > 0.3;
-      }
+      if (a_bond) j.update(bond_order_summary(bo));
       if (json_out) std::cout << json_text(j);
       else std::cout << j.dump(2) << "\n";
       return 0;

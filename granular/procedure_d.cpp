@@ -26,17 +26,17 @@ Sample take_sample(const Engine& e, double strain, int profile_slices, std::vect
   Sample q{};
   q.strain = strain;
   q.t = e.time();
+  const auto cs = e.contacts();  // one walk of the list for the stress, z, rattlers, fabric and p(f)
+  const PackingStats ps = analyze(e, cs);
   // the stress of the step (as the sigma_22 control saw it), or recomputed when no control needs it
-  const Mat3 st = e.stress_every_step() ? e.stress() : e.compute_stress();
+  const Mat3 st = e.stress_every_step() ? e.stress() : ps.sigma;
   q.s11 = st(0, 0); q.s22 = st(1, 1); q.s33 = st(2, 2); q.s12 = st(0, 1); q.s13 = st(0, 2); q.s23 = st(1, 2);
   q.phi = e.solid_fraction();
   q.de = e.kinetic_energy() / e.size();
-  PackingStats ps = analyze(e);
   q.z = ps.z;
   q.rattlers = ps.rattler_fraction;
   q.p0 = ps.no_contact_fraction;
   // fabric F = <n (x) n> over force-carrying contacts (paper Eq. 17)
-  const auto cs = e.contacts();
   const Fabric fb = fabric(cs);
   const Mat3& F = fb.F;
   q.F12 = F(0, 1); q.F11_F22 = F(0, 0) - F(1, 1); q.F33 = F(2, 2) - 1.0 / 3.0; q.F13 = F(0, 2); q.F23 = F(1, 2);
@@ -268,12 +268,7 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
     j["pf_bin_width"] = 6.0 / o.force_bins;
     j["pf"] = avg;
   }
-  if (o.bond_order) {
-    BondOrder bo = bond_order(e);
-    j["Q4"] = bo.mean_Q4; j["Q6"] = bo.mean_Q6;
-    j["fcc_fraction"] = bo.fcc_fraction; j["hcp_fraction"] = bo.hcp_fraction;
-    j["ordered"] = bo.fcc_fraction + bo.hcp_fraction > 0.3;
-  }
+  if (o.bond_order) j.update(bond_order_summary(bond_order(e)));
   j["dt"] = dt;
   j["steps"] = e.steps() - step0;
   j["threads"] = e.options().threads;

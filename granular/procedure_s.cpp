@@ -11,18 +11,12 @@ namespace fl::granular {
 
 namespace {
 
-TauRecord record(const Engine& e, double tau, double gamma0, long steps) {
-  const PackingStats ps = analyze(e);
-  const Fabric fb = fabric(e.contacts());
+TauRecord record(const Engine& e, const std::vector<Engine::ContactRecord>& cs, double tau, double gamma0, long steps) {
+  const PackingStats ps = analyze(e, cs);
+  const Fabric fb = fabric(cs);
   const Mat3& st = e.stress();
   return {tau, ps.phi, e.cell().gamma() - gamma0, ps.z, ps.z_backbone, ps.rattler_fraction, fb.F(0, 1),
           st(0, 0), st(1, 1), st(2, 2), st(0, 1), steps, e.time()};
-}
-
-json bond_json(const Engine& e) {
-  const BondOrder bo = bond_order(e);
-  return {{"Q4", bo.mean_Q4}, {"Q6", bo.mean_Q6}, {"fcc_fraction", bo.fcc_fraction},
-          {"hcp_fraction", bo.hcp_fraction}, {"ordered", bo.fcc_fraction + bo.hcp_fraction > 0.3}};
 }
 
 }  // namespace
@@ -63,7 +57,7 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
   StaticResult res;
   json& j = res.j;
   json bond0;
-  if (o.bond_order) bond0 = bond_json(e);
+  if (o.bond_order) bond0 = bond_order_summary(bond_order(e));
   std::vector<double> pf;
   json bond_max;
   bool failed = false;
@@ -106,10 +100,11 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
       failed_strain = e.cell().gamma() - g0;
       break;
     }
-    res.records.push_back(record(e, tau, gamma0, e.steps() - s0));
+    const auto cs = e.contacts();
+    res.records.push_back(record(e, cs, tau, gamma0, e.steps() - s0));
     res.at_max = snapshot(e, seed);
-    if (o.force_bins > 0) pf = force_distribution(e.contacts(), o.force_bins);
-    if (o.bond_order) bond_max = bond_json(e);
+    if (o.force_bins > 0) pf = force_distribution(cs, o.force_bins);
+    if (o.bond_order) bond_max = bond_order_summary(bond_order(e));
     if (progress) {
       const TauRecord& r = res.records.back();
       char b[200];
