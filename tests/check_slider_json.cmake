@@ -3,13 +3,9 @@ execute_process(COMMAND ${SLIDER} --profile sine --periods 6 --json OUTPUT_VARIA
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "slider --json exited with ${rc}")
 endif()
-foreach(key profile H lambda drive V I_s damping friction mu_S mu_D mu_D_stderr height_drift delta_e
-            energy_residual periods method integrator wall_s)
-  string(JSON val ERROR_VARIABLE err GET "${out}" ${key})
-  if(err)
-    message(FATAL_ERROR "key '${key}' missing: ${err}")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/require_json_keys.cmake)
+require_json_keys("${out}" "slider --json" profile H lambda drive V I_s damping friction mu_S mu_D mu_D_stderr
+                  height_drift delta_e energy_residual periods method integrator wall_s)
 string(JSON mu GET "${out}" mu_D)
 string(JSON type TYPE "${out}" mu_D)
 if(NOT type STREQUAL "NUMBER")
