@@ -11,8 +11,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FRICTIONLESS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FRICTIONLESS_TESTS "Build the Catch2 test suite" ON)
+option(FRICTIONLESS_WERROR "Warnings are errors, with -Wshadow (the CI sanitizer build uses it)" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(FRICTIONLESS_WERROR)
+  add_compile_options(-Werror -Wshadow)
+endif()
 if(FRICTIONLESS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -7,8 +7,8 @@ jobs="$(nproc)"
 "$here/scripts/setup.sh" "$here/build"
 (cd "$here/build" && ctest --output-on-failure -j"$jobs")
 if [ "${FRICTIONLESS_SKIP_SANITIZERS:-0}" != 1 ]; then
-  echo "[test] sanitizer build (ASan + UBSan)"
-  "$here/scripts/setup.sh" "$here/build-asan" -DFRICTIONLESS_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  echo "[test] sanitizer build (ASan + UBSan; warnings are errors, with -Wshadow)"
+  "$here/scripts/setup.sh" "$here/build-asan" -DFRICTIONLESS_SANITIZE=ON -DFRICTIONLESS_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
   (cd "$here/build-asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
      ctest --output-on-failure -j"$jobs" -LE slow)
 fi

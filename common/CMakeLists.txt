@@ -1,7 +1,9 @@
 add_library(frictionless_common STATIC
-  fixed_step.cpp sundials_integrator.cpp integrator.cpp run_loop.cpp statistics.cpp io.cpp)
+  fixed_step.cpp sundials_integrator.cpp integrator.cpp run_loop.cpp statistics.cpp io.cpp
+  parallel_jobs.cpp number_list.cpp)
 target_include_directories(frictionless_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(frictionless_common PUBLIC
+find_package(Threads REQUIRED)
+target_link_libraries(frictionless_common PUBLIC Threads::Threads
   Eigen3::Eigen nlohmann_json::nlohmann_json
   SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "root_bracket.hpp"
+#include "velocity_verlet.hpp"
 
 namespace fl {
 
@@ -119,22 +120,47 @@ void VelocityVerlet::on_reset() {
   if (sys_->second_order_dof() == 0 || 2 * sys_->second_order_dof() > n_)
     throw std::invalid_argument("velocity Verlet needs a second-order system (q, v, aux)");
   f1_.resize(n_);
+  vh_.resize(sys_->second_order_dof());
 }
+
+namespace {
+// An OdeSystem y = [q (d), v (d), aux] seen as a mechanical system for the shared scheme
+// (velocity_verlet.hpp); auxiliary components (energy accumulators) by the trapezoidal rule.
+struct FlatMechanicalSystem {
+  OdeSystem& sys;
+  double t;
+  const double* y;        // state at the step start
+  const double* f0;       // derivative at the step start
+  double* yo;             // state at the end (holds v~ between kick_drift and kick)
+  double* f1;             // derivative at the end
+  double* vh;             // v_half (scratch, d)
+  std::size_t d, n;
+  double h = 0;
+  void kick_drift(double hh) {
+    h = hh;
+    const double* a0 = f0 + d;
+    for (std::size_t k = 0; k < d; ++k) {
+      vh[k] = y[d + k] + 0.5 * h * a0[k];
+      yo[k] = y[k] + h * vh[k];
+      yo[d + k] = vh[k] + 0.5 * h * a0[k];  // predictor v~ for velocity-dependent forces
+    }
+    for (std::size_t k = 2 * d; k < n; ++k) yo[k] = y[k];
+  }
+  void forces() { sys.rhs(t + h, yo, f1); }
+  void kick(double hh) {
+    // v' = v_half + h/2 a', written as v + h/2 (a + a') (the same value; the historical rounding)
+    for (std::size_t k = 0; k < d; ++k) yo[d + k] = y[d + k] + 0.5 * hh * (f0[d + k] + f1[d + k]);
+    for (std::size_t k = 2 * d; k < n; ++k) yo[k] = y[k] + 0.5 * hh * (f0[k] + f1[k]);
+  }
+};
+}  // namespace
 
 void VelocityVerlet::step(double t, const double* y, double h, double* y_out) {
   if (!f0_valid_) { sys_->rhs(t, y, f0_.data()); ++stats_.rhs_evals; f0_valid_ = true; }
   const std::size_t d = sys_->second_order_dof();
-  const double* a0 = f0_.data() + d;
-  for (std::size_t k = 0; k < d; ++k) {
-    const double vh = y[d + k] + 0.5 * h * a0[k];
-    y_out[k] = y[k] + h * vh;
-    y_out[d + k] = vh + 0.5 * h * a0[k];  // predictor v(t+h) ~ v_half + h/2 a(t)
-  }
-  for (std::size_t k = 2 * d; k < n_; ++k) y_out[k] = y[k];
-  sys_->rhs(t + h, y_out, f1_.data());
+  FlatMechanicalSystem m{*sys_, t, y, f0_.data(), y_out, f1_.data(), vh_.data(), d, n_};
+  velocity_verlet_step(m, h);
   ++stats_.rhs_evals;
-  for (std::size_t k = 0; k < d; ++k) y_out[d + k] = y[d + k] + 0.5 * h * (a0[k] + f1_[d + k]);
-  for (std::size_t k = 2 * d; k < n_; ++k) y_out[k] = y[k] + 0.5 * h * (f0_[k] + f1_[k]);
 }
 
 void VelocityVerlet::accepted() { f0_.swap(f1_); f0_valid_ = true; }

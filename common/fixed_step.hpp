@@ -35,9 +35,9 @@ protected:
   double theta_lo_ = 0;
 };
 
-// Velocity Verlet for y = [q, v, aux]: v_half = v + dt/2 a(q, v); q' = q + dt v_half;
-// a' = a(q', v_half + dt/2 a) (velocity predictor for dissipative forces); v' = v_half + dt/2 a'.
-// One force evaluation per step (the force at the end is reused at the next start).
+// Velocity Verlet for y = [q, v, aux]: the shared scheme of velocity_verlet.hpp (the one the bead
+// pack runs) on a flat OdeSystem. One force evaluation per step (the force at the end is reused at
+// the next start).
 class VelocityVerlet final : public FixedStepIntegrator {
 public:
   using FixedStepIntegrator::FixedStepIntegrator;
@@ -48,6 +48,7 @@ private:
   void on_reset() override;
   void accepted() override;
   std::vector<double> f1_;  // derivative at the end of the last trial step
+  std::vector<double> vh_;  // half-step velocities (scratch)
 };
 
 class RungeKutta4 final : public FixedStepIntegrator {

@@ -29,20 +29,9 @@ double parse_num(const std::string& tok, const std::string& path, int line) {
 
 Configuration snapshot(const Engine& e, unsigned long long seed) {
   Configuration c;
+  static_cast<State&>(c) = e.state();
   c.contact = e.contact();
-  c.cell = e.cell();
-  c.control = e.control();
-  c.s = e.scaled();
-  c.u = e.velocities();
-  c.f = e.forces();
-  c.a = e.accelerations();
-  c.time = e.time();
-  c.steps = e.steps();
-  for (int a = 0; a < 3; ++a) c.erate[a] = e.strain_rate(a);
-  c.gdot = e.shear_rate();
-  c.stress = e.stress();
   c.seed = seed;
-  c.has_dynamics = true;
   return c;
 }
 
@@ -50,9 +39,34 @@ std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int t
   EngineOptions eo;
   eo.dt = dt > 0 ? dt : default_dt(c.contact);
   eo.threads = threads;
-  auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, c.control, eo);
-  if (c.has_dynamics) e->restore(c.time, c.steps, c.erate, c.gdot, c.stress, &c.f, &c.a);
-  return e;
+  return std::make_unique<Engine>(Model{c.contact, eo}, c);
+}
+
+Configuration load_configuration(const std::string& path, const HertzContact& lammps_material, double lammps_gdot,
+                                 int replicate) {
+  Configuration c = read_any(path);
+  if (!c.has_material) {
+    c.contact = lammps_material;
+    // LAMMPS velocities are lab velocities: peculiar = v - G x with G the shear rate
+    for (std::size_t i = 0; i < c.s.size(); ++i) c.u[i].x -= lammps_gdot * c.cell.to_real(c.s[i]).y;
+  }
+  if (replicate > 1) {
+    std::vector<Vec3> s2, u2;
+    const int R = replicate;
+    for (int a = 0; a < R; ++a)
+      for (int b = 0; b < R; ++b)
+        for (int d = 0; d < R; ++d)
+          for (std::size_t i = 0; i < c.s.size(); ++i) {
+            s2.push_back({(c.s[i].x + a) / R, (c.s[i].y + b) / R, (c.s[i].z + d) / R});
+            u2.push_back(c.u[i]);
+          }
+    c.s = s2;
+    c.u = u2;
+    c.cell.L1 *= R; c.cell.L2 *= R; c.cell.L3 *= R; c.cell.tilt *= R;
+    c.f.clear(); c.a.clear();
+    c.has_dynamics = false;
+  }
+  return c;
 }
 
 void write_configuration(const std::string& path, const Configuration& c) {
@@ -176,6 +190,7 @@ Configuration read_configuration(const std::string& path) {
   if (!(c.cell.L1 > 0 && c.cell.L2 > 0 && c.cell.L3 > 0)) throw std::runtime_error(path + ": non-positive cell length");
   c.has_material = true;
   c.has_dynamics = seen["strain_rates"];
+  if (!c.has_dynamics) { c.f.clear(); c.a.clear(); }
   return c;
 }
 

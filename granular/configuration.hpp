@@ -14,21 +14,12 @@
 
 namespace fl::granular {
 
-struct Configuration {
+// A configuration file's content: the engine's State (state.hpp, one definition) plus the
+// material and the seed of the pack.
+struct Configuration : State {
   HertzContact contact;
-  LeesEdwardsCell cell;
-  CellControl control;
-  std::vector<Vec3> s, u;  // scaled positions, peculiar velocities
-  std::vector<Vec3> f;     // forces of the last step (our format; empty otherwise)
-  std::vector<Vec3> a;     // accelerations of the last step (our format; empty otherwise)
-  double time = 0;
-  long steps = 0;
-  double erate[3] = {0, 0, 0};
-  double gdot = 0;
-  Mat3 stress = Mat3::Zero();
   unsigned long long seed = 0;
   bool has_material = true;  // false for LAMMPS files (material from flags)
-  bool has_dynamics = false; // erate/gdot/stress/time valid (our format)
 };
 
 Configuration snapshot(const Engine& e, unsigned long long seed);
@@ -38,6 +29,12 @@ Configuration read_configuration(const std::string& path);  // throws std::runti
 // Engine continuing a configuration of our format exactly (forces, accelerations, cell rates and
 // stress restored), with time step dt (0: the material's default_dt) and OpenMP threads.
 std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt = 0, int threads = 1);
+
+// A configuration of either format ready for a procedure: ours as it is; a LAMMPS data file takes
+// the material `lammps_material` and its lab velocities become peculiar ones for the shear rate
+// `lammps_gdot` (v - gdot x2 e1). replicate > 1 tiles the cell R x R x R (benchmarks).
+Configuration load_configuration(const std::string& path, const HertzContact& lammps_material, double lammps_gdot = 0,
+                                 int replicate = 1);
 
 void write_lammps_data(const std::string& path, const Configuration& c);
 Configuration read_lammps_data(const std::string& path);

@@ -1,8 +1,9 @@
 #pragma once
 // The 3D bead-pack engine: N frictionless spheres (diameter a = 1, mass m = 1, reduced units with
 // P = 1; paper Sec. II.A) in a LeesEdwardsCell whose four strain components (L1, L2, L3, gamma)
-// are each held or driven to a target stress (paper Table I). Velocity Verlet on the peculiar
-// velocities u (relative to the affine field v_aff = G x, G = diag(e1, e2, e3) + gdot e1 e2):
+// are each held or driven to a target stress (paper Table I). The shared velocity-Verlet scheme
+// (common/velocity_verlet.hpp) on the peculiar velocities u (relative to the affine field
+// v_aff = G x, G = diag(e1, e2, e3) + gdot e1 e2):
 //   s' = h^{-1} u,   m u' = F - m G u   (SLLOD term: kinetic energy of the fluctuations consistent
 //   with the kinetic stress), cell h' = G h.
 // Stress (paper Sec. II.B, compressive positive):
@@ -14,70 +15,54 @@
 // sigma_12 < 0 under positive shear with this sign convention, so a too negative sigma_12 (more shear
 // stress than tau) slows the shear down, and sigma_12 -> -tau. tau_c and rate_max are in units
 // of sqrt(m/(aP)); docs/granular.md shows the results do not depend on them.
-#include <Eigen/Dense>
 #include <cstdint>
 #include <vector>
 
-#include "hertz_contact.hpp"
-#include "lees_edwards_cell.hpp"
+#include "contact_kernel.hpp"
 #include "neighbor_list.hpp"
+#include "state.hpp"
 
 namespace fl::granular {
 
-using Mat3 = Eigen::Matrix3d;
-
 struct ForeignForce { int j; double fx, fy, fz; };  // a force on another thread's grain
-
-struct CellControl {
-  bool stress_axis[3] = {false, false, false};  // true: sigma_aa driven to target_axis[a]
-  double target_axis[3] = {1.0, 1.0, 1.0};
-  double rate_axis[3] = {0.0, 0.0, 0.0};         // fixed strain rates of held axes (usually 0)
-  bool stress_shear = false;                     // true: sigma_12 driven to -tau (shear stress tau >= 0)
-  double shear_rate = 0.0;                       // fixed gdot when !stress_shear
-  double tau = 0.0;
-  double relax_time = 0.1;                       // tau_c
-  double max_rate = 1e-3;                        // rate_max
-};
-
-struct EngineOptions {
-  double dt = 1e-3;
-  double skin = 0.2;   // Verlet skin, in units of a
-  int threads = 1;
-  bool always_stress = false;  // compute the stress every step even if no control needs it
-  long sort_interval = 1000;   // reorder grains along the bins every this many steps (cache locality); 0: never
-};
 
 class Engine {
 public:
+  // Continues `state` under `model`. With state.has_dynamics (a restart file, a snapshot) the
+  // stored forces, accelerations, rates and stress are taken as they are (bit-identical restart);
+  // otherwise the rates start from the control's fixed values and the forces are computed.
+  Engine(const Model& model, State state);
+  // A fresh state from positions and velocities.
   Engine(const HertzContact& contact, const LeesEdwardsCell& cell, std::vector<Vec3> scaled_positions,
          std::vector<Vec3> peculiar_velocities, const CellControl& control, const EngineOptions& opt);
 
+  // One time step, as named stages (engine.cpp).
   void step();
   void run(long nsteps) { for (long k = 0; k < nsteps; ++k) step(); }
+  // Whether velocities, forces and the stress are all finite (checked by the step driver).
+  bool finite() const;
 
-  // ---- state (public for I/O, analysis and tests; the engine owns the invariants)
-  std::size_t size() const { return s_.size(); }
-  const std::vector<Vec3>& scaled() const { return s_; }
-  const std::vector<Vec3>& velocities() const { return u_; }   // peculiar velocities
-  const std::vector<Vec3>& forces() const { return f_; }
-  const LeesEdwardsCell& cell() const { return cell_; }
-  const HertzContact& contact() const { return contact_; }
-  CellControl& control() { return control_; }
+  // ---- model and state (the engine owns the invariants)
+  const Model& model() const { return model_; }
+  const State& state() const { return st_; }
+  std::size_t size() const { return st_.s.size(); }
+  const std::vector<Vec3>& scaled() const { return st_.s; }
+  const std::vector<Vec3>& velocities() const { return st_.u; }   // peculiar velocities
+  const std::vector<Vec3>& forces() const { return st_.f; }
+  const std::vector<Vec3>& accelerations() const { return st_.a; }
+  const LeesEdwardsCell& cell() const { return st_.cell; }
+  const HertzContact& contact() const { return model_.contact; }
+  const EngineOptions& options() const { return model_.options; }
+  const CellControl& control() const { return st_.control; }
   // Replace the control law: held axes and a held shear take their fixed rates now.
   void set_control(const CellControl& c);
-  const CellControl& control() const { return control_; }
-  const EngineOptions& options() const { return opt_; }
-  double time() const { return time_; }
-  long steps() const { return steps_; }
-  double strain_rate(int a) const { return erate_[a]; }
-  double shear_rate() const { return gdot_; }
-  // Restore dynamical state exactly (restart files).
-  void restore(double time, long steps, const double erate[3], double gdot, const Mat3& stress,
-               const std::vector<Vec3>* forces = nullptr, const std::vector<Vec3>* accelerations = nullptr);
-  const std::vector<Vec3>& accelerations() const { return a_; }
+  double time() const { return st_.time; }
+  long steps() const { return st_.steps; }
+  double strain_rate(int a) const { return st_.erate[a]; }
+  double shear_rate() const { return st_.gdot; }
 
   // ---- observables
-  const Mat3& stress() const { return stress_; }  // as of the last step (if computed)
+  const Mat3& stress() const { return st_.stress; }  // as of the last step (if computed)
   // Whether stress() is updated every step (a stress control or always_stress needs it).
   bool stress_every_step() const { return need_stress(); }
   Mat3 compute_stress(Mat3* contact_part = nullptr) const;  // recomputed from the current state
@@ -85,50 +70,58 @@ public:
   double max_force_residual() const;                         // max_i |F_i| (contact forces)
   double solid_fraction() const;
   double potential_energy() const;                           // sum of Hertz energies
-  long neighbor_builds() const { return nl_.builds(); }
+  long neighbor_builds() const { return ws_.nl.builds(); }
   // Pairs with a positive overlap at the last force evaluation (counted in the force loop: free).
-  long overlapping_pairs() const { return overlapping_pairs_; }
-  std::size_t neighbor_pairs() const { return nl_.pairs(); }
+  long overlapping_pairs() const { return ws_.overlapping_pairs; }
+  std::size_t neighbor_pairs() const { return ws_.nl.pairs(); }
   // Contacts (pairs with overlap > 0): i, j, normal force (elastic + viscous), overlap.
   struct ContactRecord { int i, j; double force, overlap; Vec3 n; };
   std::vector<ContactRecord> contacts() const;
   // compute_stress from contacts() already at hand (saves walking the neighbour list again).
   Mat3 compute_stress(const std::vector<ContactRecord>& contacts, Mat3* contact_part = nullptr) const;
-  Vec3 real_position(std::size_t i) const { return cell_.to_real(s_[i]); }
-  // Original index (order of the input) of each grain in engine order.
-  const std::vector<long>& ids() const { return id_; }
-  // Total momentum (peculiar).
-  Vec3 momentum() const;
+  Vec3 real_position(std::size_t i) const { return st_.cell.to_real(st_.s[i]); }
+  Vec3 momentum() const;  // total (peculiar)
   // For tests: recompute forces now (no integration step).
   void refresh_forces();
 
 private:
+  // derived and scratch data: never part of a restart
+  struct Workspace {
+    NeighborList nl;
+    LeesEdwardsCell cell_at_build;
+    std::vector<Vec3> upred, disp;                 // predicted velocities, displacement since the list build
+    std::vector<std::vector<ForeignForce>> foreign;  // per thread
+    Mat3 contact_stress_sum = Mat3::Zero();        // sum F d n n of the last force evaluation
+    long overlapping_pairs = 0;
+    double dmax2 = 0;                              // largest squared displacement since the build
+    bool flipped = false;                          // the cell flipped in this step
+  };
+  // the three stages of common/velocity_verlet.hpp, for the grains and the cell together
+  struct VerletStages {
+    Engine& e;
+    void kick_drift(double h) { e.kick_drift(h); }
+    void forces() { e.contact_forces(); }
+    void kick(double h) { e.kick_and_measure(h); }
+  };
+  void canonical_bookkeeping();
+  void kick_drift(double h);
+  void contact_forces();
+  void kick_and_measure(double h);
+  void control_cell();
   void compute_forces(const std::vector<Vec3>& u_for_damping);
   void accelerations_from_forces();
-  void update_cell(double dt);
+  void advance_cell(double dt);
   void maybe_rebuild(double max_disp2);
   void rebuild();
   void wrap_positions();
   void spatial_sort();
   bool need_stress() const;
+  CellFrame frame() const;
 
-  HertzContact contact_;
-  LeesEdwardsCell cell_;
-  CellControl control_;
-  EngineOptions opt_;
-  std::vector<Vec3> s_, u_, f_, a_, upred_, disp_;
-  std::vector<std::vector<ForeignForce>> foreign_;  // per thread
-  std::vector<long> id_;  // original index of each grain (the engine reorders them)
-  NeighborList nl_;
-  LeesEdwardsCell cell_at_build_;
-  double erate_[3] = {0, 0, 0};
-  double gdot_ = 0;
-  Mat3 stress_ = Mat3::Zero();
-  Mat3 contact_stress_sum_ = Mat3::Zero();  // sum F d n n of the last force evaluation
-  double time_ = 0;
-  long overlapping_pairs_ = 0;
-  long steps_ = 0;
-  double ke_coef_, cv_coef_;
+  Model model_;
+  State st_;
+  Workspace ws_;
+  ContactCoeffs k_;
 };
 
 }  // namespace fl::granular

@@ -20,12 +20,11 @@ namespace {
 struct PairCollision final : OdeSystem {
   const HertzContact& c;
   double hmax = 0;
-  explicit PairCollision(const HertzContact& cc) : c(cc) {}
+  const ContactCoeffs k;
+  explicit PairCollision(const HertzContact& cc) : c(cc), k(cc.coeffs()) {}
   std::size_t size() const override { return 2; }
   void rhs(double, const double* y, double* f) override {
-    const double h = std::max(y[0], 0.0);
-    double F = c.elastic_coeff() * h * std::sqrt(h) + c.viscous_coeff() * std::sqrt(std::sqrt(h)) * y[1];
-    if (c.clamp) F = std::max(F, 0.0);
+    const double F = k.force(std::max(y[0], 0.0), y[1], c.clamp);  // the engine's kernel
     f[0] = y[1];
     f[1] = -2.0 * F;  // reduced mass m/2 = 1/2
   }

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <string>
 
+#include "contact_kernel.hpp"
+
 namespace fl::granular {
 
 enum class DampingConvention { Tangent, Secant };
@@ -26,6 +28,7 @@ struct HertzContact {
     const double f = convention == DampingConvention::Tangent ? 1.0 : std::sqrt(2.0 / 3.0);
     return zeta * f * std::sqrt(E());
   }
+  ContactCoeffs coeffs() const { return {elastic_coeff(), viscous_coeff()}; }  // the kernel's form
   double elastic_force(double h) const { return elastic_coeff() * h * std::sqrt(h); }
   double elastic_energy(double h) const { return 0.4 * elastic_coeff() * h * h * std::sqrt(h); }
   double tangent_stiffness(double h) const { return 1.5 * elastic_coeff() * std::sqrt(h); }

@@ -5,12 +5,11 @@
 // kept in [-L1/2, L1/2] by "flips" (a2 -> a2 -/+ a1, the same lattice), so the minimum image
 // below stays correct for any accumulated strain. Positions are stored in scaled coordinates
 // s in [0,1)^3, x = h s with h = [[L1, tilt, 0], [0, L2, 0], [0, 0, L3]].
-#include <array>
 #include <cmath>
 
-namespace fl::granular {
+#include "vec3.hpp"
 
-struct Vec3 { double x, y, z; };
+namespace fl::granular {
 
 struct LeesEdwardsCell {
   double L1 = 1, L2 = 1, L3 = 1;

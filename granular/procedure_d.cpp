@@ -10,16 +10,18 @@
 
 #include "analysis.hpp"
 #include "common/statistics.hpp"
+#include "common/step_driver.hpp"
 #include "configuration.hpp"
 
 namespace fl::granular {
 
 namespace {
 
-constexpr int kSampleFields = 18;
-
-double* fields(Sample& s) { return &s.strain; }
-const double* fields(const Sample& s) { return &s.strain; }
+// The fields of a Sample in checkpoint order (named, not the struct read as an array).
+constexpr double Sample::*kSampleFields[] = {
+    &Sample::strain, &Sample::t,   &Sample::s11, &Sample::s22, &Sample::s33,     &Sample::s12,
+    &Sample::s13,    &Sample::s23, &Sample::phi, &Sample::z,   &Sample::de,      &Sample::F12,
+    &Sample::F11_F22, &Sample::F33, &Sample::F13, &Sample::F23, &Sample::rattlers, &Sample::p0};
 
 Sample take_sample(const Engine& e, double strain, int profile_slices, std::vector<double>* profile, int force_bins,
                    std::vector<double>* hist) {
@@ -88,9 +90,9 @@ void write_checkpoint(const std::string& path, const Engine& e, unsigned long lo
   o << "# frictionless shear samples v1\nstart_step " << start_step << "\n";
   char b[40];
   for (const auto& s : samples) {
-    for (int k = 0; k < kSampleFields; ++k) {
-      std::snprintf(b, sizeof b, "%a", fields(s)[k]);
-      o << (k ? " " : "") << b;
+    for (auto f : kSampleFields) {
+      std::snprintf(b, sizeof b, "%a", s.*f);
+      o << (f == kSampleFields[0] ? "" : " ") << b;
     }
     o << "\n";
   }
@@ -110,10 +112,10 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step) {
     if (line.empty()) continue;
     std::istringstream is(line);
     Sample s{};
-    for (int k = 0; k < kSampleFields; ++k) {
+    for (auto f : kSampleFields) {
       std::string t;
       if (!(is >> t)) throw std::runtime_error(path + ".samples: short line");
-      fields(s)[k] = std::strtod(t.c_str(), nullptr);
+      s.*f = std::strtod(t.c_str(), nullptr);
     }
     out.push_back(s);
   }
@@ -146,40 +148,42 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
   std::vector<std::vector<double>> profiles, hists;
   std::vector<double> profile_strain, profile_L2;
   const std::size_t first_own = samples.size();
-  auto last = std::chrono::steady_clock::now();
-  for (;;) {
-    const long k = e.steps() - step0;
-    if (k % every == 0 && static_cast<long>(samples.size()) == k / every) {
-      std::vector<double> prof, hist;
-      samples.push_back(take_sample(e, k * o.I * dt, o.profile_slices, &prof, o.force_bins, &hist));
-      if (o.profile_slices > 0) {
-        profiles.push_back(prof);
-        profile_strain.push_back(k * o.I * dt);
-        profile_L2.push_back(e.cell().L2);
-      }
-      if (o.force_bins > 0) hists.push_back(hist);
+  auto sample = [&](long step) {
+    const long k = step - step0;
+    if (static_cast<long>(samples.size()) != k / every) return;  // a resumed run has this one already
+    std::vector<double> prof, hist;
+    samples.push_back(take_sample(e, k * o.I * dt, o.profile_slices, &prof, o.force_bins, &hist));
+    if (o.profile_slices > 0) {
+      profiles.push_back(prof);
+      profile_strain.push_back(k * o.I * dt);
+      profile_L2.push_back(e.cell().L2);
+    }
+    if (o.force_bins > 0) hists.push_back(hist);
+  };
+  std::vector<StepObserver> obs{{every, true, sample}};
+  if (ck_every > 0 && !o.checkpoint.empty())
+    obs.push_back({ck_every, false, [&](long step) {
+                     if (step - step0 < total) write_checkpoint(o.checkpoint, e, seed, samples, step0);
+                   }});
+  StepRules rules;
+  rules.origin = step0;
+  rules.max_steps = total - (e.steps() - step0);
+  if (progress)
+    rules.progress = [&] {
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double frac = double(e.steps() - step0) / total;
       const Sample& q = samples.back();
-      for (double v : {q.s11, q.s22, q.phi, q.de})
-        if (!std::isfinite(v)) throw std::runtime_error("the state became non-finite at strain " + std::to_string(q.strain));
-    }
-    if (k >= total) break;
-    if (ck_every > 0 && k > 0 && k % ck_every == 0 && !o.checkpoint.empty()) write_checkpoint(o.checkpoint, e, seed, samples, step0);
-    long next = std::min(total, (k / every + 1) * every);
-    if (ck_every > 0) next = std::min(next, (k / ck_every + 1) * ck_every);
-    e.run(next - k);
-    if (progress) {
-      auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last).count() > 2.0) {
-        last = now;
-        const double el = std::chrono::duration<double>(now - t0).count();
-        const double frac = double(e.steps() - step0) / total;
-        const Sample& q = samples.back();
-        char b[200];
-        std::snprintf(b, sizeof b, "[shear] strain %.4g / %.4g  mu = %.4f  phi = %.5f  z = %.3f  ETA %.0f s", frac * o.strain,
-                      o.strain, std::abs(q.s12) / q.s22, q.phi, q.z, el / std::max(frac, 1e-9) * (1 - frac));
-        progress(b);
-      }
-    }
+      char b[200];
+      std::snprintf(b, sizeof b, "[shear] strain %.4g / %.4g  mu = %.4f  phi = %.5f  z = %.3f  ETA %.0f s", frac * o.strain,
+                    o.strain, std::abs(q.s12) / q.s22, q.phi, q.z, el / std::max(frac, 1e-9) * (1 - frac));
+      progress(b);
+    };
+  if (rules.max_steps > 0) {
+    const DriveResult dr = drive(e, rules, obs);
+    if (dr.reason == StopReason::Failure)
+      throw std::runtime_error("procedure D: " + dr.message + ", strain " + std::to_string((e.steps() - step0) * o.I * dt));
+  } else if ((e.steps() - step0) % every == 0) {
+    sample(e.steps());  // a checkpoint of a finished run: its last sample, if not taken yet
   }
   if (!o.checkpoint.empty()) write_checkpoint(o.checkpoint, e, seed, samples, step0);
   // ---- steady state and averages

@@ -1,8 +1,9 @@
 #include "procedure_o.hpp"
 
+#include "common/step_driver.hpp"
+
 #include <chrono>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 namespace fl::granular {
@@ -78,23 +79,15 @@ PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(cons
   PrepareResult res;
   res.engine = std::make_unique<Engine>(o.contact, cell, std::move(s), std::move(u), ctl, eo);
   Engine& e = *res.engine;
-  auto last = std::chrono::steady_clock::now();
-  const bool sampling = sample && sample_interval > 0;
-  const long chunk = sampling ? std::gcd(static_cast<long>(o.check_interval), sample_interval) : o.check_interval;
-  for (;;) {
-    if (sampling && e.steps() % sample_interval == 0) sample(e);
-    e.run(chunk);
-    if (e.steps() % o.check_interval != 0) continue;
-    res.eq = equilibrium(e, o.tol);
-    if (res.eq.reached) break;
-    if (e.steps() >= o.max_steps) break;
-    if (progress) {
-      auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last).count() > 2.0) { progress(e, res.eq); last = now; }
-    }
-    for (const auto& v : e.velocities())
-      if (!std::isfinite(v.x + v.y + v.z)) throw std::runtime_error("the state became non-finite (dt too large?)");
-  }
+  StepRules rules;
+  rules.max_steps = o.max_steps;
+  rules.until_every = o.check_interval;
+  rules.until = [&] { res.eq = equilibrium(e, o.tol); return res.eq.reached; };
+  if (progress) rules.progress = [&] { progress(e, res.eq); };
+  std::vector<StepObserver> obs;
+  if (sample && sample_interval > 0) obs.push_back({sample_interval, true, [&](long) { sample(e); }});
+  const DriveResult d = drive(e, rules, obs);
+  if (d.reason == StopReason::Failure) throw std::runtime_error("procedure O: " + d.message);
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

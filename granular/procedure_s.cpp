@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "analysis.hpp"
+#include "common/step_driver.hpp"
 
 namespace fl::granular {
 
@@ -63,7 +64,6 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
   bool failed = false;
   double failed_tau = 0, failed_strain = 0;
   EquilibriumState last_eq{};
-  auto last = std::chrono::steady_clock::now();
   // tau_k = k delta tau, k = 0, 1, ...: k = 0 relaxes the residual sigma_12 of the isotropic state
   for (long k = 0;; ++k) {
     const double tau = k * o.tau_step;
@@ -72,28 +72,26 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
     e.set_control(c);
     const long s0 = e.steps();
     const double g0 = e.cell().gamma();
-    bool reached = false;
-    while (e.steps() - s0 < o.step_budget) {
-      e.run(o.check_interval);
-      last_eq = equilibrium(e, o.tol);
-      if (last_eq.reached) { reached = true; break; }
-      if (!std::isfinite(last_eq.max_force + last_eq.kinetic_per_grain + last_eq.max_stress_error))
-        throw std::runtime_error("the state became non-finite at tau/P = " + std::to_string(tau) + " (dt too large?)");
-      if (progress) {
-        const auto now = std::chrono::steady_clock::now();
-        if (std::chrono::duration<double>(now - last).count() > 2.0) {
-          last = now;
-          char b[320];
-          std::snprintf(b, sizeof b,
-                        "[static N = %zu, seed %llu] tau/P = %.4f  step %ld / %ld  gamma = %.5f  gdot = %.1e  phi = %.5f  "
-                        "sigma_aa - P = %+.1e %+.1e %+.1e  sigma12 = %+.4f  max|F| = %.1e  KE/N = %.1e",
-                        e.size(), seed, tau, e.steps() - s0, o.step_budget, e.cell().gamma() - gamma0, e.shear_rate(),
-                        e.solid_fraction(), e.stress()(0, 0) - 1, e.stress()(1, 1) - 1, e.stress()(2, 2) - 1,
-                        e.stress()(0, 1), last_eq.max_force, last_eq.kinetic_per_grain);
-          progress(b);
-        }
-      }
-    }
+    StepRules rules;
+    rules.origin = s0;
+    rules.max_steps = o.step_budget;
+    rules.until_every = o.check_interval;
+    rules.until = [&] { last_eq = equilibrium(e, o.tol); return last_eq.reached; };
+    if (progress)
+      rules.progress = [&] {
+        char b[320];
+        std::snprintf(b, sizeof b,
+                      "[static N = %zu, seed %llu] tau/P = %.4f  step %ld / %ld  gamma = %.5f  gdot = %.1e  phi = %.5f  "
+                      "sigma_aa - P = %+.1e %+.1e %+.1e  sigma12 = %+.4f  max|F| = %.1e  KE/N = %.1e",
+                      e.size(), seed, tau, e.steps() - s0, o.step_budget, e.cell().gamma() - gamma0, e.shear_rate(),
+                      e.solid_fraction(), e.stress()(0, 0) - 1, e.stress()(1, 1) - 1, e.stress()(2, 2) - 1,
+                      e.stress()(0, 1), last_eq.max_force, last_eq.kinetic_per_grain);
+        progress(b);
+      };
+    const DriveResult dr = drive(e, rules);
+    if (dr.reason == StopReason::Failure)
+      throw std::runtime_error("procedure S: " + dr.message + " at tau/P = " + std::to_string(tau));
+    const bool reached = dr.reason == StopReason::Predicate;
     if (!reached) {
       failed = true;
       failed_tau = tau;

@@ -1,6 +1,6 @@
 #pragma once
 // Periodic surface profiles y = h(x) of the slider toy model (paper Sec. III.E, Fig. 13;
-// shared/spec/slider-model.md). Peak-to-peak height H, wavelength lambda, mean height 0.
+// docs/slider.md, Methods). Peak-to-peak height H, wavelength lambda, mean height 0.
 //
 // A profile is a sequence of *facets*: smooth pieces joined at corners. Smooth profiles (sine,
 // fourier, table) have a single facet covering the whole line. Piecewise-linear ones (sawtooth,

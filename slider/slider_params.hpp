@@ -1,5 +1,5 @@
 #pragma once
-// Physical parameters of the slider (shared/spec/slider-model.md, "Forces").
+// Physical parameters of the slider (docs/slider.md, Methods).
 #include <string>
 
 namespace fl::slider {

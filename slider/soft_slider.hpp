@@ -6,7 +6,7 @@
 //   tangential viscous force -eta v_t while d > 0 (as in the rigid model)
 // Piston penetration d_p = x_p(t) - x > 0: F_p = k d_p + c (V - x').
 // k = kappa_s W / H (static deflection H / kappa_s), c = 2 zeta_n sqrt(k M).
-// As for the beads (issue 4), the total force is NOT clamped at zero by default: a contact lasts
+// As for the beads (docs/granular.md, contact law), the total force is NOT clamped at zero by default: a contact lasts
 // while the penetration is positive, and with zeta_n >= 1 (critical damping) an impact never
 // rebounds (e = 0), so the model converges to the plastic rigid model as kappa_s grows. Clamping
 // (clamp = true) makes a contact end when its force vanishes; a critically damped contact then

@@ -9,24 +9,40 @@ function(frictionless_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
+# The procedure-O packs of the granular tests, made once per ctest run (fixture_packs.hpp).
+set(FIXTURE_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
+foreach(pack "256;3" "128;3" "256;5" "500;5" "256;1" "256;2" "64;4")
+  list(GET pack 0 n)
+  list(GET pack 1 seed)
+  set(t "fixture: procedure-O pack N = ${n}, seed ${seed}")
+  add_test(NAME "${t}" COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DN=${n} -DSEED=${seed}
+                   -DOUT=${FIXTURE_DIR}/pack_N${n}_s${seed}.cfg -P ${CMAKE_CURRENT_SOURCE_DIR}/make_fixture.cmake)
+  set_tests_properties("${t}" PROPERTIES FIXTURES_SETUP granular_packs)
+endforeach()
+function(granular_test_properties name)
+  target_compile_definitions(${name} PRIVATE FRICTIONLESS_FIXTURE_DIR="${FIXTURE_DIR}")
+endfunction()
+
 # Tests that take tens of seconds in Release: labelled "slow"; test.sh runs them in the Release
 # pass and leaves them out of the (5x slower) sanitizer pass.
 function(frictionless_slow_test name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:catch_main>)
   target_link_libraries(${name} PRIVATE frictionless_common Catch2::Catch2)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS slow)
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES LABELS slow FIXTURES_REQUIRED granular_packs)
 endfunction()
 
-frictionless_test(test_common test_integrators.cpp test_events.cpp test_run_loop.cpp test_statistics.cpp test_io.cpp)
+frictionless_test(test_common test_integrators.cpp test_events.cpp test_run_loop.cpp test_statistics.cpp test_io.cpp
+  test_step_driver.cpp)
 
 frictionless_test(test_slider test_slider.cpp)
 target_link_libraries(test_slider PRIVATE slider_model)
 
 # Command-line contract of `slider`: one clear error line and a non-zero exit on bad input.
+# (exit status non-zero, no signal, and the message: expect_failure.cmake)
 function(slider_cli_fails name regex)
-  add_test(NAME "slider cli: ${name}" COMMAND slider ${ARGN})
-  set_tests_properties("slider cli: ${name}" PROPERTIES WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "${regex}")
+  add_test(NAME "slider cli: ${name}" COMMAND ${CMAKE_COMMAND} "-DREGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake
+           -- $<TARGET_FILE:slider> ${ARGN})
 endfunction()
 slider_cli_fails("negative H is an error" "error: --H must be a positive number" --profile sine --H -1)
 slider_cli_fails("unknown profile is an error" "unknown profile 'zigzag'" --profile zigzag)
@@ -35,23 +51,32 @@ slider_cli_fails("runaway force is an error" "runs away" --drive force --F 50 --
 add_test(NAME "slider cli: --json prints one JSON object with the contract keys"
          COMMAND ${CMAKE_COMMAND} -DSLIDER=$<TARGET_FILE:slider> -P ${CMAKE_CURRENT_SOURCE_DIR}/check_slider_json.cmake)
 
-frictionless_test(test_granular test_granular.cpp)
-target_link_libraries(test_granular PRIVATE granular_engine)
+add_executable(test_granular test_granular.cpp $<TARGET_OBJECTS:catch_main>)
+target_link_libraries(test_granular PRIVATE frictionless_common Catch2::Catch2 granular_engine)
+target_include_directories(test_granular PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+catch_discover_tests(test_granular TEST_PREFIX "test_granular: " PROPERTIES FIXTURES_REQUIRED granular_packs)
+granular_test_properties(test_granular)
+
+frictionless_test(test_ensemble test_ensemble.cpp)
+target_link_libraries(test_ensemble PRIVATE granular_engine)
 
 frictionless_slow_test(test_shear test_shear.cpp)
 target_link_libraries(test_shear PRIVATE granular_engine)
+granular_test_properties(test_shear)
 
 frictionless_slow_test(test_static test_static.cpp)
 target_link_libraries(test_static PRIVATE granular_engine)
+granular_test_properties(test_static)
 
 function(granular_cli_fails name regex)
-  add_test(NAME "granular cli: ${name}" COMMAND granular ${ARGN})
-  set_tests_properties("granular cli: ${name}" PROPERTIES PASS_REGULAR_EXPRESSION "${regex}")
+  add_test(NAME "granular cli: ${name}" COMMAND ${CMAKE_COMMAND} "-DREGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake
+           -- $<TARGET_FILE:granular> ${ARGN})
 endfunction()
 granular_cli_fails("N < 2 is an error" "system.N" prepare --N 1)
 granular_cli_fails("negative kappa is an error" "material.kappa" prepare --kappa -5)
 granular_cli_fails("a missing file is an error" "cannot read" analyze /nonexistent.cfg)
-granular_cli_fails("collide reports a sticking pair" "sticks" collide --zeta 0.98 --damping-convention tangent)
+add_test(NAME "granular cli: collide reports a sticking pair" COMMAND ${CMAKE_COMMAND} -DREGEX=sticks -DEXPECT_SUCCESS=ON
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake -- $<TARGET_FILE:granular> collide --zeta 0.98 --damping-convention tangent)
 granular_cli_fails("shear needs --from or --resume" "exactly one of --from or --resume" shear --I 0.1)
 granular_cli_fails("static rejects a fractional budget" "--budget must be a whole number" static --from ${CMAKE_CURRENT_SOURCE_DIR}/data/none.cfg --budget 2.5)
 granular_cli_fails("static rejects a negative tau step" "--tau-step must be > 0" static --from ${CMAKE_CURRENT_SOURCE_DIR}/data/none.cfg --tau-step -1)

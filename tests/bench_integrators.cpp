@@ -1,4 +1,4 @@
-// Work-precision benchmark of the integration layer (issue 2, Sec. 4): for each integrator and a
+// Work-precision benchmark of the integration layer (docs/integration.md, work-precision diagram): for each integrator and a
 // range of step sizes / tolerances, wall time, RHS evaluations and global error on
 //   (a) the harmonic oscillator over 10 periods (error of the final state), and
 //   (b) the bouncing ball, e = 0.8, 20 impacts (worst impact-time error).

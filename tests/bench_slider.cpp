@@ -1,4 +1,4 @@
-// Slider work-precision benchmark (issue 3, "Fast and accurate"): mu_D at I_s = 1e-2, sine, 50
+// Slider work-precision benchmark (docs/slider.md, work-precision): mu_D at I_s = 1e-2, sine, 50
 // periods, for each method and integrator over a range of tolerances / steps, against a tight
 // reference (event method, ARKODE ERK, rtol = 1e-13). Prints the table and writes CSV.
 // Usage: slider_bench [out.csv]

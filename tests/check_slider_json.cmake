@@ -1,4 +1,4 @@
-# slider --json must print exactly one JSON object with the keys later tools rely on (issue 3).
+# slider --json must print exactly one JSON object with the keys later tools rely on.
 execute_process(COMMAND ${SLIDER} --profile sine --periods 6 --json OUTPUT_VARIABLE out RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "slider --json exited with ${rc}")

@@ -1,4 +1,4 @@
-// Event location with every integrator: the bouncing ball (issue 2, Sec. 3).
+// Event location with every integrator: the bouncing ball (docs/integration.md).
 #include <catch2/catch.hpp>
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// The 3D engine (issue 4): contact law, cell, neighbour search, stress, procedure O, files.
+// The 3D engine (docs/granular.md): contact law, cell, neighbour search, stress, procedure O, files.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +9,7 @@
 #include "granular/configuration.hpp"
 #include "granular/procedure_o.hpp"
 #include "granular/scene.hpp"
+#include "fixture_packs.hpp"
 
 using namespace fl::granular;
 
@@ -60,12 +61,7 @@ std::unique_ptr<Engine> gas_engine(std::size_t N, double phi, double vscale, uns
 }
 
 const Engine& packing256() {
-  static std::unique_ptr<Engine> e = [] {
-    PrepareOptions o;
-    o.N = 256;
-    o.seed = 3;
-    return std::move(procedure_o(o).engine);
-  }();
+  static std::unique_ptr<Engine> e = continue_engine(testing::fixture_pack(256, 3));
   return *e;
 }
 }  // namespace
@@ -280,8 +276,7 @@ TEST_CASE("a restart from a configuration file reproduces the run bit for bit") 
   const std::string path = (std::filesystem::temp_directory_path() / "fl_restart.cfg").string();
   write_configuration(path, snapshot(B, 3));
   Configuration r = read_configuration(path);
-  Engine C(r.contact, r.cell, r.s, r.u, r.control, eo);
-  C.restore(r.time, r.steps, r.erate, r.gdot, r.stress, &r.f, &r.a);
+  Engine C(Model{r.contact, eo}, r);  // the file's State, continued exactly
   C.run(1000);
   bool same = A.cell().L2 == C.cell().L2 && A.cell().tilt == C.cell().tilt;
   for (std::size_t i = 0; i < A.size(); ++i)
@@ -418,12 +413,8 @@ TEST_CASE("two OpenMP threads compute the same forces and stress as one") {
 }
 
 TEST_CASE("stress-controlled shear: sigma_12 is driven to -tau with sigma_aa = P (procedure S control law)") {
-  PrepareOptions po;
-  po.N = 128;
-  po.seed = 3;
-  auto r = procedure_o(po);
-  REQUIRE(r.eq.reached);
-  Engine* e = r.engine.get();
+  auto pack = continue_engine(testing::fixture_pack(128, 3));
+  Engine* e = pack.get();
   const double gamma0 = e->cell().gamma();
   CellControl k = e->control();
   for (int a = 0; a < 3; ++a) { k.stress_axis[a] = true; k.target_axis[a] = 1.0; }

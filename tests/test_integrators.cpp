@@ -1,4 +1,4 @@
-// Integration layer: convergence orders, energy behaviour, adaptive tolerances (issue 2, Sec. 3).
+// Integration layer: convergence orders, energy behaviour, adaptive tolerances (docs/integration.md).
 #include <catch2/catch.hpp>
 #include <cmath>
 

@@ -1,28 +1,17 @@
-// Procedure D (issue 5): steady shear of a small pack, checkpoints, fixed-volume variant.
+// Procedure D (paper Sec. II.B.2): steady shear of a small pack, checkpoints, fixed-volume variant.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
-#include <map>
 
 #include "granular/configuration.hpp"
 #include "granular/procedure_d.hpp"
 #include "granular/procedure_o.hpp"
+#include "fixture_packs.hpp"
 
 using namespace fl::granular;
 
 namespace {
-const Configuration& pack(std::size_t N) {
-  static std::map<std::size_t, Configuration> cache;
-  if (cache.count(N)) return cache[N];
-  cache[N] = [N] {
-    PrepareOptions o;
-    o.N = N;
-    o.seed = 5;
-    auto r = procedure_o(o);
-    return snapshot(*r.engine, 5);
-  }();
-  return cache[N];
-}
+const Configuration& pack(std::size_t N) { return testing::fixture_pack(N, 5); }
 const Configuration& pack256() { return pack(256); }
 std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 }  // namespace

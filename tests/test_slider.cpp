@@ -1,4 +1,4 @@
-// The slider toy model (paper Sec. III.E; shared/spec/slider-model.md), issue 3's claims.
+// The slider toy model (paper Sec. III.E; docs/slider.md): its physical claims.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>

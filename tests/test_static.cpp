@@ -1,4 +1,4 @@
-// Procedure S (issue 6): stress-controlled quasistatic shear of small packs.
+// Procedure S (paper Sec. II.B.3): stress-controlled quasistatic shear of small packs.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
@@ -7,18 +7,12 @@
 #include "granular/configuration.hpp"
 #include "granular/procedure_o.hpp"
 #include "granular/procedure_s.hpp"
+#include "fixture_packs.hpp"
 
 using namespace fl::granular;
 
 namespace {
-Configuration pack(std::size_t N, unsigned long long seed) {
-  PrepareOptions o;
-  o.N = N;
-  o.seed = seed;
-  auto r = procedure_o(o);
-  REQUIRE(r.eq.reached);
-  return snapshot(*r.engine, seed);
-}
+const Configuration& pack(std::size_t N, unsigned long long seed) { return testing::fixture_pack(N, seed); }
 std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 
 // The CI check of the issue, for one seed: every recorded tau is an equilibrium with the

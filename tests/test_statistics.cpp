@@ -1,4 +1,4 @@
-// Statistics shared by both models (issue 2, Sec. 3).
+// Statistics shared by both models (docs/integration.md).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>

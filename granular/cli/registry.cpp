@@ -1,0 +1,37 @@
+#include <cstdio>
+#include <mutex>
+
+#include "subcommand.hpp"
+
+namespace fl::granular::cli {
+
+const std::vector<Subcommand>& registry() {
+  static const std::vector<Subcommand> r{prepare_command(), run_command(),   collide_command(), analyze_command(),
+                                         bench_command(),   shear_command(), sweep_command(),   static_command()};
+  return r;
+}
+
+HertzContact MaterialFlags::contact() const {
+  HertzContact c;
+  c.kappa = kappa;
+  c.zeta = zeta;
+  c.convention = parse_convention(convention);
+  return c;
+}
+
+void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& default_convention) {
+  m.convention = default_convention;
+  app.add_option("--kappa", m.kappa, "stiffness number (LAMMPS files; ours carry their material)")->capture_default_str();
+  app.add_option("--zeta", m.zeta, "damping (LAMMPS files)")->capture_default_str();
+  app.add_option("--damping-convention", m.convention, "tangent | secant (LAMMPS files)")->capture_default_str();
+}
+
+std::function<void(const std::string&)> progress_printer(const std::string& tag) {
+  static std::mutex mtx;
+  return [tag](const std::string& m) {
+    std::lock_guard<std::mutex> lk(mtx);
+    std::fprintf(stderr, "%s%s\n", tag.c_str(), m.c_str());
+  };
+}
+
+}  // namespace fl::granular::cli

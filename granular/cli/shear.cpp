@@ -1,0 +1,91 @@
+// granular shear: procedure D (steady simple shear at constant I), resumable from checkpoints.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "granular/procedure_d.hpp"
+#include "subcommand.hpp"
+
+namespace fl::granular::cli {
+
+namespace {
+struct ShearArgs {
+  std::string from, resume, out;
+  ShearOptions so;
+  MaterialFlags material;
+  double lammps_gdot = 0;
+  long threads = 1;
+  double dt = 0;
+  bool json_out = false;
+};
+
+int run_shear(ShearArgs& a) {
+  if (a.from.empty() == a.resume.empty()) throw std::invalid_argument("give exactly one of --from or --resume");
+  const std::string path = a.resume.empty() ? a.from : a.resume;
+  const Configuration c = a.resume.empty() ? load_configuration(path, a.material.contact(), a.lammps_gdot)
+                                           : read_configuration(path);
+  auto e = continue_engine(c, a.dt, static_cast<int>(a.threads));
+  std::vector<Sample> prev;
+  long start_step = -1;
+  if (!a.resume.empty()) {
+    prev = read_samples(a.resume, start_step);
+    if (a.so.checkpoint.empty()) a.so.checkpoint = a.resume;
+  }
+  ShearSummary r = procedure_d(*e, a.so, c.seed, prev, start_step, progress_printer());
+  if (!a.out.empty()) write_configuration(a.out, snapshot(*e, c.seed));
+  if (a.json_out) std::cout << json_text(r.j);
+  else {
+    const json& j = r.j;
+    auto num = [&](const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
+    std::printf("procedure D: N = %zu, I = %g, strain %.3g (transient until %.3g)\n", e->size(), a.so.I,
+                num("strain_total"), num("strain_transient"));
+    std::printf("  mu* = %.4f +- %.4f (rel. fluct. %.3f, top 1%% %.4f)\n", num("mu"), num("mu_err"), num("mu_rel_fluct"),
+                num("mu_top1"));
+    std::printf("  Phi = %.5f +- %.5f, z = %.3f, delta_e/(m a^2 gdot^2) = %.4g\n", num("phi"), num("phi_err"), num("z"),
+                num("delta_e_norm"));
+    std::printf("  %.1f s\n", num("wall_s"));
+  }
+  return 0;
+}
+}  // namespace
+
+// The procedure-D options shared by shear and sweep.
+void add_shear_observables(CLI::App& app, ShearOptions& so) {
+  app.add_option("--profiles", so.profile_slices, "velocity profile v1(x2) with this many slices (0: none)")
+      ->capture_default_str();
+  app.add_option("--force-distribution", so.force_bins, "p(f) histogram with this many bins on [0, 6] (0: none)")
+      ->capture_default_str();
+  app.add_flag("--bond-order", so.bond_order, "Q4, Q6 and fcc/hcp-like fractions of the final state (flags 'ordered')");
+}
+
+Subcommand shear_command() {
+  return {"shear", "procedure D: steady simple shear at constant inertial number I", [](CLI::App& app) -> Action {
+            auto a = std::make_shared<ShearArgs>();
+            ShearOptions& so = a->so;
+            app.add_option("--from", a->from, "procedure-O configuration (ours, or a LAMMPS data file)");
+            app.add_option("--resume", a->resume, "continue from this checkpoint (its options are used)");
+            add_material_flags(app, a->material);
+            app.add_option("--gdot", a->lammps_gdot, "LAMMPS files: shear rate of the streaming velocity in the file")
+                ->capture_default_str();
+            app.add_option("--I", so.I, "inertial number I = gdot sqrt(m/(aP))")->capture_default_str();
+            app.add_option("--strain", so.strain, "total shear strain")->capture_default_str();
+            app.add_flag("--fixed-volume", so.fixed_volume, "hold L2 fixed (default: sigma_22 = P)");
+            app.add_option("--sample-strain", so.sample_strain, "strain between samples (0: 1e-3, at least every 10 steps)")
+                ->capture_default_str();
+            app.add_option("--dt", a->dt, "time step (0: default of the material)")->capture_default_str();
+            app.add_option("--threads", a->threads, "OpenMP threads")->capture_default_str();
+            app.add_option("--relax-time", so.relax_time, "cell control relaxation time tau_c")->capture_default_str();
+            app.add_option("--max-rate", so.max_rate, "largest cell strain rate")->capture_default_str();
+            add_shear_observables(app, so);
+            app.add_option("--profile-series", so.profile_series, "with --profiles: write every sample's profile (CSV)");
+            app.add_option("--series", so.series, "write the time series (CSV)");
+            app.add_option("--checkpoint", so.checkpoint, "checkpoint file (configuration + samples)");
+            app.add_option("--checkpoint-every", so.checkpoint_strain, "strain between checkpoints")->capture_default_str();
+            app.add_option("--out", a->out, "write the final configuration");
+            app.add_flag("--json", a->json_out, "print the JSON summary on stdout");
+            return [a] { return run_shear(*a); };
+          }};
+}
+
+}  // namespace fl::granular::cli

@@ -1,0 +1,144 @@
+// granular static: procedure S (stepwise shear stress, mu_stat = tau_max / P); several packs in
+// parallel with the per-size table and the fit of Eq. 13.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "common/parallel_jobs.hpp"
+#include "granular/ensemble.hpp"
+#include "granular/procedure_s.hpp"
+#include "report.hpp"
+#include "subcommand.hpp"
+
+namespace fl::granular::cli {
+
+namespace {
+struct StaticArgs {
+  std::vector<std::string> from;
+  std::string table, out, out_dir;
+  StaticOptions so;
+  MaterialFlags material;
+  long threads = 1, jobs = 0;
+  double dt = 0, budget = 0;
+  bool json_out = false;
+};
+
+// by_N and the Eq. 13 fit of an ensemble (with or without the shear-ordered samples)
+json size_table(const std::vector<StaticResult>& res, bool skip_ordered, json& fit) {
+  std::vector<StaticSample> runs;
+  for (const auto& r : res)
+    runs.push_back({r.j["N"].get<long>(), r.j["mu_stat"].get<double>(), r.j["phi_at_tau_max"].get<double>(),
+                    r.j.value("ordered", false)});
+  const std::vector<SizeRow> rows = static_by_size(runs, skip_ordered);
+  json t = json::array();
+  for (const auto& row : rows) t.push_back(to_json(row));
+  fit = to_json(fit_eq13(rows));
+  return t;
+}
+
+int run_static(StaticArgs& a) {
+  if (!a.out.empty() && a.from.size() != 1) throw std::invalid_argument("--out needs exactly one --from");
+  if (!(a.budget >= 1 && a.budget <= 1e15) || a.budget != std::floor(a.budget))
+    throw std::invalid_argument("--budget must be a whole number of steps >= 1");
+  a.so.step_budget = static_cast<long>(a.budget);
+  check_static_options(a.so);
+  std::vector<Configuration> cfgs;
+  for (const auto& f : a.from) cfgs.push_back(load_configuration(f, a.material.contact()));
+  std::vector<StaticResult> res(cfgs.size());
+  parallel_jobs(
+      cfgs.size(), a.jobs,
+      [&](std::size_t i) {
+        auto e = continue_engine(cfgs[i], a.dt, static_cast<int>(a.threads));
+        res[i] = procedure_s(*e, a.so, cfgs[i].seed, progress_printer());
+      },
+      [&](std::size_t i) { return a.from[i]; });
+  if (!a.table.empty()) {
+    CsvWriter w(a.table, static_table_columns());
+    for (std::size_t i = 0; i < res.size(); ++i)
+      for (const auto& r : res[i].records) w.row(static_table_row(cfgs[i].seed, cfgs[i].s.size(), r));
+  }
+  if (!a.out.empty()) write_configuration(a.out, res[0].at_max);
+  if (!a.out_dir.empty())
+    for (std::size_t i = 0; i < res.size(); ++i) {
+      std::string name = a.from[i].substr(a.from[i].find_last_of('/') + 1);
+      if (name.size() > 4 && name.substr(name.size() - 4) == ".cfg") name.resize(name.size() - 4);
+      write_configuration(a.out_dir + "/" + name + ".tau_max.cfg", res[i].at_max);
+    }
+  json out;
+  if (res.size() == 1) out = res[0].j;
+  else {
+    out["runs"] = json::array();
+    for (auto& r : res) out["runs"].push_back(r.j);
+    // per size: mean, standard deviation (Table IV's Delta mu_stat) and standard error; with
+    // --bond-order, shear-ordered samples (Appendix: a crystal, another material state) are left
+    // out of by_N and of the fit, and listed in by_N_all with them
+    json fit;
+    out["by_N"] = size_table(res, a.so.bond_order, fit);
+    out["fit"] = fit;
+    if (a.so.bond_order) {
+      json fit_all;
+      out["by_N_all"] = size_table(res, false, fit_all);
+      out["fit_all"] = fit_all;
+      long n_ordered = 0;
+      for (auto& r : res) n_ordered += r.j.value("ordered", false) ? 1 : 0;
+      out["ordered_samples_left_out"] = n_ordered;
+    }
+  }
+  if (a.json_out) std::cout << json_text(out);
+  else {
+    std::printf("procedure S: %zu run(s), delta tau = %g P, budget %ld steps per tau\n", res.size(), a.so.tau_step,
+                a.so.step_budget);
+    std::printf("%6s %8s %8s %9s %9s %9s %7s %8s %8s\n", "N", "seed", "mu_stat", "phi_iso", "phi_max", "gamma_max",
+                "z_max", "steps", "wall_s");
+    for (auto& r : res) {
+      const json& j = r.j;
+      std::printf("%6ld %8llu %8.4f %9.5f %9.5f %9.5f %7.3f %8ld %8.1f%s\n", j["N"].get<long>(),
+                  j["seed"].get<unsigned long long>(), j["mu_stat"].get<double>(), j["phi_iso"].get<double>(),
+                  j["phi_at_tau_max"].get<double>(), j["gamma_at_tau_max"].get<double>(), j["z_at_tau_max"].get<double>(),
+                  j["steps"].get<long>(), j["wall_s"].get<double>(),
+                  j["failed"].get<bool>() ? "" : "  (tau limit reached: lower bound)");
+    }
+    if (out.contains("by_N")) std::cout << "by N: " << out["by_N"].dump() << "\nfit (Eq. 13): " << out["fit"].dump() << "\n";
+  }
+  return 0;
+}
+}  // namespace
+
+Subcommand static_command() {
+  return {"static", "procedure S: stepwise shear stress tau at sigma_aa = P, mu_stat = tau_max / P",
+          [](CLI::App& app) -> Action {
+            auto a = std::make_shared<StaticArgs>();
+            StaticOptions& so = a->so;
+            a->budget = double(so.step_budget);  // a double so that 5e7 is accepted
+            app.add_option("--from", a->from,
+                           "procedure-O configuration(s) (ours, or LAMMPS data); several: run in parallel, fit Eq. 13")
+                ->required();
+            add_material_flags(app, a->material);
+            app.add_option("--tau-step", so.tau_step, "shear stress increment delta tau [P]")->capture_default_str();
+            app.add_option("--tau-limit", so.tau_limit, "stop once this tau [P] is in equilibrium (mu_stat is then a lower bound)")
+                ->capture_default_str();
+            app.add_option("--budget", a->budget, "steps allowed at each tau before it counts as failed (paper: 5e7)")
+                ->capture_default_str();
+            app.add_option("--check-interval", so.check_interval, "steps between equilibrium tests")->capture_default_str();
+            app.add_option("--force-tol", so.tol.force, "equilibrium: max net force on a grain [P a^2]")->capture_default_str();
+            app.add_option("--stress-tol", so.tol.stress, "equilibrium: stress error (relative on sigma_aa, |sigma12 + tau|/P)")
+                ->capture_default_str();
+            app.add_option("--kinetic-tol", so.tol.kinetic, "equilibrium: kinetic energy per grain [P a^3]")->capture_default_str();
+            app.add_option("--relax-time", so.relax_time, "cell control relaxation time tau_c [sqrt(m/(aP))]")->capture_default_str();
+            app.add_option("--max-rate", so.max_rate, "largest cell strain rate [sqrt(aP/m)]")->capture_default_str();
+            app.add_option("--dt", a->dt, "time step (0: default of the material)")->capture_default_str();
+            app.add_option("--threads", a->threads, "OpenMP threads per run")->capture_default_str();
+            app.add_option("--jobs", a->jobs, "runs in parallel (0: all cores)")->capture_default_str();
+            app.add_option("--table", a->table, "write the per-tau table of every run (CSV, column 'sample' = seed)");
+            app.add_option("--force-distribution", so.force_bins, "p(f) at tau_max with this many bins on [0, 6) (0: none)")
+                ->capture_default_str();
+            app.add_flag("--bond-order", so.bond_order, "Q4, Q6, fcc/hcp-like fractions at tau = 0 and tau_max ('ordered' flag)");
+            app.add_option("--out", a->out, "write the equilibrium state at tau_max (one --from only)");
+            app.add_option("--out-dir", a->out_dir, "write each run's state at tau_max to DIR/<name of --from>.tau_max.cfg");
+            app.add_flag("--json", a->json_out, "print the JSON summary on stdout");
+            return [a] { return run_static(*a); };
+          }};
+}
+
+}  // namespace fl::granular::cli

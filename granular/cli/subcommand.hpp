@@ -1,0 +1,41 @@
+#pragma once
+// The granular program is a registry of subcommands (registry.cpp); each lives in its own file:
+// it adds its options to a CLI11 sub-app and returns the action to run once they are parsed.
+// The science is in the granular library; a subcommand only reads options, calls it and reports.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "granular/configuration.hpp"
+
+namespace fl::granular::cli {
+
+using Action = std::function<int()>;
+struct Subcommand {
+  std::string name, help;
+  std::function<Action(CLI::App&)> setup;
+};
+const std::vector<Subcommand>& registry();
+
+Subcommand prepare_command();
+Subcommand run_command();
+Subcommand collide_command();
+Subcommand analyze_command();
+Subcommand bench_command();
+Subcommand shear_command();
+Subcommand sweep_command();
+Subcommand static_command();
+
+// The material of a LAMMPS data file (ours carry theirs): --kappa, --zeta, --damping-convention.
+struct MaterialFlags {
+  double kappa = 8.4e3, zeta = 0.98;
+  std::string convention = "secant";
+  HertzContact contact() const;
+};
+void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& default_convention = "secant");
+
+// Progress lines on stderr, one at a time when runs go in parallel, each with a tag.
+std::function<void(const std::string&)> progress_printer(const std::string& tag = "");
+
+}  // namespace fl::granular::cli

@@ -1,0 +1,110 @@
+// granular sweep: procedure D over a list of I (parallel runs), with the fits of Eqs. 8 and 11.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "common/number_list.hpp"
+#include "common/parallel_jobs.hpp"
+#include "granular/ensemble.hpp"
+#include "granular/procedure_d.hpp"
+#include "report.hpp"
+#include "subcommand.hpp"
+
+namespace fl::granular::cli {
+
+void add_shear_observables(CLI::App& app, ShearOptions& so);  // shear.cpp
+
+namespace {
+struct SweepArgs {
+  std::string from, list, out, strain = "5", series_dir;
+  long jobs = 0;
+  bool fixed = false, json_out = false;
+  ShearOptions so;
+  MaterialFlags material;
+};
+
+int run_sweep(const SweepArgs& a) {
+  const std::vector<double> Is = parse_number_list(a.list, "--I");
+  std::vector<double> strains = parse_number_list(a.strain, "--strain");
+  if (strains.size() == 1) strains.assign(Is.size(), strains[0]);
+  if (strains.size() != Is.size()) throw std::invalid_argument("--strain: give one value or one per --I value");
+  const Configuration c = load_configuration(a.from, a.material.contact());
+  std::vector<json> res(Is.size());
+  parallel_jobs(
+      Is.size(), a.jobs,
+      [&](std::size_t i) {
+        auto e = continue_engine(c, 0, 1);
+        ShearOptions o = a.so;
+        o.I = Is[i];
+        o.strain = strains[i];
+        o.fixed_volume = a.fixed;
+        if (!a.series_dir.empty()) {
+          std::ostringstream name;
+          name << a.series_dir << "/D_I" << Is[i] << ".csv";
+          o.series = name.str();
+          if (o.profile_slices > 0) {
+            std::ostringstream pn;
+            pn << a.series_dir << "/profiles_I" << Is[i] << ".csv";
+            o.profile_series = pn.str();
+          }
+        }
+        char tag[48];
+        std::snprintf(tag, sizeof tag, "[sweep I = %g] ", Is[i]);
+        res[i] = procedure_d(*e, o, c.seed, {}, -1, progress_printer(tag)).j;
+        progress_printer()("[sweep] I = " + std::to_string(Is[i]) + " done");
+      },
+      [&](std::size_t i) { return "I = " + std::to_string(Is[i]); });
+  auto num = [](const json& j, const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
+  std::vector<ShearPoint> pts;
+  for (std::size_t i = 0; i < Is.size(); ++i)
+    pts.push_back({Is[i], num(res[i], "mu"), num(res[i], "mu_err"), num(res[i], "phi"), num(res[i], "phi_err")});
+  const json fits = to_json(fit_sweep(pts));
+  if (!a.out.empty()) {
+    const std::vector<std::string> keys{"N", "kappa", "zeta", "mu", "mu_err", "mu_rel_fluct", "mu_top1", "phi",
+                                        "phi_err", "phi_rel_fluct", "phi_top1", "z", "z_err", "delta_e_norm",
+                                        "delta_e_norm_err", "F12", "F11_F22", "F33", "rattler_fraction",
+                                        "strain_transient", "strain_total", "steps", "wall_s"};
+    std::vector<Column> cols{{"I", "1"}};
+    for (const auto& k : keys) cols.push_back({k, k == "wall_s" ? "s" : "1"});
+    CsvWriter w(a.out, cols);
+    for (std::size_t i = 0; i < Is.size(); ++i) {
+      std::vector<double> row{Is[i]};
+      for (const auto& k : keys) row.push_back(num(res[i], k.c_str()));
+      w.row(row);
+    }
+  }
+  const json out{{"runs", res}, {"fits", fits}};
+  if (a.json_out) std::cout << json_text(out);
+  else {
+    std::printf("%10s %10s %10s %10s %10s %8s\n", "I", "mu*", "err", "Phi", "err", "z");
+    for (std::size_t i = 0; i < Is.size(); ++i)
+      std::printf("%10.3g %10.4f %10.4f %10.5f %10.5f %8.3f\n", Is[i], num(res[i], "mu"), num(res[i], "mu_err"),
+                  num(res[i], "phi"), num(res[i], "phi_err"), num(res[i], "z"));
+    std::cout << "fits (I <= 0.01): " << fits.dump() << "\n";
+  }
+  return 0;
+}
+}  // namespace
+
+Subcommand sweep_command() {
+  return {"sweep", "procedure D over a list of I (parallel runs) with the fits of Eqs. 8 and 11",
+          [](CLI::App& app) -> Action {
+            auto a = std::make_shared<SweepArgs>();
+            app.add_option("--from", a->from, "procedure-O configuration (ours, or a LAMMPS data file)")->required();
+            add_material_flags(app, a->material);
+            app.add_option("--I", a->list, "inertial numbers: 'a,b,c' or 'log:FROM:TO:COUNT'")->required();
+            app.add_option("--strain", a->strain, "total strain of each run: one value, or one per I (comma-separated)")
+                ->capture_default_str();
+            add_shear_observables(app, a->so);
+            app.add_option("--series-dir", a->series_dir, "write each run's time series to DIR/D_I<I>.csv");
+            app.add_option("--jobs", a->jobs, "parallel runs (0: all cores)")->capture_default_str();
+            app.add_flag("--fixed-volume", a->fixed, "hold L2 fixed");
+            app.add_option("--out", a->out, "write the table (CSV)");
+            app.add_flag("--json", a->json_out, "print JSON");
+            return [a] { return run_sweep(*a); };
+          }};
+}
+
+}  // namespace fl::granular::cli
