@@ -15,7 +15,9 @@ option(FRICTIONLESS_WERROR "Warnings are errors, with -Wshadow (the CI sanitizer
 
 add_compile_options(-Wall -Wextra)
 if(FRICTIONLESS_WERROR)
-  add_compile_options(-Werror -Wshadow)
+  # GCC 12 reports false maybe-uninitialized warnings inside <regex> and <functional> when
+  # inlining under the sanitizers: shown, not fatal
+  add_compile_options(-Werror -Wshadow -Wno-error=maybe-uninitialized)
 endif()
 if(FRICTIONLESS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

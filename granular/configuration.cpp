@@ -87,6 +87,10 @@ void write_configuration(const std::string& path, const Configuration& c) {
   o << "control " << k.stress_axis[0] << k.stress_axis[1] << k.stress_axis[2] << k.stress_shear;
   for (int a = 0; a < 3; ++a) o << " " << hex(k.target_axis[a]) << " " << hex(k.rate_axis[a]);
   o << " " << hex(k.shear_rate) << " " << hex(k.tau) << " " << hex(k.relax_time) << " " << hex(k.max_rate) << "\n";
+  o << "cell_law " << to_string(k.law) << " " << hex(k.mass) << " " << hex(k.damping) << "\n";
+  o << "cell_accelerations";
+  for (double x : c.cell_acc) o << " " << hex(x);
+  o << "\n";
   o << "grains  # s1 s2 s3 (scaled positions) u1 u2 u3 (peculiar velocities) f1 f2 f3 (forces) a1 a2 a3 (accelerations), last step\n";
   for (std::size_t i = 0; i < c.s.size(); ++i) {
     const Vec3 f = i < c.f.size() ? c.f[i] : Vec3{0, 0, 0};
@@ -179,6 +183,14 @@ Configuration read_configuration(const std::string& path) {
       c.control.tau = parse_num(t[9], path, ln);
       c.control.relax_time = parse_num(t[10], path, ln);
       c.control.max_rate = parse_num(t[11], path, ln);
+    } else if (k == "cell_law") {
+      need(3);
+      c.control.law = parse_cell_law(t[1]);
+      c.control.mass = parse_num(t[2], path, ln);
+      c.control.damping = parse_num(t[3], path, ln);
+    } else if (k == "cell_accelerations") {
+      need(4);
+      for (int a = 0; a < 4; ++a) c.cell_acc[a] = parse_num(t[1 + a], path, ln);
     } else if (k == "grains") { in_grains = true; }
     else throw std::runtime_error(path + ":" + std::to_string(ln) + ": unknown key '" + k + "'");
   }

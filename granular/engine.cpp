@@ -8,6 +8,7 @@
 #include <omp.h>
 #endif
 
+#include "cell_law.hpp"
 #include "common/velocity_verlet.hpp"
 
 namespace fl::granular {
@@ -38,6 +39,9 @@ Engine::Engine(const Model& model, State state) : model_(model), st_(std::move(s
   if (!(c.zeta >= 0) || !std::isfinite(c.zeta)) throw std::invalid_argument("zeta must be >= 0");
   if (st_.cell.min_width() < 2 * (1.0 + opt.skin))
     throw std::invalid_argument("cell too small for the cutoff: every width must exceed 2 (a + skin)");
+  if (!(st_.control.mass > 0) || !std::isfinite(st_.control.mass)) throw std::invalid_argument("cell mass c_W must be > 0");
+  if (!(st_.control.damping >= 0) || !std::isfinite(st_.control.damping)) throw std::invalid_argument("cell damping must be >= 0");
+  if (!(st_.control.max_rate > 0)) throw std::invalid_argument("cell max rate must be > 0");
   k_ = c.coeffs();
   const std::size_t n = st_.s.size();
   ws_.upred = st_.u;
@@ -294,6 +298,13 @@ void Engine::canonical_bookkeeping() {
 // at mid-step, displacement since the list build.
 void Engine::kick_drift(double dt) {
   const double hdt = 0.5 * dt;
+  const CellControl& ctl = st_.control;
+  if (ctl.law == CellLaw::Inertial) {
+    // first half kick of the cell's controlled degrees of freedom: the drift uses the half-step rate
+    for (int a = 0; a < 3; ++a)
+      if (ctl.stress_axis[a]) st_.erate[a] = cell_first_kick(st_.erate[a], st_.cell_acc[a], dt, ctl.max_rate);
+    if (ctl.stress_shear) st_.gdot = cell_first_kick(st_.gdot, st_.cell_acc[3], dt, ctl.max_rate);
+  }
   const LeesEdwardsCell c0 = st_.cell;
   advance_cell(dt);
   const LeesEdwardsCell& c = st_.cell;
@@ -364,21 +375,65 @@ void Engine::kick_and_measure(double dt) {
   }
 }
 
-// Stage 4: the first-order cell law sets the rates of the next step from this step's stress.
+// Stage 4: the cell law. First-order: the rates of the next step from this step's stress.
+// Inertial: the second half kick of the cell's degrees of freedom with the force V s - eta x'
+// (x' predicted to the end of the step, as the grains' dashpots are), and the acceleration kept
+// for the next step's first half kick.
 void Engine::control_cell() {
   if (!need_stress()) return;
   const CellControl& ctl = st_.control;
   const Mat3& sg = st_.stress;
+  const double V = st_.cell.volume();
+  const bool inertial = ctl.law == CellLaw::Inertial;
   const double scale = 1.0 / (model_.contact.kappa * ctl.relax_time);
+  // x' (half-step rate on entry), stress error s, dof index -> new rate
+  auto law = [&](double rate, double s, int dof) {
+    if (!inertial) return std::clamp(s * scale, -ctl.max_rate, ctl.max_rate);
+    return cell_second_kick(rate, st_.cell_acc[dof], V, s, cell_inertia(dof), cell_damping_coeff(dof),
+                            model_.options.dt, ctl.max_rate);
+  };
   for (int a = 0; a < 3; ++a)
     if (ctl.stress_axis[a]) {
-      // far below the target (a gas being compressed) approach at the largest rate, whatever kappa
-      st_.erate[a] = sg(a, a) < 0.5 * ctl.target_axis[a]
-                         ? -ctl.max_rate
-                         : std::clamp((sg(a, a) - ctl.target_axis[a]) * scale, -ctl.max_rate, ctl.max_rate);
+      if (!inertial && sg(a, a) < 0.5 * ctl.target_axis[a]) {
+        // first-order law far below the target (a gas being compressed): the largest rate, whatever
+        // kappa (the inertial law gets there by itself: the cap on |rate| bounds its free fall)
+        st_.erate[a] = -ctl.max_rate;
+        st_.cell_acc[a] = 0;
+      } else {
+        st_.erate[a] = law(st_.erate[a], sg(a, a) - ctl.target_axis[a], a);
+      }
     }
-  if (ctl.stress_shear) st_.gdot = std::clamp((sg(0, 1) + ctl.tau) * scale, -ctl.max_rate, ctl.max_rate);
+  if (ctl.stress_shear) st_.gdot = law(st_.gdot, sg(0, 1) + ctl.tau, 3);
 }
+
+// W = c_W N m L^2 (m = 1): with V = L^3 the breathing period is 2 pi sqrt(c_W) sound-crossing times
+double Engine::cell_inertia(int dof) const {
+  const LeesEdwardsCell& c = st_.cell;
+  const double L = dof == 0 ? c.L1 : dof == 1 ? c.L2 : dof == 2 ? c.L3 : c.L2;
+  return st_.control.mass * double(st_.s.size()) * L * L;
+}
+
+// eta = zeta_c 2 sqrt(W V M), M = 0.4 kappa P: zeta_c of the critical damping of the elastic breathing mode
+double Engine::cell_damping_coeff(int dof) const {
+  return st_.control.damping * 2.0 * std::sqrt(cell_inertia(dof) * st_.cell.volume() * 0.4 * model_.contact.kappa);
+}
+
+double Engine::cell_kinetic_energy() const {
+  const CellControl& ctl = st_.control;
+  if (ctl.law != CellLaw::Inertial) return 0;
+  double k = 0;
+  for (int a = 0; a < 3; ++a)
+    if (ctl.stress_axis[a]) k += 0.5 * cell_inertia(a) * st_.erate[a] * st_.erate[a];
+  if (ctl.stress_shear) k += 0.5 * cell_inertia(3) * st_.gdot * st_.gdot;
+  return k;
+}
+
+CellLaw parse_cell_law(const std::string& s) {
+  if (s == "first-order") return CellLaw::FirstOrder;
+  if (s == "inertial") return CellLaw::Inertial;
+  throw std::invalid_argument("cell law must be 'first-order' or 'inertial', got '" + s + "'");
+}
+const char* to_string(CellLaw l) { return l == CellLaw::Inertial ? "inertial" : "first-order"; }
 
 // ---------------------------------------------------------------- observables
 Mat3 Engine::compute_stress(Mat3* contact_part) const { return compute_stress(contacts(), contact_part); }

@@ -8,13 +8,18 @@
 //   with the kinetic stress), cell h' = G h.
 // Stress (paper Sec. II.B, compressive positive):
 //   sigma = (1/V) [ sum_contacts F d n (x) n + sum_grains m u (x) u ].
-// Cell control (first-order, overdamped): for a stress-controlled axis
-//   e_a = clamp( (sigma_aa - P_a) / (kappa P tau_c), +-rate_max ),  and e_a = -rate_max while
-//   sigma_aa < P_a / 2 (a dilute gas is compressed at the largest rate, whatever kappa),
-// and for a stress-controlled shear (procedure S) gdot = clamp( (sigma_12 + tau) / (kappa P tau_c), ... ):
-// sigma_12 < 0 under positive shear with this sign convention, so a too negative sigma_12 (more shear
-// stress than tau) slows the shear down, and sigma_12 -> -tau. tau_c and rate_max are in units
-// of sqrt(m/(aP)); docs/granular.md shows the results do not depend on them.
+// Cell control, for a stress-controlled axis with stress error s_a = sigma_aa - P_a and for a
+// stress-controlled shear (procedure S) with s_12 = sigma_12 + tau (sigma_12 < 0 under positive
+// shear in this sign convention: a too negative sigma_12 slows the shear, sigma_12 -> -tau):
+//   first-order:  e_a = clamp( s_a / (kappa P tau_c), +-rate_max ),   gdot likewise with s_12;
+//   inertial:     W_a de_a/dt = V s_a - eta_a e_a,   W_a = c_W N m L_a^2,
+//                 eta_a = zeta_c 2 sqrt(W_a V M),   M = 0.4 kappa P (the elastic modulus of the
+//                 breathing mode, B + 4G/3 ~ 0.25-0.5 kappa P), and the same for gamma with L_2;
+//                 integrated with the grains by the velocity-Verlet stages (half kicks of e_a in
+//                 kick_drift and control_cell, drift of ln L_a with the half-step rate), |e_a| <= rate_max.
+// First-order law: e_a = -rate_max while sigma_aa < P_a / 2 (a dilute gas is compressed at the
+// largest rate, whatever kappa); the inertial law needs no such rule (a gas free-falls at the capped
+// rate). tau_c and rate_max are in units of sqrt(m/(aP)).
 #include <cstdint>
 #include <vector>
 
@@ -67,6 +72,7 @@ public:
   bool stress_every_step() const { return need_stress(); }
   Mat3 compute_stress(Mat3* contact_part = nullptr) const;  // recomputed from the current state
   double kinetic_energy() const;                             // sum m u^2 / 2
+  double cell_kinetic_energy() const;                        // inertial law: sum W x'^2 / 2 over controlled dofs
   double max_force_residual() const;                         // max_i |F_i| (contact forces)
   double solid_fraction() const;
   double potential_energy() const;                           // sum of Hertz energies
@@ -117,6 +123,8 @@ private:
   void spatial_sort();
   bool need_stress() const;
   CellFrame frame() const;
+  double cell_inertia(int dof) const;  // W of axis 0..2 or of the shear (3)
+  double cell_damping_coeff(int dof) const;
 
   Model model_;
   State st_;

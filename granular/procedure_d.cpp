@@ -133,6 +133,9 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
   c.stress_shear = false;
   c.shear_rate = o.I;                  // gdot = I sqrt(aP/m)
   c.relax_time = o.relax_time;
+  c.law = o.cell_law;
+  c.mass = o.cell_mass;
+  c.damping = o.cell_damping;
   // the cell must be able to dilate as fast as the shear demands (transient dilatancy ~ gdot)
   c.max_rate = std::max(o.max_rate, o.I);
   e.set_control(c);
@@ -236,6 +239,27 @@ ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long se
   j["delta_e_norm"] = sde.contains("mean") ? json(sde["mean"].get<double>() / (o.I * o.I)) : json(nullptr);
   j["delta_e_norm_err"] = sde.contains("err") ? json(sde["err"].get<double>() / (o.I * o.I)) : json(nullptr);
   j["sigma22"] = mean(tailf([](const Sample& q) { return q.s22; }));
+  {
+    // the control's own verdict: <sigma_22>/P against P, and the fluctuation the cell let through
+    const json s22 = stats_of(tailf([](const Sample& q) { return q.s22; }));
+    j["cell_law"] = to_string(o.cell_law);
+    if (o.cell_law == CellLaw::Inertial) { j["cell_mass"] = o.cell_mass; j["cell_damping"] = o.cell_damping; }
+    else j["relax_time"] = o.relax_time;
+    j["max_rate"] = std::max(o.max_rate, o.I);
+    j["sigma22_mean"] = g(s22, "mean");
+    j["sigma22_mean_err"] = g(s22, "err");
+    j["sigma22_rel_fluct"] = g(s22, "rel_fluct");
+    // |sigma_12| and its relative fluctuation (the kappa-independence check of Sec. III.F.1)
+    const json s12 = stats_of(tailf([](const Sample& q) { return std::abs(q.s12); }));
+    j["sigma12_abs_mean"] = g(s12, "mean");
+    j["sigma12_abs_rel_fluct"] = g(s12, "rel_fluct");
+    // a miss beyond the tolerance and beyond 3 blocking errors of the mean (a short run's
+    // statistical scatter is not a control failure)
+    const double m22 = s22.contains("mean") ? s22["mean"].get<double>() : NAN;
+    const double e22 = s22.contains("err") ? s22["err"].get<double>() : 0.0;
+    j["control_tol"] = o.control_tol;
+    j["control_ok"] = o.fixed_volume || std::abs(m22 - 1.0) <= o.control_tol + 3 * e22;
+  }
   j["sigma11_rel"] = mean(tailf([](const Sample& q) { return q.s11; })) - 1.0;
   j["sigma33_rel"] = mean(tailf([](const Sample& q) { return q.s33; })) - 1.0;
   j["F12"] = mean(tailf([](const Sample& q) { return q.F12; }));

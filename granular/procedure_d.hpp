@@ -24,7 +24,10 @@ struct ShearOptions {
   double sample_strain = 0;       // strain between samples (0: 1e-3, at least every 10 steps)
   double dt = 0;                  // 0: keep the configuration's material default
   int threads = 1;
-  double relax_time = 0.01, max_rate = 1e-3;  // sigma_22 control (faster than procedure O's: the shear drives it)
+  double relax_time = 0.01, max_rate = 1e-3;  // first-order sigma_22 law (faster than procedure O's: the shear drives it)
+  CellLaw cell_law = CellLaw::Inertial;       // the sigma_22 law (engine.hpp)
+  double cell_mass = 0.01, cell_damping = 0.05;  // inertial law: c_W, zeta_c (docs/validation.md, cell law)
+  double control_tol = 1e-2;      // control_ok = false when |<sigma_22>/P - 1| > control_tol + 3 (its blocking error)
   int profile_slices = 0;         // > 0: average velocity profile v1(x2) over the steady state
   std::string profile_series;     // with profile_slices: every sample's profile (CSV; this invocation's samples)
   bool bond_order = false;        // Q4, Q6, fcc/hcp fractions of the final state (Appendix)

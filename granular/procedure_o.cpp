@@ -11,7 +11,8 @@ namespace fl::granular {
 EquilibriumState equilibrium(const Engine& e, const EquilibriumTolerances& tol) {
   EquilibriumState st;
   st.max_force = e.max_force_residual();
-  st.kinetic_per_grain = e.kinetic_energy() / e.size();
+  // the barostat's kinetic energy counts (an inertial cell still breathing is not at rest)
+  st.kinetic_per_grain = (e.kinetic_energy() + e.cell_kinetic_energy()) / e.size();
   st.max_stress_error = 0;
   const Mat3& s = e.stress();
   for (int a = 0; a < 3; ++a)
@@ -72,6 +73,9 @@ PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(cons
   for (int a = 0; a < 3; ++a) { ctl.stress_axis[a] = true; ctl.target_axis[a] = 1.0; }
   ctl.relax_time = o.relax_time;
   ctl.max_rate = o.max_rate;
+  ctl.law = o.cell_law;
+  ctl.mass = o.cell_mass;
+  ctl.damping = o.cell_damping;
   EngineOptions eo;
   eo.dt = o.dt > 0 ? o.dt : default_dt(o.contact);
   eo.skin = o.skin;

@@ -37,6 +37,8 @@ struct PrepareOptions {
   double skin = 0.2;
   int threads = 1;
   double relax_time = 0.1, max_rate = 1e-3;
+  CellLaw cell_law = CellLaw::FirstOrder;
+  double cell_mass = 0.01, cell_damping = 0.05;
   EquilibriumTolerances tol;
   long max_steps = 20000000;
   int check_interval = 100;

@@ -50,6 +50,9 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
   c.tau = 0;
   c.relax_time = o.relax_time;
   c.max_rate = o.max_rate;
+  c.law = o.cell_law;
+  c.mass = o.cell_mass;
+  c.damping = o.cell_damping;
   e.set_control(c);
   const long step0 = e.steps();
   const double gamma0 = e.cell().gamma();
@@ -144,6 +147,10 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
     j["bond_order_tau_max"] = bond_max;
     j["ordered"] = bond_max["ordered"];
   }
+  j["cell_law"] = to_string(o.cell_law);
+  if (o.cell_law == CellLaw::Inertial) { j["cell_mass"] = o.cell_mass; j["cell_damping"] = o.cell_damping; }
+  else j["relax_time"] = o.relax_time;
+  j["max_rate"] = o.max_rate;
   j["dt"] = e.options().dt;
   j["step_budget"] = o.step_budget;
   j["steps"] = e.steps() - step0;

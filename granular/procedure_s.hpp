@@ -25,6 +25,8 @@ struct StaticOptions {
   // cell control: tau_c = 0.02 equilibrates each tau 5x faster than procedure O's 0.1 and is still
   // stable (docs/granular.md, procedure S)
   double relax_time = 0.02, max_rate = 1e-3;
+  CellLaw cell_law = CellLaw::FirstOrder;     // the first-order law until procedure S is recalibrated
+  double cell_mass = 0.01, cell_damping = 0.05; // inertial law: c_W, zeta_c
   int check_interval = 100;     // steps between equilibrium tests
   int force_bins = 0;           // > 0: p(f) of the state at tau_max, bins on [0, 6)
   bool bond_order = false;      // Q4, Q6, fcc/hcp-like fractions at tau = 0 and tau_max (Appendix)

@@ -7,6 +7,7 @@
 //   Workspace - derived and scratch data (neighbour list, predicted velocities, ...), private to
 //               the engine (engine.hpp).
 #include <Eigen/Dense>
+#include <string>
 #include <vector>
 
 #include "hertz_contact.hpp"
@@ -15,6 +16,17 @@
 namespace fl::granular {
 
 using Mat3 = Eigen::Matrix3d;
+
+// How a stress-controlled cell degree of freedom x (epsilon_a = ln L_a, or gamma) follows the
+// stress (engine.hpp gives the equations):
+//   FirstOrder - dx/dt = (stress error) / (kappa P tau_c): an overdamped law scaled by the elastic
+//                modulus (the historical law, kept for comparison);
+//   Inertial   - W d2x/dt2 = V (stress error) - eta dx/dt with W = c_W N m L^2 and eta a fraction
+//                zeta_c of the critical damping of the elastic breathing mode (Parrinello-Rahman /
+//                Andersen type): a stationary state has <stress error> = 0 exactly.
+enum class CellLaw { FirstOrder, Inertial };
+CellLaw parse_cell_law(const std::string& s);  // "first-order" | "inertial"
+const char* to_string(CellLaw l);
 
 // Targets of the cell control (paper Table I): each axis and the shear are either held at a
 // fixed rate or driven to a target stress. Procedures change them between stages (set_control),
@@ -27,7 +39,10 @@ struct CellControl {
   double shear_rate = 0.0;                       // fixed gdot when !stress_shear
   double tau = 0.0;
   double relax_time = 0.1;                       // tau_c of the first-order law
-  double max_rate = 1e-3;                        // rate_max
+  double max_rate = 1e-3;                        // rate_max (both laws: |rate| <= rate_max)
+  CellLaw law = CellLaw::FirstOrder;
+  double mass = 0.01;                            // inertial: c_W in W = c_W N m L^2
+  double damping = 0.05;                         // inertial: zeta_c, fraction of the critical damping
 };
 
 struct EngineOptions {
@@ -48,8 +63,9 @@ struct State {
   CellControl control;
   std::vector<Vec3> s, u;  // scaled positions, peculiar velocities
   std::vector<Vec3> f, a;  // forces and accelerations of the last step (empty: not known, recomputed)
-  double erate[3] = {0, 0, 0};  // cell strain rates d ln L_a / dt
+  double erate[3] = {0, 0, 0};  // cell strain rates d ln L_a / dt (at the end of the last step)
   double gdot = 0;              // shear rate
+  double cell_acc[4] = {0, 0, 0, 0};  // inertial law: d2 ln L_a/dt2 (a = 0..2), d2 gamma/dt2 (3), of the last step
   Mat3 stress = Mat3::Zero();   // of the last step
   double time = 0;
   long steps = 0;

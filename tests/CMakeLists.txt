@@ -90,3 +90,8 @@ target_include_directories(bench_integrators PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE
 
 add_executable(slider_bench bench_slider.cpp)
 target_link_libraries(slider_bench PRIVATE slider_model)
+
+# A failed sigma_22 control is never silent: exit 3 unless --allow-control-failure.
+granular_cli_fails("a sigma_22 control failure is an error" "sigma_22 control failed"
+                   shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 0.2 --strain 1 --cell-law first-order --relax-time 1000)
+set_tests_properties("granular cli: a sigma_22 control failure is an error" PROPERTIES FIXTURES_REQUIRED granular_packs)

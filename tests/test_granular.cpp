@@ -10,6 +10,7 @@
 #include "granular/procedure_o.hpp"
 #include "granular/scene.hpp"
 #include "fixture_packs.hpp"
+#include "granular/cell_law.hpp"
 
 using namespace fl::granular;
 
@@ -430,4 +431,25 @@ TEST_CASE("stress-controlled shear: sigma_12 is driven to -tau with sigma_aa = P
   REQUIRE(eq.reached);
   CHECK(std::abs(e->stress()(0, 1) + 0.02) < tol.stress);
   CHECK(e->cell().gamma() > gamma0);  // positive shear stress tau -> positive strain
+}
+
+TEST_CASE("inertial cell law: one degree of freedom under a linear stress law is a damped oscillator, integrated to second order") {
+  // W x'' = V s - eta x',  s = -K x  ->  x(t) = e^{-g t} (cos(w t) + (g/w) sin(w t)),  g = eta/(2W), w^2 = V K/W - g^2
+  const double W = 2.0, V = 3.0, K = 5.0, eta = 0.8;
+  const double g = eta / (2 * W), w = std::sqrt(V * K / W - g * g);
+  auto error_at = [&](double h) {
+    double x = 1, rate = 0, acc = (V * -K * x) / W;  // at rest, displaced
+    const long n = std::lround(5.0 / h);
+    for (long k = 0; k < n; ++k) {
+      const double half = cell_first_kick(rate, acc, h, 1e9);
+      x += h * half;
+      rate = cell_second_kick(half, acc, V, -K * x, W, eta, h, 1e9);
+    }
+    const double t = n * h;
+    return std::abs(x - std::exp(-g * t) * (std::cos(w * t) + g / w * std::sin(w * t)));
+  };
+  const double e1 = error_at(0.01), e2 = error_at(0.005);
+  INFO("errors " << e1 << ", " << e2);
+  CHECK(e1 < 1e-3);
+  CHECK(std::log2(e1 / e2) == Approx(2.0).margin(0.15));
 }

@@ -84,3 +84,29 @@ TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi") {
   CHECK(dmu < 3 * err);
   CHECK(std::abs(B.j["sigma22"].get<double>() - 1.0) < 0.2);  // the pressure comes out near P
 }
+
+namespace {
+ShearSummary shear_with_mass(double I, double cell_mass) {
+  auto e = engine_of(pack(500));
+  ShearOptions o;
+  o.I = I;
+  o.strain = 15;  // at 5 the blocking errors of Phi are optimistic (docs/validation.md, cell law)
+  o.cell_mass = cell_mass;
+  return procedure_d(*e, o, 5);
+}
+double num(const ShearSummary& s, const char* k) { return s.j[k].get<double>(); }
+}  // namespace
+
+TEST_CASE("inertial sigma_22 law at I = 0.32, N = 500: <sigma_22> = P, and mu*, Phi stay put when the barostat mass changes 4x") {
+  // kappa2, zeta = 0.98 (the fixture pack); c_W = 0.005 and 0.02 around the default 0.01
+  const ShearSummary a = shear_with_mass(0.32, 0.005), b = shear_with_mass(0.32, 0.02);
+  INFO("light: " << a.j.dump() << "\nheavy: " << b.j.dump());
+  for (const ShearSummary* s : {&a, &b}) {
+    CHECK(s->j["cell_law"] == "inertial");
+    CHECK(s->j["control_ok"].get<bool>());
+    // a stationary inertial cell has <V (sigma_22 - P)> = 0: the mean is P within its statistical error
+    CHECK(std::abs(num(*s, "sigma22_mean") - 1.0) < 3 * num(*s, "sigma22_mean_err"));
+  }
+  CHECK(std::abs(num(a, "mu") - num(b, "mu")) < 3 * std::hypot(num(a, "mu_err"), num(b, "mu_err")));
+  CHECK(std::abs(num(a, "phi") - num(b, "phi")) < 3 * std::hypot(num(a, "phi_err"), num(b, "phi_err")));
+}

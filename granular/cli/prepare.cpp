@@ -50,6 +50,9 @@ int do_prepare(Scene& s, bool json_out) {
   o.threads = static_cast<int>(s.threads);
   o.relax_time = s.relax_time;
   o.max_rate = s.max_rate;
+  o.cell_law = parse_cell_law(s.cell_law);
+  o.cell_mass = s.cell_mass;
+  o.cell_damping = s.cell_damping;
   o.tol = {s.force_tol, s.stress_tol, s.kinetic_tol};
   o.max_steps = s.max_steps;
   o.check_interval = static_cast<int>(s.check_interval);

@@ -15,16 +15,24 @@ struct ShearArgs {
   ShearOptions so;
   MaterialFlags material;
   double lammps_gdot = 0;
+  double set_zeta = -1;
   long threads = 1;
   double dt = 0;
-  bool json_out = false;
+  std::string cell_law = "inertial";
+  bool json_out = false, allow_control_failure = false;
 };
 
 int run_shear(ShearArgs& a) {
   if (a.from.empty() == a.resume.empty()) throw std::invalid_argument("give exactly one of --from or --resume");
+  a.so.cell_law = parse_cell_law(a.cell_law);
   const std::string path = a.resume.empty() ? a.from : a.resume;
-  const Configuration c = a.resume.empty() ? load_configuration(path, a.material.contact(), a.lammps_gdot)
-                                           : read_configuration(path);
+  Configuration c = a.resume.empty() ? load_configuration(path, a.material.contact(), a.lammps_gdot)
+                                     : read_configuration(path);
+  if (a.set_zeta >= 0) {
+    if (!a.resume.empty()) throw std::invalid_argument("--set-zeta applies to --from (a checkpoint keeps its material)");
+    c.contact.zeta = a.set_zeta;
+    c.has_dynamics = false;  // forces recomputed with the new damping
+  }
   auto e = continue_engine(c, a.dt, static_cast<int>(a.threads));
   std::vector<Sample> prev;
   long start_step = -1;
@@ -44,11 +52,32 @@ int run_shear(ShearArgs& a) {
                 num("mu_top1"));
     std::printf("  Phi = %.5f +- %.5f, z = %.3f, delta_e/(m a^2 gdot^2) = %.4g\n", num("phi"), num("phi_err"), num("z"),
                 num("delta_e_norm"));
+    std::printf("  <sigma_22>/P = %.5f +- %.5f (rel. fluct. %.3f; %s law)\n", num("sigma22_mean"), num("sigma22_mean_err"),
+                num("sigma22_rel_fluct"), j["cell_law"].get<std::string>().c_str());
     std::printf("  %.1f s\n", num("wall_s"));
+  }
+  if (!r.j["control_ok"].get<bool>()) {
+    std::fprintf(stderr,
+                 "granular: %s: the sigma_22 control failed: <sigma_22>/P = %.5f misses 1 by more than --control-tol %g "
+                 "plus 3 of its errors (the averages above are not at sigma_22 = P)\n",
+                 a.allow_control_failure ? "warning" : "error", r.j["sigma22_mean"].is_number() ? r.j["sigma22_mean"].get<double>() : NAN,
+                 a.so.control_tol);
+    if (!a.allow_control_failure) return 3;
   }
   return 0;
 }
 }  // namespace
+
+// The sigma_22 law (shared by shear and sweep).
+void add_cell_law_flags(CLI::App& app, ShearOptions& so, std::string& law) {
+  app.add_option("--cell-law", law, "sigma_22 law: inertial (c_W, zeta_c) | first-order (tau_c)")->capture_default_str();
+  app.add_option("--cell-mass", so.cell_mass, "inertial law: c_W in W = c_W N m L^2")->capture_default_str();
+  app.add_option("--cell-damping", so.cell_damping, "inertial law: fraction of the critical damping of the breathing mode")
+      ->capture_default_str();
+  app.add_option("--relax-time", so.relax_time, "first-order law: relaxation time tau_c")->capture_default_str();
+  app.add_option("--max-rate", so.max_rate, "largest cell strain rate (at least I)")->capture_default_str();
+  app.add_option("--control-tol", so.control_tol, "control_ok when |<sigma_22>/P - 1| <= this + 3 blocking errors of the mean")->capture_default_str();
+}
 
 // The procedure-D options shared by shear and sweep.
 void add_shear_observables(CLI::App& app, ShearOptions& so) {
@@ -68,6 +97,8 @@ Subcommand shear_command() {
             add_material_flags(app, a->material);
             app.add_option("--gdot", a->lammps_gdot, "LAMMPS files: shear rate of the streaming velocity in the file")
                 ->capture_default_str();
+            app.add_option("--set-zeta", a->set_zeta, "shear with this damping zeta instead of the configuration's (the zeta study)")
+                ->check(CLI::Range(0.0, 100.0));
             app.add_option("--I", so.I, "inertial number I = gdot sqrt(m/(aP))")->capture_default_str();
             app.add_option("--strain", so.strain, "total shear strain")->capture_default_str();
             app.add_flag("--fixed-volume", so.fixed_volume, "hold L2 fixed (default: sigma_22 = P)");
@@ -75,8 +106,9 @@ Subcommand shear_command() {
                 ->capture_default_str();
             app.add_option("--dt", a->dt, "time step (0: default of the material)")->capture_default_str();
             app.add_option("--threads", a->threads, "OpenMP threads")->capture_default_str();
-            app.add_option("--relax-time", so.relax_time, "cell control relaxation time tau_c")->capture_default_str();
-            app.add_option("--max-rate", so.max_rate, "largest cell strain rate")->capture_default_str();
+            add_cell_law_flags(app, so, a->cell_law);
+            app.add_flag("--allow-control-failure", a->allow_control_failure,
+                         "exit 0 even when <sigma_22> misses P by more than --control-tol (a warning is printed)");
             add_shear_observables(app, so);
             app.add_option("--profile-series", so.profile_series, "with --profiles: write every sample's profile (CSV)");
             app.add_option("--series", so.series, "write the time series (CSV)");

@@ -21,6 +21,7 @@ struct StaticArgs {
   MaterialFlags material;
   long threads = 1, jobs = 0;
   double dt = 0, budget = 0;
+  std::string cell_law = "first-order";
   bool json_out = false;
 };
 
@@ -42,6 +43,7 @@ int run_static(StaticArgs& a) {
   if (!(a.budget >= 1 && a.budget <= 1e15) || a.budget != std::floor(a.budget))
     throw std::invalid_argument("--budget must be a whole number of steps >= 1");
   a.so.step_budget = static_cast<long>(a.budget);
+  a.so.cell_law = parse_cell_law(a.cell_law);
   check_static_options(a.so);
   std::vector<Configuration> cfgs;
   for (const auto& f : a.from) cfgs.push_back(load_configuration(f, a.material.contact()));
@@ -127,6 +129,10 @@ Subcommand static_command() {
             app.add_option("--kinetic-tol", so.tol.kinetic, "equilibrium: kinetic energy per grain [P a^3]")->capture_default_str();
             app.add_option("--relax-time", so.relax_time, "cell control relaxation time tau_c [sqrt(m/(aP))]")->capture_default_str();
             app.add_option("--max-rate", so.max_rate, "largest cell strain rate [sqrt(aP/m)]")->capture_default_str();
+            app.add_option("--cell-law", a->cell_law, "cell law of the axes and the shear: first-order (tau_c) | inertial (c_W, zeta_c)")
+                ->capture_default_str();
+            app.add_option("--cell-mass", so.cell_mass, "inertial law: c_W in W = c_W N m L^2")->capture_default_str();
+            app.add_option("--cell-damping", so.cell_damping, "inertial law: fraction of the critical damping")->capture_default_str();
             app.add_option("--dt", a->dt, "time step (0: default of the material)")->capture_default_str();
             app.add_option("--threads", a->threads, "OpenMP threads per run")->capture_default_str();
             app.add_option("--jobs", a->jobs, "runs in parallel (0: all cores)")->capture_default_str();

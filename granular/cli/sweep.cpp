@@ -15,18 +15,22 @@
 namespace fl::granular::cli {
 
 void add_shear_observables(CLI::App& app, ShearOptions& so);  // shear.cpp
+void add_cell_law_flags(CLI::App& app, ShearOptions& so, std::string& law);
 
 namespace {
 struct SweepArgs {
   std::string from, list, out, strain = "5", series_dir;
   long jobs = 0;
-  bool fixed = false, json_out = false;
+  std::string cell_law = "inertial";
+  bool fixed = false, json_out = false, allow_control_failure = false;
   ShearOptions so;
   MaterialFlags material;
 };
 
 int run_sweep(const SweepArgs& a) {
   const std::vector<double> Is = parse_number_list(a.list, "--I");
+  ShearOptions base = a.so;
+  base.cell_law = parse_cell_law(a.cell_law);
   std::vector<double> strains = parse_number_list(a.strain, "--strain");
   if (strains.size() == 1) strains.assign(Is.size(), strains[0]);
   if (strains.size() != Is.size()) throw std::invalid_argument("--strain: give one value or one per --I value");
@@ -36,7 +40,7 @@ int run_sweep(const SweepArgs& a) {
       Is.size(), a.jobs,
       [&](std::size_t i) {
         auto e = continue_engine(c, 0, 1);
-        ShearOptions o = a.so;
+        ShearOptions o = base;
         o.I = Is[i];
         o.strain = strains[i];
         o.fixed_volume = a.fixed;
@@ -62,7 +66,7 @@ int run_sweep(const SweepArgs& a) {
     pts.push_back({Is[i], num(res[i], "mu"), num(res[i], "mu_err"), num(res[i], "phi"), num(res[i], "phi_err")});
   const json fits = to_json(fit_sweep(pts));
   if (!a.out.empty()) {
-    const std::vector<std::string> keys{"N", "kappa", "zeta", "mu", "mu_err", "mu_rel_fluct", "mu_top1", "phi",
+    const std::vector<std::string> keys{"N", "kappa", "zeta", "sigma22_mean", "sigma22_rel_fluct", "mu", "mu_err", "mu_rel_fluct", "mu_top1", "phi",
                                         "phi_err", "phi_rel_fluct", "phi_top1", "z", "z_err", "delta_e_norm",
                                         "delta_e_norm_err", "F12", "F11_F22", "F33", "rattler_fraction",
                                         "strain_transient", "strain_total", "steps", "wall_s"};
@@ -84,7 +88,14 @@ int run_sweep(const SweepArgs& a) {
                   num(res[i], "phi"), num(res[i], "phi_err"), num(res[i], "z"));
     std::cout << "fits (I <= 0.01): " << fits.dump() << "\n";
   }
-  return 0;
+  int failed = 0;
+  for (std::size_t i = 0; i < Is.size(); ++i)
+    if (!res[i]["control_ok"].get<bool>()) {
+      ++failed;
+      std::fprintf(stderr, "granular: %s: I = %g: the sigma_22 control failed (<sigma_22>/P = %.5f)\n",
+                   a.allow_control_failure ? "warning" : "error", Is[i], num(res[i], "sigma22_mean"));
+    }
+  return failed && !a.allow_control_failure ? 3 : 0;
 }
 }  // namespace
 
@@ -98,6 +109,9 @@ Subcommand sweep_command() {
             app.add_option("--strain", a->strain, "total strain of each run: one value, or one per I (comma-separated)")
                 ->capture_default_str();
             add_shear_observables(app, a->so);
+            add_cell_law_flags(app, a->so, a->cell_law);
+            app.add_flag("--allow-control-failure", a->allow_control_failure,
+                         "exit 0 even when a run's <sigma_22> misses P by more than --control-tol");
             app.add_option("--series-dir", a->series_dir, "write each run's time series to DIR/D_I<I>.csv");
             app.add_option("--jobs", a->jobs, "parallel runs (0: all cores)")->capture_default_str();
             app.add_flag("--fixed-volume", a->fixed, "hold L2 fixed");

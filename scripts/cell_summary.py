@@ -1,0 +1,150 @@
+#!/usr/bin/env python3
+"""Verdicts of the inertial sigma_22 law from the procedure-D runs of scripts/validate_cell.sh.
+
+Reads docs/data/cell/D_*.json (or the folder given) and prints, with every number computed here:
+  1. the barostat-mass scan at I = 3.2e-2 (mu*, Phi, Delta mu/mu*, Delta|s12|/|s12| against c_W),
+  2. <sigma_22>/P - 1 at every I (criterion: within 2e-3),
+  3. kappa1 against kappa2 (mu* ratio within 2 %, fluctuations within 10 % at I = 3.2e-2),
+  4. Table III's N = 1372 columns against the paper,
+  5. the zeta study (Sec. III.F.2).
+A point averages its packs; its error is the larger of the mean blocking error (sqrt(sum e_i^2)/n)
+and the between-pack standard error (std/sqrt(n)); fluctuation columns use the between-pack
+standard error only. z = (ours - paper) / our error (the paper gives no error bars in Table III).
+"""
+import glob
+import json
+import math
+import os
+import re
+import sys
+
+d = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "docs", "data", "cell")
+runs = []
+for f in sorted(glob.glob(os.path.join(d, "D_*.json"))):
+    m = re.match(r"D_k([0-9.e]+)_s(\d+)_I([0-9.e-]+)(?:_(.*))?\.json", os.path.basename(f))
+    if not m:
+        continue
+    j = json.load(open(f))
+    j["_kappa"], j["_seed"], j["_I"], j["_tag"] = m.group(1), int(m.group(2)), float(m.group(3)), m.group(4) or ""
+    runs.append(j)
+
+K2, K1 = "8.4e3", "3.9e4"
+PAPER_1372 = {  # Table III, N = 1372 (kappa1, zeta = 0.98): mu*, dmu/mu*, mu*100, Phi, dPhi/Phi, Phi100
+    3.2e-4: (0.1209, 0.1689, 0.1779, 0.6365, 0.0016, 0.6390),
+    3.2e-3: (0.1457, 0.1293, 0.1966, 0.6322, 0.0016, 0.6346),
+    3.2e-2: (0.2123, 0.1197, 0.2802, 0.6197, 0.0015, 0.6223),
+}
+
+
+def pick(kappa, I, tag):
+    return [r for r in runs if r["_kappa"] == kappa and abs(r["_I"] - I) < 1e-12 and r["_tag"] == tag]
+
+
+def point(rs, key, err_key=None):
+    """mean over packs, error (larger of within and between), number of packs"""
+    xs = [r[key] for r in rs if isinstance(r.get(key), (int, float))]
+    n = len(xs)
+    if n == 0:
+        return float("nan"), float("nan"), 0
+    mean = sum(xs) / n
+    between = (math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1)) / math.sqrt(n)) if n > 1 else float("nan")
+    if err_key:
+        within = math.sqrt(sum(r[err_key] ** 2 for r in rs)) / n
+        err = within if n == 1 else max(within, between)
+    else:
+        err = between
+    return mean, err, n
+
+
+def fmt(m, e, digits=4):
+    return f"{m:.{digits}f} ± {e:.{digits}f}" if math.isfinite(e) else f"{m:.{digits}f}"
+
+
+out = []
+p = out.append
+p("# Inertial sigma_22 law, N = 1372, zeta = 0.98 (scripts/validate_cell.sh; verdicts by scripts/cell_summary.py)")
+p("")
+p("## 1. Barostat mass at I = 3.2e-2 (default c_W = 0.01, zeta_c = 0.05)")
+p("| kappa | c_W | packs | mu* | Phi | Delta mu/mu* | Delta|s12|/|s12| | <s22>/P | Delta s22/s22 |")
+p("|---|---|---|---|---|---|---|---|---|")
+for k in (K2, K1):
+    for tag in ("m0.003", "m0.01", "m0.03", "m0.1", "first-order"):
+        rs = pick(k, 0.032, tag)
+        if not rs:
+            continue
+        mu, phi = point(rs, "mu", "mu_err"), point(rs, "phi", "phi_err")
+        dmu, ds12 = point(rs, "mu_rel_fluct"), point(rs, "sigma12_abs_rel_fluct")
+        s22, f22 = point(rs, "sigma22_mean", "sigma22_mean_err"), point(rs, "sigma22_rel_fluct")
+        p(f"| {k} | {tag[1:] if tag.startswith('m') else tag} | {mu[2]} | {fmt(*mu[:2])} | {fmt(*phi[:2], 5)} | "
+          f"{fmt(*dmu[:2], 3)} | {fmt(*ds12[:2], 3)} | {fmt(*s22[:2], 5)} | {fmt(*f22[:2], 3)} |")
+for k in (K2, K1):
+    ref = pick(k, 0.032, "m0.01")
+    if not ref:
+        continue
+    for key, ek in (("mu", "mu_err"), ("phi", "phi_err"), ("mu_rel_fluct", None), ("sigma12_abs_rel_fluct", None)):
+        r0 = point(ref, key, ek)
+        worst = 0.0
+        for tag in ("m0.003", "m0.03", "m0.1"):
+            rs = pick(k, 0.032, tag)
+            if rs:
+                r1 = point(rs, key, ek)
+                c = math.hypot(r0[1], r1[1])
+                if math.isfinite(c) and c > 0:
+                    worst = max(worst, abs(r1[0] - r0[0]) / c)
+        p(f"- kappa {k}, {key}: largest |x(c_W) - x(0.01)| over c_W = 0.003 ... 0.1 = {worst:.2f} combined errors"
+          f" -> {'independent of the barostat mass' if worst < 2 else 'DEPENDS on the barostat mass'}")
+p("")
+p("## 2. <sigma_22>/P - 1 at every I (criterion |.| < 2e-3)")
+p("| kappa | I | packs | <s22>/P - 1 | verdict |")
+p("|---|---|---|---|---|")
+for k in (K2, K1):
+    for I, tag in ((3.2e-4, ""), (3.2e-3, ""), (3.2e-2, "m0.01"), (0.1, ""), (0.32, ""), (0.56, "")):
+        rs = pick(k, I, tag)
+        if not rs:
+            continue
+        m, e, n = point(rs, "sigma22_mean", "sigma22_mean_err")
+        ok = abs(m - 1) < 2e-3
+        p(f"| {k} | {I:g} | {n} | {m - 1:+.5f} ± {e:.5f} | {'within 2e-3' if ok else 'MISSES 2e-3'} |")
+p("")
+p("## 3. kappa1 against kappa2 (paper Sec. III.F.1: mu* within 2 %, fluctuations alike)")
+p("| I | mu*(k1)/mu*(k2) - 1 | Delta mu/mu* k1 / k2 - 1 | Delta|s12|/|s12| k1 / k2 - 1 |")
+p("|---|---|---|---|")
+for I, tag in ((3.2e-4, ""), (3.2e-3, ""), (3.2e-2, "m0.01"), (0.1, ""), (0.32, ""), (0.56, "")):
+    a, b = pick(K1, I, tag), pick(K2, I, tag)
+    if not a or not b:
+        continue
+    m1, m2 = point(a, "mu", "mu_err"), point(b, "mu", "mu_err")
+    r = m1[0] / m2[0] - 1
+    re_ = math.hypot(m1[1] / m2[0], m1[0] * m2[1] / m2[0] ** 2)
+    f1, f2 = point(a, "mu_rel_fluct")[0], point(b, "mu_rel_fluct")[0]
+    g1, g2 = point(a, "sigma12_abs_rel_fluct")[0], point(b, "sigma12_abs_rel_fluct")[0]
+    p(f"| {I:g} | {r:+.4f} ± {re_:.4f} ({'within 2 %' if abs(r) < 0.02 else 'beyond 2 %'}) | {f1 / f2 - 1:+.3f} | {g1 / g2 - 1:+.3f} |")
+p("")
+p("## 4. Table III, N = 1372, against the paper (kappa1; our kappa2 rows for comparison)")
+p("| kappa | I | packs | mu* (paper) | Delta mu/mu* (paper) | mu*,100 (paper) | Phi (paper) | Delta Phi/Phi (paper) | Phi,100 (paper) |")
+p("|---|---|---|---|---|---|---|---|---|")
+for k in (K1, K2):
+    for I, tag in ((3.2e-4, ""), (3.2e-3, ""), (3.2e-2, "m0.01")):
+        rs = pick(k, I, tag)
+        if not rs:
+            continue
+        pp = PAPER_1372[I]
+        cells = []
+        for (key, ek), ref in zip((("mu", "mu_err"), ("mu_rel_fluct", None), ("mu_top1", None), ("phi", "phi_err"),
+                                    ("phi_rel_fluct", None), ("phi_top1", None)), pp):
+            m, e, n = point(rs, key, ek)
+            z = (m - ref) / e if math.isfinite(e) and e > 0 else float("nan")
+            cells.append(f"{m:.4f} ({ref}; z = {z:+.1f})" if math.isfinite(z) else f"{m:.4f} ({ref})")
+        p(f"| {k} | {I:g} | {len(rs)} | " + " | ".join(cells) + " |")
+p("")
+p("## 5. zeta study at kappa2 (paper Sec. III.F.2: > 10 % variation of mu* at I >= 0.1)")
+p("| I | zeta | packs | mu* | Phi |")
+p("|---|---|---|---|---|")
+for I in (0.1, 0.32):
+    for z, tag in ((0.98, ""), (0.55, "zeta0.55"), (0.25, "zeta0.25"), (0.05, "zeta0.05")):
+        rs = pick(K2, I, tag)
+        if rs:
+            p(f"| {I:g} | {z} | {len(rs)} | {fmt(*point(rs, 'mu', 'mu_err')[:2])} | {fmt(*point(rs, 'phi', 'phi_err')[:2], 5)} |")
+p("")
+p("Cost of each run (wall s, one core): " + ", ".join(f"{r['_kappa']}/s{r['_seed']}/I{r['_I']:g}{('/' + r['_tag']) if r['_tag'] else ''}: {r['wall_s']:.0f}" for r in runs))
+print("\n".join(out))

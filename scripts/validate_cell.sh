@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Documented validation of the inertial sigma_22 law (not CI): procedure D at N = 1372 for kappa1 =
+# 3.9e4 and kappa2 = 8.4e3, two packs each (procedure O, seeds 1 and 2), ζ = 0.98:
+#   stage 1  I = 3.2e-2 with c_W = 0.003, 0.01, 0.03, 0.1 (the barostat mass over 1.5 decades)
+#            and the first-order law for comparison;
+#   stage 2  I = 0.1, 0.32, 0.56 at the default law;
+#   stage 3  I = 3.2e-3;   stage 4  the zeta study at I = 0.1 and 0.32 (kappa2);
+#   stage 5  I = 3.2e-4 (slow: about 20 min per kappa2 run, 45 min per kappa1 run on one core).
+# Resumable: a run whose JSON exists is skipped (delete it to redo). Packs are kept (docs/data/cell/).
+# STAGES="1 2" limits the stages; JOBS=2 runs two at a time. Costs: docs/validation.md.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+g="${GRANULAR:-$here/build/granular/granular}"
+d="$here/docs/data/cell"
+stages="${STAGES:-1 2 3 4 5}"
+mkdir -p "$d"
+pack() {  # kappa seed
+  local f="$d/O_N1372_k$1_s$2.cfg"
+  [ -s "$f" ] || "$g" prepare --N 1372 --kappa "$1" --seed "$2" --out "$f" --json > "$d/O_N1372_k$1_s$2.json" 2>/dev/null
+  echo "$f"
+}
+run() {  # tag pack args...
+  local tag="$1" p="$2"; shift 2
+  [ -s "$d/$tag.json" ] && return 0
+  echo "[validate_cell] $tag: granular shear --from $(basename "$p") $*" >&2
+  "$g" shear --from "$p" "$@" --allow-control-failure --json > "$d/$tag.tmp" 2> "$d/$tag.log" && mv "$d/$tag.tmp" "$d/$tag.json"
+}
+for k in 8.4e3 3.9e4; do for s in 1 2; do pack "$k" "$s" > /dev/null; done; done
+for st in $stages; do
+  for k in 8.4e3 3.9e4; do for s in 1 2; do
+    p="$d/O_N1372_k${k}_s${s}.cfg"
+    case $st in
+      1) for m in 0.003 0.01 0.03 0.1; do run "D_k${k}_s${s}_I0.032_m$m" "$p" --I 0.032 --strain 5 --cell-mass "$m"; done
+         run "D_k${k}_s${s}_I0.032_first-order" "$p" --I 0.032 --strain 5 --cell-law first-order ;;
+      2) for I in 0.1 0.32 0.56; do run "D_k${k}_s${s}_I${I}" "$p" --I "$I" --strain 5; done ;;
+      3) run "D_k${k}_s${s}_I0.0032" "$p" --I 0.0032 --strain 3 ;;
+      4) if [ "$k" = 8.4e3 ]; then for z in 0.55 0.25 0.05; do for I in 0.1 0.32; do
+           run "D_k${k}_s${s}_I${I}_zeta$z" "$p" --I "$I" --strain 5 --set-zeta "$z"; done; done; fi ;;
+      5) ck="$d/ck_k${k}_s${s}_I0.00032.cfg"  # checkpointed: an interrupted run resumes where it stopped
+         if [ -s "$ck" ] && [ ! -s "$d/D_k${k}_s${s}_I0.00032.json" ]; then
+           "$g" shear --resume "$ck" --allow-control-failure --json > "$d/D_k${k}_s${s}_I0.00032.tmp" 2>> "$d/D_k${k}_s${s}_I0.00032.log" \
+             && mv "$d/D_k${k}_s${s}_I0.00032.tmp" "$d/D_k${k}_s${s}_I0.00032.json"
+         else
+           run "D_k${k}_s${s}_I0.00032" "$p" --I 0.00032 --strain 2 --checkpoint "$ck" --checkpoint-every 0.05
+         fi ;;
+    esac
+  done; done
+done
+echo "[validate_cell] done; summary: scripts/cell_summary.py $d" >&2
