@@ -73,7 +73,7 @@ void Engine::set_control(const CellControl& c) {
 
 bool Engine::need_stress() const {
   const CellControl& c = st_.control;
-  return model_.options.always_stress || c.stress_axis[0] || c.stress_axis[1] || c.stress_axis[2] || c.stress_shear;
+  return c.stress_axis[0] || c.stress_axis[1] || c.stress_axis[2] || c.stress_shear;
 }
 
 bool Engine::finite() const {
@@ -344,7 +344,7 @@ void Engine::contact_forces() {
 }
 
 // Stage 3: second half kick, m u' = F - m G u (with the predicted velocity), accelerations for the
-// next step, and the stress of the step when a control (or always_stress) needs it.
+// next step, and the stress of the step when a control needs it.
 void Engine::kick_and_measure(double dt) {
   const double hdt = 0.5 * dt;
   const double e1 = st_.erate[0], e2 = st_.erate[1], e3 = st_.erate[2], gd = st_.gdot;

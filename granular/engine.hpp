@@ -68,7 +68,7 @@ public:
 
   // ---- observables
   const Mat3& stress() const { return st_.stress; }  // as of the last step (if computed)
-  // Whether stress() is updated every step (a stress control or always_stress needs it).
+  // Whether stress() is updated every step (a stress control needs it).
   bool stress_every_step() const { return need_stress(); }
   Mat3 compute_stress(Mat3* contact_part = nullptr) const;  // recomputed from the current state
   double kinetic_energy() const;                             // sum m u^2 / 2
@@ -85,7 +85,6 @@ public:
   std::vector<ContactRecord> contacts() const;
   // compute_stress from contacts() already at hand (saves walking the neighbour list again).
   Mat3 compute_stress(const std::vector<ContactRecord>& contacts, Mat3* contact_part = nullptr) const;
-  Vec3 real_position(std::size_t i) const { return st_.cell.to_real(st_.s[i]); }
   Vec3 momentum() const;  // total (peculiar)
   // For tests: recompute forces now (no integration step).
   void refresh_forces();

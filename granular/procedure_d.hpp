@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "common/io.hpp"
+#include <cmath>
+
+#include "analysis.hpp"
 #include "engine.hpp"
 
 namespace fl::granular {
@@ -22,17 +24,13 @@ struct ShearOptions {
   double strain = 5.0;            // total shear strain to reach
   bool fixed_volume = false;      // hold L2 (default: sigma_22 = P)
   double sample_strain = 0;       // strain between samples (0: 1e-3, at least every 10 steps)
-  double dt = 0;                  // 0: keep the configuration's material default
-  int threads = 1;
   double relax_time = 0.01, max_rate = 1e-3;  // first-order sigma_22 law (faster than procedure O's: the shear drives it)
   CellLaw cell_law = CellLaw::Inertial;       // the sigma_22 law (engine.hpp)
   double cell_mass = 0.01, cell_damping = 0.05;  // inertial law: c_W, zeta_c (docs/validation.md, cell law)
   double control_tol = 1e-2;      // control_ok = false when |<sigma_22>/P - 1| > control_tol + 3 (its blocking error)
-  int profile_slices = 0;         // > 0: average velocity profile v1(x2) over the steady state
-  std::string profile_series;     // with profile_slices: every sample's profile (CSV; this invocation's samples)
+  int profile_slices = 0;         // > 0: average velocity profile v1(x2) over the steady state (and each sample's)
   bool bond_order = false;        // Q4, Q6, fcc/hcp fractions of the final state (Appendix)
   int force_bins = 0;             // > 0: p(f), f = F_N / <F_N>, histogram at the samples of the steady state
-  std::string series;             // CSV time series (empty: none written; the summary still uses the samples)
   std::string checkpoint;         // checkpoint file (empty: none)
   double checkpoint_strain = 0;   // strain between checkpoints (0: none)
 };
@@ -41,20 +39,59 @@ struct Sample {
   double strain, t, s11, s22, s33, s12, s13, s23, phi, z, de, F12, F11_F22, F33, F13, F23, rattlers, p0;
 };
 
-struct ShearSummary {
-  json j;
-  std::vector<Sample> samples;
+// Steady-state statistics of one series (NaN where undefined: fewer than 2 samples).
+struct SeriesStats {
+  double mean = NAN, err = NAN;   // blocking error of the mean
+  double rel_fluct = NAN;         // standard deviation / |mean| (Table III's Delta x / x)
+  double top1 = NAN;              // mean of the top percentile (Table III's x^{,100})
+  bool plateau = false;           // the blocking analysis found its plateau
+};
+
+// The instantaneous velocity profile at one sample of this invocation (Figs. 3-4).
+struct ProfileSample {
+  double strain, L2;
+  std::vector<double> v1;  // slice k spans x2 in [k, k+1) L2 / K
+};
+
+struct ShearProgress { double strain, strain_total, mu, phi, z, eta_s; };
+
+struct ShearResult {
+  // the run
+  std::size_t N = 0;
+  double I = 0;
+  HertzContact contact;
+  unsigned long long seed = 0;
+  ShearOptions options;
+  double dt = 0, wall_s = 0;
+  long steps = 0;
+  int threads = 1;
+  // the steady state (after strain_transient)
+  double strain_total = 0, strain_transient = 0;
+  std::size_t samples_steady = 0;
+  SeriesStats mu, phi, z, delta_e_norm, sigma22, sigma12_abs;  // delta_e_norm = delta_e / (m a^2 gdot^2)
+  bool blocking_plateau = false;   // mu and Phi both
+  double sigma11_rel = 0, sigma33_rel = 0;
+  double F12 = 0, F11_F22 = 0, F33 = 0, F13 = 0, F23 = 0;  // fabric (Eq. 17)
+  double rattler_fraction = 0, rattler_fraction_recursive = 0;
+  bool control_ok = true;          // <sigma_22> = P within control_tol + 3 errors (always true at fixed volume)
+  std::vector<double> velocity_profile;  // with profile_slices
+  std::vector<double> pf;                // with force_bins (bin width 6 / force_bins)
+  bool has_bond_order = false;
+  BondOrder bond;
+  std::vector<Sample> samples;           // all, including a resumed run's earlier ones
+  std::vector<ProfileSample> profiles;   // this invocation's (with profile_slices)
 };
 
 // e: engine built from the configuration (control is set here). start_samples: samples of an
 // interrupted run (resume). progress: called about every 2 s.
-ShearSummary procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed,
-                         std::vector<Sample> start_samples = {}, long start_step = -1,
-                         const std::function<void(const std::string&)>& progress = {});
+ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed,
+                        std::vector<Sample> start_samples = {}, long start_step = -1,
+                        const std::function<void(const ShearProgress&)>& progress = {});
 
-// Checkpoint: configuration file + "<file>.samples" (hex floats, with the step the shear began).
+// Checkpoint: configuration file + "<file>.samples" (hex floats, with the step the shear began and
+// its inertial number; I, when given, receives the latter, NaN for files that lack it).
 void write_checkpoint(const std::string& path, const Engine& e, unsigned long long seed,
-                      const std::vector<Sample>& samples, long start_step);
-std::vector<Sample> read_samples(const std::string& path, long& start_step);
+                      const std::vector<Sample>& samples, long start_step, double I);
+std::vector<Sample> read_samples(const std::string& path, long& start_step, double* I = nullptr);
 
 }  // namespace fl::granular

@@ -41,7 +41,7 @@ void check_static_options(const StaticOptions& o) {
 
 
 StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long seed,
-                         const std::function<void(const std::string&)>& progress) {
+                         const std::function<void(const StaticProgress&)>& progress) {
   check_static_options(o);
   const auto t0 = std::chrono::steady_clock::now();
   CellControl c = e.control();
@@ -59,13 +59,12 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
   const double phi_iso = e.solid_fraction();
 
   StaticResult res;
-  json& j = res.j;
-  json bond0;
-  if (o.bond_order) bond0 = bond_order_summary(bond_order(e));
-  std::vector<double> pf;
-  json bond_max;
-  bool failed = false;
-  double failed_tau = 0, failed_strain = 0;
+  res.N = e.size();
+  res.contact = e.contact();
+  res.seed = seed;
+  res.options = o;
+  res.phi_iso = phi_iso;
+  if (o.bond_order) { res.has_bond_order = true; res.bond_tau0 = bond_order(e); }
   EquilibriumState last_eq{};
   // tau_k = k delta tau, k = 0, 1, ...: k = 0 relaxes the residual sigma_12 of the isotropic state
   for (long k = 0;; ++k) {
@@ -80,82 +79,38 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
     rules.max_steps = o.step_budget;
     rules.until_every = o.check_interval;
     rules.until = [&] { last_eq = equilibrium(e, o.tol); return last_eq.reached; };
-    if (progress)
-      rules.progress = [&] {
-        char b[320];
-        std::snprintf(b, sizeof b,
-                      "[static N = %zu, seed %llu] tau/P = %.4f  step %ld / %ld  gamma = %.5f  gdot = %.1e  phi = %.5f  "
-                      "sigma_aa - P = %+.1e %+.1e %+.1e  sigma12 = %+.4f  max|F| = %.1e  KE/N = %.1e",
-                      e.size(), seed, tau, e.steps() - s0, o.step_budget, e.cell().gamma() - gamma0, e.shear_rate(),
-                      e.solid_fraction(), e.stress()(0, 0) - 1, e.stress()(1, 1) - 1, e.stress()(2, 2) - 1,
-                      e.stress()(0, 1), last_eq.max_force, last_eq.kinetic_per_grain);
-        progress(b);
-      };
+    auto report = [&](bool equilibrated, long at_tau, double z) {
+      const Mat3& st = e.stress();
+      progress({e.size(), seed, tau, equilibrated, at_tau, o.step_budget, e.cell().gamma() - gamma0, e.shear_rate(),
+                e.solid_fraction(), z, {st(0, 0) - 1, st(1, 1) - 1, st(2, 2) - 1}, st(0, 1), last_eq.max_force,
+                last_eq.kinetic_per_grain});
+    };
+    if (progress) rules.progress = [&] { report(false, e.steps() - s0, NAN); };
     const DriveResult dr = drive(e, rules);
     if (dr.reason == StopReason::Failure)
       throw std::runtime_error("procedure S: " + dr.message + " at tau/P = " + std::to_string(tau));
     const bool reached = dr.reason == StopReason::Predicate;
     if (!reached) {
-      failed = true;
-      failed_tau = tau;
-      failed_strain = e.cell().gamma() - g0;
+      res.failed = true;
+      res.failed_tau = tau;
+      res.strain_in_failed_tau = e.cell().gamma() - g0;
       break;
     }
     const auto cs = e.contacts();
     res.records.push_back(record(e, cs, tau, gamma0, e.steps() - s0));
     res.at_max = snapshot(e, seed);
-    if (o.force_bins > 0) pf = force_distribution(cs, o.force_bins);
-    if (o.bond_order) bond_max = bond_order_summary(bond_order(e));
-    if (progress) {
-      const TauRecord& r = res.records.back();
-      char b[200];
-      std::snprintf(b, sizeof b, "[static N = %zu, seed %llu] tau/P = %.4f in equilibrium after %ld steps: gamma = %.4f  phi = %.5f  z = %.3f",
-                    e.size(), seed, tau, r.steps, r.gamma, r.phi, r.z);
-      progress(b);
-    }
+    if (o.force_bins > 0) res.pf_at_tau_max = force_distribution(cs, o.force_bins);
+    if (o.bond_order) res.bond_tau_max = bond_order(e);
+    if (progress) report(true, res.records.back().steps, res.records.back().z);
   }
   if (res.records.empty())
     throw std::runtime_error("the configuration did not reach equilibrium at tau = 0 within the step budget "
                              "(is it a procedure-O state? raise --budget)");
-  const TauRecord& m = res.records.back();
-  j["N"] = e.size();
-  j["kappa"] = e.contact().kappa;
-  j["zeta"] = e.contact().zeta;
-  j["damping_convention"] = to_string(e.contact().convention);
-  j["seed"] = seed;
-  j["mu_stat"] = m.tau;  // |tau_max| / P
-  j["tau_step"] = o.tau_step;
-  j["tau_steps"] = static_cast<long>(res.records.size()) - 1;  // equilibrated increments above tau = 0
-  j["failed"] = failed;  // false: tau_limit was reached in equilibrium (mu_stat is then a lower bound)
-  j["failed_tau"] = failed ? json(failed_tau) : json(nullptr);
-  j["strain_in_failed_tau"] = failed ? json(failed_strain) : json(nullptr);
-  j["phi_iso"] = phi_iso;
-  j["phi_at_tau0"] = res.records.front().phi;
-  j["phi_at_tau_max"] = m.phi;
-  j["gamma_at_tau_max"] = m.gamma;
-  j["z_at_tau_max"] = m.z;
-  j["z_backbone_at_tau_max"] = m.z_backbone;
-  j["rattler_fraction_at_tau_max"] = m.rattlers;
-  j["F12_at_tau_max"] = m.F12;
-  j["sigma_at_tau_max"] = {m.sigma11, m.sigma22, m.sigma33, m.sigma12};
-  if (o.force_bins > 0) {
-    j["pf_bin_width"] = 6.0 / o.force_bins;
-    j["pf_at_tau_max"] = pf;
-  }
-  if (o.bond_order) {
-    j["bond_order_tau0"] = bond0;
-    j["bond_order_tau_max"] = bond_max;
-    j["ordered"] = bond_max["ordered"];
-  }
-  j["cell_law"] = to_string(o.cell_law);
-  if (o.cell_law == CellLaw::Inertial) { j["cell_mass"] = o.cell_mass; j["cell_damping"] = o.cell_damping; }
-  else j["relax_time"] = o.relax_time;
-  j["max_rate"] = o.max_rate;
-  j["dt"] = e.options().dt;
-  j["step_budget"] = o.step_budget;
-  j["steps"] = e.steps() - step0;
-  j["threads"] = e.options().threads;
-  j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.mu_stat = res.records.back().tau;
+  res.dt = e.options().dt;
+  res.steps = e.steps() - step0;
+  res.threads = e.options().threads;
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
 

@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+#include <cmath>
+
+#include "analysis.hpp"
 #include "common/io.hpp"
 #include "configuration.hpp"
 #include "engine.hpp"
@@ -41,9 +44,35 @@ struct TauRecord {
 };
 
 struct StaticResult {
-  json j;                        // the summary (keys of the contract)
-  std::vector<TauRecord> records;
-  Configuration at_max;          // the equilibrium state at tau_max (for --out)
+  std::size_t N = 0;
+  HertzContact contact;
+  unsigned long long seed = 0;
+  StaticOptions options;
+  double mu_stat = 0;            // |tau_max| / P
+  bool failed = false;           // false: tau_limit was reached in equilibrium (mu_stat is then a lower bound)
+  double failed_tau = NAN, strain_in_failed_tau = NAN;
+  double phi_iso = 0;
+  std::vector<TauRecord> records;  // tau = 0, delta tau, ..., tau_max
+  Configuration at_max;            // the equilibrium state at tau_max (for --out)
+  std::vector<double> pf_at_tau_max;  // with force_bins
+  bool has_bond_order = false;
+  BondOrder bond_tau0, bond_tau_max;
+  double dt = 0, wall_s = 0;
+  long steps = 0;
+  int threads = 1;
+  long tau_steps() const { return static_cast<long>(records.size()) - 1; }  // equilibrated increments above tau = 0
+  bool ordered() const { return has_bond_order && bond_tau_max.ordered(); }
+};
+
+// What a long staircase reports while it runs (formatted at the edge).
+struct StaticProgress {
+  std::size_t N;
+  unsigned long long seed;
+  double tau;
+  bool equilibrated;       // false: a report during the relaxation at tau; true: tau was reached
+  long steps_at_tau, budget;
+  double gamma, gdot, phi, z;
+  double sigma_err[3], sigma12, max_force, kinetic_per_grain;
 };
 
 // Throws std::invalid_argument naming the command-line option of a bad value.
@@ -52,7 +81,7 @@ void check_static_options(const StaticOptions& o);
 // e: engine built from a procedure-O configuration (its control is replaced here).
 // progress: called about every 2 s with a line of text.
 StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long seed,
-                         const std::function<void(const std::string&)>& progress = {});
+                         const std::function<void(const StaticProgress&)>& progress = {});
 
 // The per-tau table as CSV (one file; `sample` = the seed, so several runs can share a file).
 std::vector<Column> static_table_columns();

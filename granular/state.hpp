@@ -49,7 +49,6 @@ struct EngineOptions {
   double dt = 1e-3;
   double skin = 0.2;   // Verlet skin, in units of a
   int threads = 1;
-  bool always_stress = false;  // compute the stress every step even if no control needs it
   long sort_interval = 1000;   // reorder grains along the bins every this many steps (cache locality); 0: never
 };
 

@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
 """Verdicts of the inertial sigma_22 law from the procedure-D runs of scripts/validate_cell.sh.
 
+Usage: scripts/cell_summary.py [DIR] [--update]   (--update writes DIR/summary.md and the generated
+block of docs/validation.md)
+
 Reads docs/data/cell/D_*.json (or the folder given) and prints, with every number computed here:
   1. the barostat-mass scan at I = 3.2e-2 (mu*, Phi, Delta mu/mu*, Delta|s12|/|s12| against c_W),
   2. <sigma_22>/P - 1 at every I (criterion: within 2e-3),
@@ -18,7 +21,9 @@ import os
 import re
 import sys
 
-d = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "docs", "data", "cell")
+args = [a for a in sys.argv[1:] if not a.startswith("--")]
+here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+d = args[0] if args else os.path.join(here, "docs", "data", "cell")
 runs = []
 for f in sorted(glob.glob(os.path.join(d, "D_*.json"))):
     m = re.match(r"D_k([0-9.e]+)_s(\d+)_I([0-9.e-]+)(?:_(.*))?\.json", os.path.basename(f))
@@ -64,7 +69,7 @@ out = []
 p = out.append
 p("# Inertial sigma_22 law, N = 1372, zeta = 0.98 (scripts/validate_cell.sh; verdicts by scripts/cell_summary.py)")
 p("")
-p("## 1. Barostat mass at I = 3.2e-2 (default c_W = 0.01, zeta_c = 0.05)")
+p("### 1. Barostat mass at I = 3.2e-2 (default c_W = 0.01, zeta_c = 0.05)")
 p("| kappa | c_W | packs | mu* | Phi | Delta mu/mu* | Delta|s12|/|s12| | <s22>/P | Delta s22/s22 |")
 p("|---|---|---|---|---|---|---|---|---|")
 for k in (K2, K1):
@@ -77,24 +82,34 @@ for k in (K2, K1):
         s22, f22 = point(rs, "sigma22_mean", "sigma22_mean_err"), point(rs, "sigma22_rel_fluct")
         p(f"| {k} | {tag[1:] if tag.startswith('m') else tag} | {mu[2]} | {fmt(*mu[:2])} | {fmt(*phi[:2], 5)} | "
           f"{fmt(*dmu[:2], 3)} | {fmt(*ds12[:2], 3)} | {fmt(*s22[:2], 5)} | {fmt(*f22[:2], 3)} |")
-for k in (K2, K1):
+def shift(k, key, ek, tags):
+    """largest |x(c_W) - x(0.01)| / combined error over the given c_W tags"""
     ref = pick(k, 0.032, "m0.01")
     if not ref:
-        continue
+        return float("nan")
+    r0, worst = point(ref, key, ek), 0.0
+    for tag in tags:
+        rs = pick(k, 0.032, tag)
+        if rs:
+            r1 = point(rs, key, ek)
+            c = math.hypot(r0[1], r1[1])
+            if math.isfinite(c) and c > 0:
+                worst = max(worst, abs(r1[0] - r0[0]) / c)
+    return worst
+
+
+for k in (K2, K1):
     for key, ek in (("mu", "mu_err"), ("phi", "phi_err"), ("mu_rel_fluct", None), ("sigma12_abs_rel_fluct", None)):
-        r0 = point(ref, key, ek)
-        worst = 0.0
-        for tag in ("m0.003", "m0.03", "m0.1"):
-            rs = pick(k, 0.032, tag)
-            if rs:
-                r1 = point(rs, key, ek)
-                c = math.hypot(r0[1], r1[1])
-                if math.isfinite(c) and c > 0:
-                    worst = max(worst, abs(r1[0] - r0[0]) / c)
-        p(f"- kappa {k}, {key}: largest |x(c_W) - x(0.01)| over c_W = 0.003 ... 0.1 = {worst:.2f} combined errors"
-          f" -> {'independent of the barostat mass' if worst < 2 else 'DEPENDS on the barostat mass'}")
+        light, full = shift(k, key, ek, ("m0.003",)), shift(k, key, ek, ("m0.003", "m0.03", "m0.1"))
+        if full < 2:
+            v = "independent of the barostat mass over c_W = 0.003 ... 0.1"
+        elif light < 2:
+            v = "converged for c_W <= 0.01 (0.003 against 0.01), but moves for heavier cells"
+        else:
+            v = "DEPENDS on the barostat mass even for the lightest cells"
+        p(f"- kappa {k}, {key}: |x(0.003) - x(0.01)| = {light:.2f}, largest over 0.003 ... 0.1 = {full:.2f} combined errors -> {v}")
 p("")
-p("## 2. <sigma_22>/P - 1 at every I (criterion |.| < 2e-3)")
+p("### 2. <sigma_22>/P - 1 at every I (criterion |.| < 2e-3)")
 p("| kappa | I | packs | <s22>/P - 1 | verdict |")
 p("|---|---|---|---|---|")
 for k in (K2, K1):
@@ -103,10 +118,15 @@ for k in (K2, K1):
         if not rs:
             continue
         m, e, n = point(rs, "sigma22_mean", "sigma22_mean_err")
-        ok = abs(m - 1) < 2e-3
-        p(f"| {k} | {I:g} | {n} | {m - 1:+.5f} ± {e:.5f} | {'within 2e-3' if ok else 'MISSES 2e-3'} |")
+        if abs(m - 1) < 2e-3 and e < 2e-3:
+            verdict = "within 2e-3"
+        elif abs(m - 1) < 2 * e:
+            verdict = f"consistent with P ({abs(m - 1) / e:.1f} errors) but the error exceeds 2e-3: longer runs needed"
+        else:
+            verdict = f"MISSES P ({abs(m - 1) / e:.1f} errors)"
+        p(f"| {k} | {I:g} | {n} | {m - 1:+.5f} ± {e:.5f} | {verdict} |")
 p("")
-p("## 3. kappa1 against kappa2 (paper Sec. III.F.1: mu* within 2 %, fluctuations alike)")
+p("### 3. kappa1 against kappa2 (paper Sec. III.F.1: mu* within 2 %, fluctuations alike)")
 p("| I | mu*(k1)/mu*(k2) - 1 | Delta mu/mu* k1 / k2 - 1 | Delta|s12|/|s12| k1 / k2 - 1 |")
 p("|---|---|---|---|")
 for I, tag in ((3.2e-4, ""), (3.2e-3, ""), (3.2e-2, "m0.01"), (0.1, ""), (0.32, ""), (0.56, "")):
@@ -118,9 +138,11 @@ for I, tag in ((3.2e-4, ""), (3.2e-3, ""), (3.2e-2, "m0.01"), (0.1, ""), (0.32, 
     re_ = math.hypot(m1[1] / m2[0], m1[0] * m2[1] / m2[0] ** 2)
     f1, f2 = point(a, "mu_rel_fluct")[0], point(b, "mu_rel_fluct")[0]
     g1, g2 = point(a, "sigma12_abs_rel_fluct")[0], point(b, "sigma12_abs_rel_fluct")[0]
-    p(f"| {I:g} | {r:+.4f} ± {re_:.4f} ({'within 2 %' if abs(r) < 0.02 else 'beyond 2 %'}) | {f1 / f2 - 1:+.3f} | {g1 / g2 - 1:+.3f} |")
+    fv = "within 10 %" if abs(f1 / f2 - 1) < 0.1 else "beyond 10 %"
+    gv = "within 10 %" if abs(g1 / g2 - 1) < 0.1 else "beyond 10 %"
+    p(f"| {I:g} | {r:+.4f} ± {re_:.4f} ({'within 2 %' if abs(r) < 0.02 else 'beyond 2 %'}) | {f1 / f2 - 1:+.3f} ({fv}) | {g1 / g2 - 1:+.3f} ({gv}) |")
 p("")
-p("## 4. Table III, N = 1372, against the paper (kappa1; our kappa2 rows for comparison)")
+p("### 4. Table III, N = 1372, against the paper (kappa1; our kappa2 rows for comparison)")
 p("| kappa | I | packs | mu* (paper) | Delta mu/mu* (paper) | mu*,100 (paper) | Phi (paper) | Delta Phi/Phi (paper) | Phi,100 (paper) |")
 p("|---|---|---|---|---|---|---|---|---|")
 for k in (K1, K2):
@@ -137,7 +159,7 @@ for k in (K1, K2):
             cells.append(f"{m:.4f} ({ref}; z = {z:+.1f})" if math.isfinite(z) else f"{m:.4f} ({ref})")
         p(f"| {k} | {I:g} | {len(rs)} | " + " | ".join(cells) + " |")
 p("")
-p("## 5. zeta study at kappa2 (paper Sec. III.F.2: > 10 % variation of mu* at I >= 0.1)")
+p("### 5. zeta study at kappa2 (paper Sec. III.F.2: > 10 % variation of mu* at I >= 0.1)")
 p("| I | zeta | packs | mu* | Phi |")
 p("|---|---|---|---|---|")
 for I in (0.1, 0.32):
@@ -147,4 +169,14 @@ for I in (0.1, 0.32):
             p(f"| {I:g} | {z} | {len(rs)} | {fmt(*point(rs, 'mu', 'mu_err')[:2])} | {fmt(*point(rs, 'phi', 'phi_err')[:2], 5)} |")
 p("")
 p("Cost of each run (wall s, one core): " + ", ".join(f"{r['_kappa']}/s{r['_seed']}/I{r['_I']:g}{('/' + r['_tag']) if r['_tag'] else ''}: {r['wall_s']:.0f}" for r in runs))
-print("\n".join(out))
+text = "\n".join(out)
+if "--update" in sys.argv:
+    # docs/data/cell/summary.md, and the block between the markers of docs/validation.md
+    open(os.path.join(d, "summary.md"), "w").write(text + "\n")
+    doc = os.path.join(here, "docs", "validation.md")
+    body = open(doc).read()
+    a, b = "<!-- cell_summary.py begin -->", "<!-- cell_summary.py end -->"
+    if a in body and b in body:
+        body = body[: body.index(a) + len(a)] + "\n" + text.split("\n", 1)[1].strip() + "\n" + body[body.index(b):]
+        open(doc, "w").write(body)
+print(text)

@@ -38,7 +38,7 @@ for st in $stages; do
            run "D_k${k}_s${s}_I${I}_zeta$z" "$p" --I "$I" --strain 5 --set-zeta "$z"; done; done; fi ;;
       5) ck="$d/ck_k${k}_s${s}_I0.00032.cfg"  # checkpointed: an interrupted run resumes where it stopped
          if [ -s "$ck" ] && [ ! -s "$d/D_k${k}_s${s}_I0.00032.json" ]; then
-           "$g" shear --resume "$ck" --allow-control-failure --json > "$d/D_k${k}_s${s}_I0.00032.tmp" 2>> "$d/D_k${k}_s${s}_I0.00032.log" \
+           "$g" shear --resume "$ck" --I 0.00032 --strain 2 --checkpoint-every 0.05 --allow-control-failure --json > "$d/D_k${k}_s${s}_I0.00032.tmp" 2>> "$d/D_k${k}_s${s}_I0.00032.log" \
              && mv "$d/D_k${k}_s${s}_I0.00032.tmp" "$d/D_k${k}_s${s}_I0.00032.json"
          else
            run "D_k${k}_s${s}_I0.00032" "$p" --I 0.00032 --strain 2 --checkpoint "$ck" --checkpoint-every 0.05

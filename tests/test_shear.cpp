@@ -21,19 +21,18 @@ TEST_CASE("procedure D at I = 0.1, N = 500: steady state, sigma_22 = P, physical
   ShearOptions o;
   o.I = 0.1;
   o.strain = 5;
-  ShearSummary s = procedure_d(*e, o, 5);
-  const auto& j = s.j;
-  INFO(j.dump(1));
-  CHECK(j["strain_transient"].get<double>() < 3.0);
-  CHECK(std::abs(j["sigma22"].get<double>() - 1.0) < 1e-2);
-  CHECK(j["mu"].get<double>() > 0.15);
-  CHECK(j["mu"].get<double>() < 0.40);
-  CHECK(j["phi"].get<double>() > 0.59);
-  CHECK(j["phi"].get<double>() < 0.64);
-  CHECK(j["z"].get<double>() > 2.0);
-  CHECK(j["z"].get<double>() < 6.0);  // below the isostatic value in flow (Sec. IV.A)
-  CHECK(j["F12"].get<double>() < 0);  // contacts gather along the compression direction (Sec. IV.C)
-  CHECK(j["mu_top1"].get<double>() > j["mu"].get<double>());
+  ShearResult s = procedure_d(*e, o, 5);
+  INFO("mu = " << s.mu.mean << ", phi = " << s.phi.mean << ", sigma22 = " << s.sigma22.mean << ", z = " << s.z.mean);
+  CHECK(s.strain_transient < 3.0);
+  CHECK(std::abs(s.sigma22.mean - 1.0) < 1e-2);
+  CHECK(s.mu.mean > 0.15);
+  CHECK(s.mu.mean < 0.40);
+  CHECK(s.phi.mean > 0.59);
+  CHECK(s.phi.mean < 0.64);
+  CHECK(s.z.mean > 2.0);
+  CHECK(s.z.mean < 6.0);  // below the isostatic value in flow (Sec. IV.A)
+  CHECK(s.F12 < 0);  // contacts gather along the compression direction (Sec. IV.C)
+  CHECK(s.mu.top1 > s.mu.mean);
 }
 
 TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one") {
@@ -42,7 +41,7 @@ TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one"
   o.I = 0.1;
   o.strain = 0.6;
   auto a = engine_of(pack256());
-  ShearSummary A = procedure_d(*a, o, 5);
+  ShearResult A = procedure_d(*a, o, 5);
   // interrupted at strain 0.3 (checkpoint), then resumed to 0.6
   const std::string ck = (dir / "fl_shear.ck").string();
   ShearOptions o1 = o;
@@ -54,10 +53,10 @@ TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one"
   long start = -1;
   auto prev = read_samples(ck, start);
   auto cb = engine_of(c);
-  ShearSummary B = procedure_d(*cb, o, 5, prev, start);
+  ShearResult B = procedure_d(*cb, o, 5, prev, start);
   CHECK(A.samples.size() == B.samples.size());
-  CHECK(A.j["mu"].get<double>() == B.j["mu"].get<double>());
-  CHECK(A.j["phi"].get<double>() == B.j["phi"].get<double>());
+  CHECK(A.mu.mean == B.mu.mean);
+  CHECK(A.phi.mean == B.phi.mean);
   CHECK(A.samples.back().s12 == B.samples.back().s12);
   std::filesystem::remove(ck);
   std::filesystem::remove(ck + ".samples");
@@ -68,25 +67,25 @@ TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi") {
   o.I = 0.1;
   o.strain = 5;
   auto a = engine_of(pack(500));
-  ShearSummary A = procedure_d(*a, o, 5);
+  ShearResult A = procedure_d(*a, o, 5);
   // the fixed-volume run starts from the controlled run's end, with the mean steady Phi imposed
   Configuration c = snapshot(*a, 5);
-  const double phi = A.j["phi"].get<double>();
+  const double phi = A.phi.mean;
   c.cell.L2 = c.s.size() * M_PI / 6.0 / phi / (c.cell.L1 * c.cell.L3);
   auto b = engine_of(c);
   ShearOptions of = o;
   of.fixed_volume = true;
-  ShearSummary B = procedure_d(*b, of, 5);
-  const double dmu = std::abs(A.j["mu"].get<double>() - B.j["mu"].get<double>());
-  const double err = std::hypot(A.j["mu_err"].get<double>(), B.j["mu_err"].get<double>());
-  INFO("mu controlled " << A.j["mu"] << " +- " << A.j["mu_err"] << ", fixed volume " << B.j["mu"] << " +- " << B.j["mu_err"]);
-  CHECK(B.j["phi"].get<double>() == Approx(phi).margin(1e-9));
+  ShearResult B = procedure_d(*b, of, 5);
+  const double dmu = std::abs(A.mu.mean - B.mu.mean);
+  const double err = std::hypot(A.mu.err, B.mu.err);
+  INFO("mu controlled " << A.mu.mean << " +- " << A.mu.err << ", fixed volume " << B.mu.mean << " +- " << B.mu.err);
+  CHECK(B.phi.mean == Approx(phi).margin(1e-9));
   CHECK(dmu < 3 * err);
-  CHECK(std::abs(B.j["sigma22"].get<double>() - 1.0) < 0.2);  // the pressure comes out near P
+  CHECK(std::abs(B.sigma22.mean - 1.0) < 0.2);  // the pressure comes out near P
 }
 
 namespace {
-ShearSummary shear_with_mass(double I, double cell_mass) {
+ShearResult shear_with_mass(double I, double cell_mass) {
   auto e = engine_of(pack(500));
   ShearOptions o;
   o.I = I;
@@ -94,19 +93,21 @@ ShearSummary shear_with_mass(double I, double cell_mass) {
   o.cell_mass = cell_mass;
   return procedure_d(*e, o, 5);
 }
-double num(const ShearSummary& s, const char* k) { return s.j[k].get<double>(); }
 }  // namespace
 
 TEST_CASE("inertial sigma_22 law at I = 0.32, N = 500: <sigma_22> = P, and mu*, Phi stay put when the barostat mass changes 4x") {
   // kappa2, zeta = 0.98 (the fixture pack); c_W = 0.005 and 0.02 around the default 0.01
-  const ShearSummary a = shear_with_mass(0.32, 0.005), b = shear_with_mass(0.32, 0.02);
-  INFO("light: " << a.j.dump() << "\nheavy: " << b.j.dump());
-  for (const ShearSummary* s : {&a, &b}) {
-    CHECK(s->j["cell_law"] == "inertial");
-    CHECK(s->j["control_ok"].get<bool>());
+  const ShearResult a = shear_with_mass(0.32, 0.005), b = shear_with_mass(0.32, 0.02);
+  INFO("light: mu " << a.mu.mean << " +- " << a.mu.err << ", phi " << a.phi.mean << " +- " << a.phi.err << ", sigma22 "
+                    << a.sigma22.mean << " +- " << a.sigma22.err);
+  INFO("heavy: mu " << b.mu.mean << " +- " << b.mu.err << ", phi " << b.phi.mean << " +- " << b.phi.err << ", sigma22 "
+                    << b.sigma22.mean << " +- " << b.sigma22.err);
+  for (const ShearResult* s : {&a, &b}) {
+    CHECK(s->options.cell_law == CellLaw::Inertial);
+    CHECK(s->control_ok);
     // a stationary inertial cell has <V (sigma_22 - P)> = 0: the mean is P within its statistical error
-    CHECK(std::abs(num(*s, "sigma22_mean") - 1.0) < 3 * num(*s, "sigma22_mean_err"));
+    CHECK(std::abs(s->sigma22.mean - 1.0) < 3 * s->sigma22.err);
   }
-  CHECK(std::abs(num(a, "mu") - num(b, "mu")) < 3 * std::hypot(num(a, "mu_err"), num(b, "mu_err")));
-  CHECK(std::abs(num(a, "phi") - num(b, "phi")) < 3 * std::hypot(num(a, "phi_err"), num(b, "phi_err")));
+  CHECK(std::abs(a.mu.mean - b.mu.mean) < 3 * std::hypot(a.mu.err, b.mu.err));
+  CHECK(std::abs(a.phi.mean - b.phi.mean) < 3 * std::hypot(a.phi.err, b.phi.err));
 }

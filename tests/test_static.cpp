@@ -24,8 +24,7 @@ void check_staircase(unsigned long long seed) {
   o.tau_step = 0.01;      // coarser than the paper's 0.005 P to keep CI short
   o.step_budget = 500000;
   const StaticResult r = procedure_s(*e, o, seed);
-  const auto& j = r.j;
-  INFO(j.dump(1));
+  INFO("mu_stat = " << r.mu_stat << ", phi_iso = " << r.phi_iso << ", tau steps " << r.tau_steps());
   REQUIRE(r.records.size() >= 2);
   for (const auto& q : r.records) {
     INFO("tau = " << q.tau);
@@ -36,8 +35,8 @@ void check_staircase(unsigned long long seed) {
     // No dilatancy (Sec. III.E.2): the pack never expands beyond a few 1e-3. It may compact: seed 1
     // starts loose (Phi_iso = 0.6310, seed 2: 0.6374) and jumps by +7e-3 in one rearrangement at
     // tau = 0.15 P (docs/validation.md, procedure S) - not an ordering (fcc + hcp-like < 20 %).
-    CHECK(q.phi - j["phi_iso"].get<double>() > -3e-3);
-    CHECK(q.phi - j["phi_iso"].get<double>() < 1e-2);
+    CHECK(q.phi - r.phi_iso > -3e-3);
+    CHECK(q.phi - r.phi_iso < 1e-2);
   }
   // the saved state at tau_max, rebuilt independently, is an equilibrium of procedure O's tolerances
   auto m = engine_of(r.at_max);
@@ -45,12 +44,12 @@ void check_staircase(unsigned long long seed) {
   CHECK(m->max_force_residual() < o.tol.force);
   CHECK(m->kinetic_energy() / m->size() < o.tol.kinetic);
   const PackingStats ps = analyze(*m);
-  CHECK(std::abs(ps.sigma(0, 1) + j["mu_stat"].get<double>()) < 2 * o.tol.stress);
-  CHECK(j["failed"].get<bool>());
-  CHECK(j["mu_stat"].get<double>() >= 0.05);  // Table IV, N = 256: 0.246 +- 0.022 over 4 samples
-  CHECK(j["mu_stat"].get<double>() <= 0.5);
-  CHECK(j["gamma_at_tau_max"].get<double>() > 0);  // the pack strained along the applied stress
-  CHECK(j["z_backbone_at_tau_max"].get<double>() >= 6.0);  // isostatic backbone or more
+  CHECK(std::abs(ps.sigma(0, 1) + r.mu_stat) < 2 * o.tol.stress);
+  CHECK(r.failed);
+  CHECK(r.mu_stat >= 0.05);  // Table IV, N = 256: 0.246 +- 0.022 over 4 samples
+  CHECK(r.mu_stat <= 0.5);
+  CHECK(r.records.back().gamma > 0);  // the pack strained along the applied stress
+  CHECK(r.records.back().z_backbone >= 6.0);  // isostatic backbone or more
 }
 }  // namespace
 

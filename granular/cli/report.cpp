@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace fl::granular::cli {
@@ -30,6 +31,155 @@ json to_json(const SweepFits& f) {
   return {{"mu0", f.mu0},   {"mu0_err", f.mu0_err}, {"c", f.c},       {"c_err", f.c_err},
           {"alpha", f.alpha}, {"alpha_err", f.alpha_err}, {"phi0", f.phi0}, {"phi0_err", f.phi0_err},
           {"e", f.e},       {"nu", f.nu},           {"nu_err", f.nu_err}};
+}
+
+json to_json(const ShearResult& r) {
+  const ShearOptions& o = r.options;
+  json j;
+  j["N"] = r.N;
+  j["I"] = r.I;
+  j["kappa"] = r.contact.kappa;
+  j["zeta"] = r.contact.zeta;
+  j["damping_convention"] = to_string(r.contact.convention);
+  j["seed"] = r.seed;
+  j["fixed_volume"] = o.fixed_volume;
+  j["strain_total"] = r.strain_total;
+  j["strain_transient"] = r.strain_transient;
+  j["samples_steady"] = r.samples_steady;
+  j["mu"] = number_or_null(r.mu.mean);
+  j["mu_err"] = number_or_null(r.mu.err);
+  j["mu_rel_fluct"] = number_or_null(r.mu.rel_fluct);
+  j["mu_top1"] = number_or_null(r.mu.top1);
+  j["phi"] = number_or_null(r.phi.mean);
+  j["phi_err"] = number_or_null(r.phi.err);
+  j["phi_rel_fluct"] = number_or_null(r.phi.rel_fluct);
+  j["phi_top1"] = number_or_null(r.phi.top1);
+  j["z"] = number_or_null(r.z.mean);
+  j["z_err"] = number_or_null(r.z.err);
+  j["blocking_plateau"] = r.blocking_plateau;
+  j["delta_e_norm"] = number_or_null(r.delta_e_norm.mean);
+  j["delta_e_norm_err"] = number_or_null(r.delta_e_norm.err);
+  j["sigma22"] = number_or_null(r.sigma22.mean);
+  j["cell_law"] = to_string(o.cell_law);
+  if (o.cell_law == CellLaw::Inertial) { j["cell_mass"] = o.cell_mass; j["cell_damping"] = o.cell_damping; }
+  else j["relax_time"] = o.relax_time;
+  j["max_rate"] = o.max_rate;
+  j["sigma22_mean"] = number_or_null(r.sigma22.mean);
+  j["sigma22_mean_err"] = number_or_null(r.sigma22.err);
+  j["sigma22_rel_fluct"] = number_or_null(r.sigma22.rel_fluct);
+  j["sigma12_abs_mean"] = number_or_null(r.sigma12_abs.mean);
+  j["sigma12_abs_rel_fluct"] = number_or_null(r.sigma12_abs.rel_fluct);
+  j["control_tol"] = o.control_tol;
+  j["control_ok"] = r.control_ok;
+  j["sigma11_rel"] = r.sigma11_rel;
+  j["sigma33_rel"] = r.sigma33_rel;
+  j["F12"] = r.F12;
+  j["F11_F22"] = r.F11_F22;
+  j["F33"] = r.F33;
+  j["F13"] = r.F13;
+  j["F23"] = r.F23;
+  j["rattler_fraction"] = r.rattler_fraction;
+  j["rattler_fraction_recursive"] = r.rattler_fraction_recursive;
+  if (!r.velocity_profile.empty()) j["velocity_profile_v1"] = r.velocity_profile;
+  if (!r.pf.empty()) {
+    j["pf_bin_width"] = 6.0 / o.force_bins;
+    j["pf"] = r.pf;
+  }
+  if (r.has_bond_order) j.update(bond_order_summary(r.bond));
+  j["dt"] = r.dt;
+  j["steps"] = r.steps;
+  j["threads"] = r.threads;
+  j["wall_s"] = r.wall_s;
+  return j;
+}
+
+void write_shear_series(const std::string& path, const ShearResult& r) {
+  CsvWriter w(path, {{"strain", "1"}, {"t", "sqrt(m/(aP))"}, {"sigma11", "P"}, {"sigma22", "P"}, {"sigma33", "P"},
+                     {"sigma12", "P"}, {"sigma13", "P"}, {"sigma23", "P"}, {"mu", "1"}, {"phi", "1"}, {"z", "1"},
+                     {"delta_e_c", "P a^3"}, {"F12", "1"}, {"F11_F22", "1"}, {"F33", "1"}, {"p0", "1"},
+                     {"rattler_fraction_recursive", "1"}});
+  for (const auto& q : r.samples)
+    w.row({q.strain, q.t, q.s11, q.s22, q.s33, q.s12, q.s13, q.s23, std::abs(q.s12) / q.s22, q.phi, q.z, q.de, q.F12,
+           q.F11_F22, q.F33, q.p0, q.rattlers});
+}
+
+void write_profile_series(const std::string& path, const ShearResult& r) {
+  // instantaneous profiles (Figs. 3-4): slice k spans x2 in [k, k+1) L2 / K
+  std::vector<Column> cols{{"strain", "1"}, {"L2", "a"}};
+  for (int k = 0; k < r.options.profile_slices; ++k) cols.push_back({"v1_" + std::to_string(k), "sqrt(aP/m)"});
+  CsvWriter w(path, cols);
+  for (const auto& p : r.profiles) {
+    std::vector<double> row{p.strain, p.L2};
+    row.insert(row.end(), p.v1.begin(), p.v1.end());
+    w.row(row);
+  }
+}
+
+std::string progress_line(const ShearProgress& p) {
+  char b[200];
+  std::snprintf(b, sizeof b, "[shear] strain %.4g / %.4g  mu = %.4f  phi = %.5f  z = %.3f  ETA %.0f s", p.strain,
+                p.strain_total, p.mu, p.phi, p.z, p.eta_s);
+  return b;
+}
+
+json to_json(const StaticResult& r) {
+  const StaticOptions& o = r.options;
+  const TauRecord& m = r.records.back();
+  json j;
+  j["N"] = r.N;
+  j["kappa"] = r.contact.kappa;
+  j["zeta"] = r.contact.zeta;
+  j["damping_convention"] = to_string(r.contact.convention);
+  j["seed"] = r.seed;
+  j["mu_stat"] = r.mu_stat;
+  j["tau_step"] = o.tau_step;
+  j["tau_steps"] = r.tau_steps();
+  j["failed"] = r.failed;
+  j["failed_tau"] = number_or_null(r.failed_tau);
+  j["strain_in_failed_tau"] = number_or_null(r.strain_in_failed_tau);
+  j["phi_iso"] = r.phi_iso;
+  j["phi_at_tau0"] = r.records.front().phi;
+  j["phi_at_tau_max"] = m.phi;
+  j["gamma_at_tau_max"] = m.gamma;
+  j["z_at_tau_max"] = m.z;
+  j["z_backbone_at_tau_max"] = m.z_backbone;
+  j["rattler_fraction_at_tau_max"] = m.rattlers;
+  j["F12_at_tau_max"] = m.F12;
+  j["sigma_at_tau_max"] = {m.sigma11, m.sigma22, m.sigma33, m.sigma12};
+  if (!r.pf_at_tau_max.empty()) {
+    j["pf_bin_width"] = 6.0 / o.force_bins;
+    j["pf_at_tau_max"] = r.pf_at_tau_max;
+  }
+  if (r.has_bond_order) {
+    j["bond_order_tau0"] = bond_order_summary(r.bond_tau0);
+    j["bond_order_tau_max"] = bond_order_summary(r.bond_tau_max);
+    j["ordered"] = r.ordered();
+  }
+  j["cell_law"] = to_string(o.cell_law);
+  if (o.cell_law == CellLaw::Inertial) { j["cell_mass"] = o.cell_mass; j["cell_damping"] = o.cell_damping; }
+  else j["relax_time"] = o.relax_time;
+  j["max_rate"] = o.max_rate;
+  j["dt"] = r.dt;
+  j["step_budget"] = o.step_budget;
+  j["steps"] = r.steps;
+  j["threads"] = r.threads;
+  j["wall_s"] = r.wall_s;
+  return j;
+}
+
+std::string progress_line(const StaticProgress& p) {
+  char b[360];
+  if (p.equilibrated)
+    std::snprintf(b, sizeof b,
+                  "[static N = %zu, seed %llu] tau/P = %.4f in equilibrium after %ld steps: gamma = %.4f  phi = %.5f  z = %.3f",
+                  p.N, p.seed, p.tau, p.steps_at_tau, p.gamma, p.phi, p.z);
+  else
+    std::snprintf(b, sizeof b,
+                  "[static N = %zu, seed %llu] tau/P = %.4f  step %ld / %ld  gamma = %.5f  gdot = %.1e  phi = %.5f  "
+                  "sigma_aa - P = %+.1e %+.1e %+.1e  sigma12 = %+.4f  max|F| = %.1e  KE/N = %.1e",
+                  p.N, p.seed, p.tau, p.steps_at_tau, p.budget, p.gamma, p.gdot, p.phi, p.sigma_err[0], p.sigma_err[1],
+                  p.sigma_err[2], p.sigma12, p.max_force, p.kinetic_per_grain);
+  return b;
 }
 
 }  // namespace fl::granular::cli

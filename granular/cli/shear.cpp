@@ -5,13 +5,14 @@
 #include <memory>
 
 #include "granular/procedure_d.hpp"
+#include "report.hpp"
 #include "subcommand.hpp"
 
 namespace fl::granular::cli {
 
 namespace {
 struct ShearArgs {
-  std::string from, resume, out;
+  std::string from, resume, out, series, profile_series;
   ShearOptions so;
   MaterialFlags material;
   double lammps_gdot = 0;
@@ -37,31 +38,35 @@ int run_shear(ShearArgs& a) {
   std::vector<Sample> prev;
   long start_step = -1;
   if (!a.resume.empty()) {
-    prev = read_samples(a.resume, start_step);
+    double ck_I = NAN;
+    prev = read_samples(a.resume, start_step, &ck_I);
+    if (std::isfinite(ck_I) && ck_I != a.so.I)
+      throw std::invalid_argument("--I " + std::to_string(a.so.I) + " differs from the checkpoint's I = " +
+                                  std::to_string(ck_I) + " (resume with the run's own --I)");
     if (a.so.checkpoint.empty()) a.so.checkpoint = a.resume;
   }
-  ShearSummary r = procedure_d(*e, a.so, c.seed, prev, start_step, progress_printer());
+  const auto print = progress_printer();
+  const ShearResult r = procedure_d(*e, a.so, c.seed, prev, start_step,
+                                    [&](const ShearProgress& p) { print(progress_line(p)); });
   if (!a.out.empty()) write_configuration(a.out, snapshot(*e, c.seed));
-  if (a.json_out) std::cout << json_text(r.j);
+  if (!a.series.empty()) write_shear_series(a.series, r);
+  if (!a.profile_series.empty()) write_profile_series(a.profile_series, r);
+  if (a.json_out) std::cout << json_text(to_json(r));
   else {
-    const json& j = r.j;
-    auto num = [&](const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
-    std::printf("procedure D: N = %zu, I = %g, strain %.3g (transient until %.3g)\n", e->size(), a.so.I,
-                num("strain_total"), num("strain_transient"));
-    std::printf("  mu* = %.4f +- %.4f (rel. fluct. %.3f, top 1%% %.4f)\n", num("mu"), num("mu_err"), num("mu_rel_fluct"),
-                num("mu_top1"));
-    std::printf("  Phi = %.5f +- %.5f, z = %.3f, delta_e/(m a^2 gdot^2) = %.4g\n", num("phi"), num("phi_err"), num("z"),
-                num("delta_e_norm"));
-    std::printf("  <sigma_22>/P = %.5f +- %.5f (rel. fluct. %.3f; %s law)\n", num("sigma22_mean"), num("sigma22_mean_err"),
-                num("sigma22_rel_fluct"), j["cell_law"].get<std::string>().c_str());
-    std::printf("  %.1f s\n", num("wall_s"));
+    std::printf("procedure D: N = %zu, I = %g, strain %.3g (transient until %.3g)\n", r.N, r.I, r.strain_total,
+                r.strain_transient);
+    std::printf("  mu* = %.4f +- %.4f (rel. fluct. %.3f, top 1%% %.4f)\n", r.mu.mean, r.mu.err, r.mu.rel_fluct, r.mu.top1);
+    std::printf("  Phi = %.5f +- %.5f, z = %.3f, delta_e/(m a^2 gdot^2) = %.4g\n", r.phi.mean, r.phi.err, r.z.mean,
+                r.delta_e_norm.mean);
+    std::printf("  <sigma_22>/P = %.5f +- %.5f (rel. fluct. %.3f; %s law)\n", r.sigma22.mean, r.sigma22.err,
+                r.sigma22.rel_fluct, to_string(r.options.cell_law));
+    std::printf("  %.1f s\n", r.wall_s);
   }
-  if (!r.j["control_ok"].get<bool>()) {
+  if (!r.control_ok) {
     std::fprintf(stderr,
                  "granular: %s: the sigma_22 control failed: <sigma_22>/P = %.5f misses 1 by more than --control-tol %g "
                  "plus 3 of its errors (the averages above are not at sigma_22 = P)\n",
-                 a.allow_control_failure ? "warning" : "error", r.j["sigma22_mean"].is_number() ? r.j["sigma22_mean"].get<double>() : NAN,
-                 a.so.control_tol);
+                 a.allow_control_failure ? "warning" : "error", r.sigma22.mean, a.so.control_tol);
     if (!a.allow_control_failure) return 3;
   }
   return 0;
@@ -93,7 +98,7 @@ Subcommand shear_command() {
             auto a = std::make_shared<ShearArgs>();
             ShearOptions& so = a->so;
             app.add_option("--from", a->from, "procedure-O configuration (ours, or a LAMMPS data file)");
-            app.add_option("--resume", a->resume, "continue from this checkpoint (its options are used)");
+            app.add_option("--resume", a->resume, "continue from this checkpoint (give the --I, --strain and --sample-strain it was started with; a mismatch is an error)");
             add_material_flags(app, a->material);
             app.add_option("--gdot", a->lammps_gdot, "LAMMPS files: shear rate of the streaming velocity in the file")
                 ->capture_default_str();
@@ -110,8 +115,8 @@ Subcommand shear_command() {
             app.add_flag("--allow-control-failure", a->allow_control_failure,
                          "exit 0 even when <sigma_22> misses P by more than --control-tol (a warning is printed)");
             add_shear_observables(app, so);
-            app.add_option("--profile-series", so.profile_series, "with --profiles: write every sample's profile (CSV)");
-            app.add_option("--series", so.series, "write the time series (CSV)");
+            app.add_option("--profile-series", a->profile_series, "with --profiles: write every sample's profile (CSV)");
+            app.add_option("--series", a->series, "write the time series (CSV)");
             app.add_option("--checkpoint", so.checkpoint, "checkpoint file (configuration + samples)");
             app.add_option("--checkpoint-every", so.checkpoint_strain, "strain between checkpoints")->capture_default_str();
             app.add_option("--out", a->out, "write the final configuration");

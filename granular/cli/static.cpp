@@ -29,8 +29,7 @@ struct StaticArgs {
 json size_table(const std::vector<StaticResult>& res, bool skip_ordered, json& fit) {
   std::vector<StaticSample> runs;
   for (const auto& r : res)
-    runs.push_back({r.j["N"].get<long>(), r.j["mu_stat"].get<double>(), r.j["phi_at_tau_max"].get<double>(),
-                    r.j.value("ordered", false)});
+    runs.push_back({static_cast<long>(r.N), r.mu_stat, r.records.back().phi, r.ordered()});
   const std::vector<SizeRow> rows = static_by_size(runs, skip_ordered);
   json t = json::array();
   for (const auto& row : rows) t.push_back(to_json(row));
@@ -52,7 +51,8 @@ int run_static(StaticArgs& a) {
       cfgs.size(), a.jobs,
       [&](std::size_t i) {
         auto e = continue_engine(cfgs[i], a.dt, static_cast<int>(a.threads));
-        res[i] = procedure_s(*e, a.so, cfgs[i].seed, progress_printer());
+        const auto print = progress_printer();
+        res[i] = procedure_s(*e, a.so, cfgs[i].seed, [&](const StaticProgress& p) { print(progress_line(p)); });
       },
       [&](std::size_t i) { return a.from[i]; });
   if (!a.table.empty()) {
@@ -68,10 +68,10 @@ int run_static(StaticArgs& a) {
       write_configuration(a.out_dir + "/" + name + ".tau_max.cfg", res[i].at_max);
     }
   json out;
-  if (res.size() == 1) out = res[0].j;
+  if (res.size() == 1) out = to_json(res[0]);
   else {
     out["runs"] = json::array();
-    for (auto& r : res) out["runs"].push_back(r.j);
+    for (auto& r : res) out["runs"].push_back(to_json(r));
     // per size: mean, standard deviation (Table IV's Delta mu_stat) and standard error; with
     // --bond-order, shear-ordered samples (Appendix: a crystal, another material state) are left
     // out of by_N and of the fit, and listed in by_N_all with them
@@ -83,7 +83,7 @@ int run_static(StaticArgs& a) {
       out["by_N_all"] = size_table(res, false, fit_all);
       out["fit_all"] = fit_all;
       long n_ordered = 0;
-      for (auto& r : res) n_ordered += r.j.value("ordered", false) ? 1 : 0;
+      for (auto& r : res) n_ordered += r.ordered() ? 1 : 0;
       out["ordered_samples_left_out"] = n_ordered;
     }
   }
@@ -94,12 +94,9 @@ int run_static(StaticArgs& a) {
     std::printf("%6s %8s %8s %9s %9s %9s %7s %8s %8s\n", "N", "seed", "mu_stat", "phi_iso", "phi_max", "gamma_max",
                 "z_max", "steps", "wall_s");
     for (auto& r : res) {
-      const json& j = r.j;
-      std::printf("%6ld %8llu %8.4f %9.5f %9.5f %9.5f %7.3f %8ld %8.1f%s\n", j["N"].get<long>(),
-                  j["seed"].get<unsigned long long>(), j["mu_stat"].get<double>(), j["phi_iso"].get<double>(),
-                  j["phi_at_tau_max"].get<double>(), j["gamma_at_tau_max"].get<double>(), j["z_at_tau_max"].get<double>(),
-                  j["steps"].get<long>(), j["wall_s"].get<double>(),
-                  j["failed"].get<bool>() ? "" : "  (tau limit reached: lower bound)");
+      const TauRecord& m = r.records.back();
+      std::printf("%6zu %8llu %8.4f %9.5f %9.5f %9.5f %7.3f %8ld %8.1f%s\n", r.N, r.seed, r.mu_stat, r.phi_iso, m.phi,
+                  m.gamma, m.z, r.steps, r.wall_s, r.failed ? "" : "  (tau limit reached: lower bound)");
     }
     if (out.contains("by_N")) std::cout << "by N: " << out["by_N"].dump() << "\nfit (Eq. 13): " << out["fit"].dump() << "\n";
   }

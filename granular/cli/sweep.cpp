@@ -44,19 +44,20 @@ int run_sweep(const SweepArgs& a) {
         o.I = Is[i];
         o.strain = strains[i];
         o.fixed_volume = a.fixed;
-        if (!a.series_dir.empty()) {
-          std::ostringstream name;
-          name << a.series_dir << "/D_I" << Is[i] << ".csv";
-          o.series = name.str();
-          if (o.profile_slices > 0) {
-            std::ostringstream pn;
-            pn << a.series_dir << "/profiles_I" << Is[i] << ".csv";
-            o.profile_series = pn.str();
-          }
-        }
         char tag[48];
         std::snprintf(tag, sizeof tag, "[sweep I = %g] ", Is[i]);
-        res[i] = procedure_d(*e, o, c.seed, {}, -1, progress_printer(tag)).j;
+        const auto print = progress_printer(tag);
+        const ShearResult r = procedure_d(*e, o, c.seed, {}, -1, [&](const ShearProgress& p) { print(progress_line(p)); });
+        if (!a.series_dir.empty()) {
+          std::ostringstream name, pn;
+          name << a.series_dir << "/D_I" << Is[i] << ".csv";
+          write_shear_series(name.str(), r);
+          if (o.profile_slices > 0) {
+            pn << a.series_dir << "/profiles_I" << Is[i] << ".csv";
+            write_profile_series(pn.str(), r);
+          }
+        }
+        res[i] = to_json(r);
         progress_printer()("[sweep] I = " + std::to_string(Is[i]) + " done");
       },
       [&](std::size_t i) { return "I = " + std::to_string(Is[i]); });
