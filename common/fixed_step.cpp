@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "finite.hpp"
 #include "root_bracket.hpp"
 #include "velocity_verlet.hpp"
 
@@ -63,12 +64,10 @@ AdvanceStatus FixedStepIntegrator::advance(double t_out, double& t, double* y) {
     const double lo = theta_lo_ * dt_ < h ? theta_lo_ * dt_ / h : 0.0;
     step(t_, y_.data(), h, ytry_.data());
     ++stats_.steps;
-    for (std::size_t k = 0; k < n_; ++k) {
-      if (!std::isfinite(ytry_[k])) {
-        error_ = "non-finite state after a step at t = " + std::to_string(t_) + " (dt too large?)";
-        t = t_; std::copy(y_.begin(), y_.end(), y);
-        return AdvanceStatus::Failure;
-      }
+    if (!all_finite(ytry_)) {
+      error_ = non_finite_message("after a step at t = " + std::to_string(t_));
+      t = t_; std::copy(y_.begin(), y_.end(), y);
+      return AdvanceStatus::Failure;
     }
     if (m) {
       sys_->events(t_ + h, ytry_.data(), g1_.data());

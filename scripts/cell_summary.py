@@ -159,14 +159,31 @@ for k in (K1, K2):
             cells.append(f"{m:.4f} ({ref}; z = {z:+.1f})" if math.isfinite(z) else f"{m:.4f} ({ref})")
         p(f"| {k} | {I:g} | {len(rs)} | " + " | ".join(cells) + " |")
 p("")
-p("### 5. zeta study at kappa2 (paper Sec. III.F.2: > 10 % variation of mu* at I >= 0.1)")
+p("### 5. zeta study at kappa2 (paper Sec. III.F.2: mu* varies by < 1 % for I < 1e-3, by > 10 % for I > 0.1;")
+p("Phi by < 0.1 % for I < 0.01, by up to 30 % for I > 0.1)")
 p("| I | zeta | packs | mu* | Phi |")
 p("|---|---|---|---|---|")
-for I in (0.1, 0.32):
-    for z, tag in ((0.98, ""), (0.55, "zeta0.55"), (0.25, "zeta0.25"), (0.05, "zeta0.05")):
+for I in (1e-3, 0.1, 0.32):
+    mus, phis = [], []
+    for z, tag in ((0.98, "" if I >= 0.1 else "zeta0.98"), (0.55, "zeta0.55"), (0.25, "zeta0.25"), (0.05, "zeta0.05")):
         rs = pick(K2, I, tag)
         if rs:
-            p(f"| {I:g} | {z} | {len(rs)} | {fmt(*point(rs, 'mu', 'mu_err')[:2])} | {fmt(*point(rs, 'phi', 'phi_err')[:2], 5)} |")
+            m, f = point(rs, "mu", "mu_err"), point(rs, "phi", "phi_err")
+            mus.append(m)
+            phis.append(f)
+            p(f"| {I:g} | {z} | {len(rs)} | {fmt(*m[:2])} | {fmt(*f[:2], 5)} |")
+    if len(mus) == 4:
+        lo, hi = min(m[0] for m in mus), max(m[0] for m in mus)
+        err = max(m[1] for m in mus)
+        var, pvar = (hi - lo) / lo, (max(f[0] for f in phis) - min(f[0] for f in phis)) / min(f[0] for f in phis)
+        if I < 0.05:
+            v = "agrees with the paper's < 1 % (stated for I < 1e-3)" if var < 0.01 else "exceeds the paper's 1 % (stated for I < 1e-3)"
+        elif I > 0.1:
+            v = "agrees with the paper's > 10 %" if var > 0.10 else "below the paper's > 10 %"
+        else:
+            v = "between the paper's two regimes (its > 10 % is stated for I > 0.1)"
+        p(f"- I = {I:g}: mu* varies by {100 * var:.1f} % over zeta = 0.05 ... 0.98 (largest single error {100 * err / lo:.1f} %),"
+          f" Phi by {100 * pvar:.2f} % -> {v}")
 p("")
 p("Cost of each run (wall s, one core): " + ", ".join(f"{r['_kappa']}/s{r['_seed']}/I{r['_I']:g}{('/' + r['_tag']) if r['_tag'] else ''}: {r['wall_s']:.0f}" for r in runs))
 text = "\n".join(out)

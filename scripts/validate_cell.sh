@@ -5,14 +5,15 @@
 #            and the first-order law for comparison;
 #   stage 2  I = 0.1, 0.32, 0.56 at the default law;
 #   stage 3  I = 3.2e-3;   stage 4  the zeta study at I = 0.1 and 0.32 (kappa2);
-#   stage 5  I = 3.2e-4 (slow: about 20 min per kappa2 run, 45 min per kappa1 run on one core).
+#   stage 5  I = 3.2e-4 (slow: about 20 min per kappa2 run, 45 min per kappa1 run on one core);
+#   stage 6  the zeta study at I = 1e-3 (kappa2, about 4 min per run).
 # Resumable: a run whose JSON exists is skipped (delete it to redo). Packs are kept (docs/data/cell/).
 # STAGES="1 2" limits the stages; JOBS=2 runs two at a time. Costs: docs/validation.md.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 g="${GRANULAR:-$here/build/granular/granular}"
 d="$here/docs/data/cell"
-stages="${STAGES:-1 2 3 4 5}"
+stages="${STAGES:-1 2 3 4 5 6}"
 mkdir -p "$d"
 pack() {  # kappa seed
   local f="$d/O_N1372_k$1_s$2.cfg"
@@ -43,6 +44,8 @@ for st in $stages; do
          else
            run "D_k${k}_s${s}_I0.00032" "$p" --I 0.00032 --strain 2 --checkpoint "$ck" --checkpoint-every 0.05
          fi ;;
+      6) if [ "$k" = 8.4e3 ]; then for z in 0.98 0.55 0.25 0.05; do
+           run "D_k${k}_s${s}_I0.001_zeta$z" "$p" --I 0.001 --strain 2 --set-zeta "$z"; done; fi ;;
     esac
   done; done
 done
