@@ -176,8 +176,17 @@ for I in (1e-3, 0.1, 0.32):
         lo, hi = min(m[0] for m in mus), max(m[0] for m in mus)
         err = max(m[1] for m in mus)
         var, pvar = (hi - lo) / lo, (max(f[0] for f in phis) - min(f[0] for f in phis)) / min(f[0] for f in phis)
+        ihi = max(range(4), key=lambda i: mus[i][0])
+        ilo = min(range(4), key=lambda i: mus[i][0])
+        comb = math.hypot(mus[ihi][1], mus[ilo][1])
         if I < 0.05:
-            v = "agrees with the paper's < 1 % (stated for I < 1e-3)" if var < 0.01 else "exceeds the paper's 1 % (stated for I < 1e-3)"
+            if var < 0.01:
+                v = "agrees with the paper's < 1 % (stated for I < 1e-3)"
+            elif hi - lo < 2 * comb:
+                v = (f"the spread is within 2 combined errors ({100 * 2 * comb / lo:.1f} %): consistent with the paper's"
+                     " < 1 % (stated for I < 1e-3), errors too large to confirm it")
+            else:
+                v = "exceeds the paper's 1 % (stated for I < 1e-3)"
         elif I > 0.1:
             v = "agrees with the paper's > 10 %" if var > 0.10 else "below the paper's > 10 %"
         else:

@@ -7,13 +7,6 @@ namespace fl::slider {
 
 void add_options(CLI::App& app, SliderArgs& a) {
   RunConfig& c = a.c;
-  std::string& drive = a.drive;
-  std::string& integrator = a.integrator;
-  std::string& harmonics = a.harmonics;
-  std::string& sweep = a.sweep;
-  std::string& sweep_out = a.sweep_out;
-  bool& json_out = a.json_out;
-  int& threads = a.threads;
   c.integ.rtol = 1e-10;
   c.integ.atol = 1e-12;
   c.integ.event_tol = 1e-12;
@@ -22,12 +15,12 @@ void add_options(CLI::App& app, SliderArgs& a) {
   app.add_option("--H", c.profile.H, "peak-to-peak height H [length]");
   app.add_option("--lambda", c.profile.lambda, "wavelength lambda [length]");
   app.add_option("--rise-fraction", c.profile.rise_fraction, "triangle: fraction r of lambda over which the profile rises");
-  app.add_option("--harmonics", harmonics, "fourier: harmonics 'n:amplitude[:phase],...' (normalised to peak-to-peak H)");
-  auto* table_opt = app.add_option("--table", c.profile.table_file, "table: CSV file of x,h over one period (last h = first h)");
+  app.add_option("--harmonics", a.harmonics, "fourier: harmonics 'n:amplitude[:phase],...' (normalised to peak-to-peak H)");
+  a.table_opt = app.add_option("--table", c.profile.table_file, "table: CSV file of x,h over one period (last h = first h)");
   app.add_flag("--rescale-table", c.profile.rescale_table, "table: rescale the table to --H and --lambda");
-  app.add_option("--drive", drive, "static (quasistatic force ramp) | force (constant F) | piston (velocity V)");
-  auto* V_opt = app.add_option("--V", c.params.V, "piston velocity V [length/time] (default: from --I)");
-  auto* I_opt = app.add_option("--I", c.I_s, "inertial-number analog I_s = (V/lambda) sqrt(M H / W); sets V")->excludes(V_opt);
+  app.add_option("--drive", a.drive, "static (quasistatic force ramp) | force (constant F) | piston (velocity V)");
+  a.V_opt = app.add_option("--V", c.params.V, "piston velocity V [length/time] (default: from --I)");
+  auto* I_opt = app.add_option("--I", c.I_s, "inertial-number analog I_s = (V/lambda) sqrt(M H / W); sets V")->excludes(a.V_opt);
   c.I_s = 1e-2;
   I_opt->default_str("0.01");
   app.add_option("--F", c.params.F, "force drive: horizontal force F [force]");
@@ -39,46 +32,38 @@ void add_options(CLI::App& app, SliderArgs& a) {
   app.add_option("--periods", c.periods, "number of periods lambda / V to run (force drive: wavelengths to travel)");
   app.add_option("--transient", c.transient, "initial periods discarded before averaging");
   app.add_option("--method", c.method, "event (rigid contacts, event-driven) | soft (stiff spring contacts)");
-  app.add_option("--integrator", integrator,
+  app.add_option("--integrator", a.integrator,
                  "auto | verlet | rk4 | cvode-adams | cvode-bdf | arkode-erk (auto: cvode-adams for event, verlet for soft)");
   app.add_option("--rtol", c.integ.rtol, "relative tolerance (adaptive integrators)");
   app.add_option("--atol", c.integ.atol, "absolute tolerance (adaptive integrators)");
-  auto* dt_opt = app.add_option("--dt", c.integ.dt, "time step [time] (fixed-step integrators; soft method default: contact period / 50)");
+  a.dt_opt = app.add_option("--dt", c.integ.dt, "time step [time] (fixed-step integrators; soft method default: contact period / 50)");
   app.add_option("--event-tol", c.integ.event_tol, "time tolerance of event location (fixed-step integrators)");
   app.add_option("--stiffness", c.stiffness, "soft method: stiffness number kappa_s = k H / W (deflection H / kappa_s)");
   app.add_option("--contact-damping", c.contact_damping, "soft method: contact damping ratio zeta_n (c = 2 zeta_n sqrt(k M))");
   app.add_flag("--clamp-force", c.clamp, "soft method: clamp contact forces at zero (contacts end when the force vanishes)");
   app.add_option("--timeseries", c.timeseries, "write the trajectory (t, x, y, vx, vy, x_piston, F_piston, N, mode) to this CSV");
   app.add_option("--samples-per-period", c.samples_per_period, "time-series samples per period lambda/V");
-  app.add_option("--sweep-I", sweep, "sweep the piston drive over I_s: 'a,b,c' or 'log:FROM:TO:COUNT'; prints a table");
-  app.add_option("--sweep-out", sweep_out, "sweep: also write the table to this CSV");
-  app.add_option("--threads", threads, "sweep: parallel runs (0: all cores)");
-  app.add_flag("--json", json_out, "print exactly one JSON object on stdout instead of the human summary");
-  a.table_opt = table_opt;
-  a.V_opt = V_opt;
-  a.dt_opt = dt_opt;
+  app.add_option("--sweep-I", a.sweep, "sweep the piston drive over I_s: 'a,b,c' or 'log:FROM:TO:COUNT'; prints a table");
+  app.add_option("--sweep-out", a.sweep_out, "sweep: also write the table to this CSV");
+  app.add_option("--threads", a.threads, "sweep: parallel runs (0: all cores)");
+  app.add_flag("--json", a.json_out, "print exactly one JSON object on stdout instead of the human summary");
 }
 
 void resolve(SliderArgs& a) {
   RunConfig& c = a.c;
   const std::string& drive = a.drive;
-  const std::string& integrator = a.integrator;
-  const std::string& harmonics = a.harmonics;
-  CLI::Option* V_opt = a.V_opt;
-  CLI::Option* table_opt = a.table_opt;
-  CLI::Option* dt_opt = a.dt_opt;
   if (drive == "static") c.params.drive = Drive::Static;
   else if (drive == "force") c.params.drive = Drive::Force;
   else if (drive == "piston") c.params.drive = Drive::Piston;
   else throw std::invalid_argument("unknown --drive '" + drive + "' (choose static, force or piston)");
-  if (V_opt->count()) c.I_s = -1;
-  if (!harmonics.empty()) c.profile.harmonics = parse_harmonics(harmonics);
-  if (table_opt->count() && c.profile.kind != "table")
+  if (a.V_opt->count()) c.I_s = -1;
+  if (!a.harmonics.empty()) c.profile.harmonics = parse_harmonics(a.harmonics);
+  if (a.table_opt->count() && c.profile.kind != "table")
     throw std::invalid_argument("--table given but --profile is '" + c.profile.kind + "' (use --profile table)");
-  c.dt_given = dt_opt->count() > 0;
-  c.integ.method = integrator == "auto" ? (c.method == "soft" ? "verlet" : "cvode-adams") : integrator;
+  c.dt_given = a.dt_opt->count() > 0;
+  c.integ.method = a.integrator == "auto" ? (c.method == "soft" ? "verlet" : "cvode-adams") : a.integrator;
   if (std::find(integrator_names().begin(), integrator_names().end(), c.integ.method) == integrator_names().end())
-    throw std::invalid_argument("unknown --integrator '" + integrator + "'");
+    throw std::invalid_argument("unknown --integrator '" + a.integrator + "'");
   if (c.method == "event" && c.integ.method == "verlet")
     throw std::invalid_argument("--integrator verlet needs --method soft (the rigid modes are first-order systems with constraints)");
 

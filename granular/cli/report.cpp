@@ -33,6 +33,16 @@ json to_json(const SweepFits& f) {
           {"e", f.e},       {"nu", f.nu},           {"nu_err", f.nu_err}};
 }
 
+namespace {
+// key, key_err, key_rel_fluct (and key_top1): a series' steady-state statistics (Table III's columns)
+void put_stats(json& j, const std::string& key, const SeriesStats& st, bool top1) {
+  j[key] = number_or_null(st.mean);
+  j[key + "_err"] = number_or_null(st.err);
+  j[key + "_rel_fluct"] = number_or_null(st.rel_fluct);
+  if (top1) j[key + "_top1"] = number_or_null(st.top1);
+}
+}  // namespace
+
 json to_json(const ShearResult& r) {
   const ShearOptions& o = r.options;
   json j;
@@ -46,14 +56,8 @@ json to_json(const ShearResult& r) {
   j["strain_total"] = r.strain_total;
   j["strain_transient"] = r.strain_transient;
   j["samples_steady"] = r.samples_steady;
-  j["mu"] = number_or_null(r.mu.mean);
-  j["mu_err"] = number_or_null(r.mu.err);
-  j["mu_rel_fluct"] = number_or_null(r.mu.rel_fluct);
-  j["mu_top1"] = number_or_null(r.mu.top1);
-  j["phi"] = number_or_null(r.phi.mean);
-  j["phi_err"] = number_or_null(r.phi.err);
-  j["phi_rel_fluct"] = number_or_null(r.phi.rel_fluct);
-  j["phi_top1"] = number_or_null(r.phi.top1);
+  put_stats(j, "mu", r.mu, true);
+  put_stats(j, "phi", r.phi, true);
   j["z"] = number_or_null(r.z.mean);
   j["z_err"] = number_or_null(r.z.err);
   j["blocking_plateau"] = r.blocking_plateau;
@@ -65,7 +69,7 @@ json to_json(const ShearResult& r) {
   else j["relax_time"] = o.relax_time;
   j["max_rate"] = o.max_rate;
   j["sigma22_mean"] = number_or_null(r.sigma22.mean);
-  j["sigma22_mean_err"] = number_or_null(r.sigma22.err);
+  j["sigma22_mean_err"] = number_or_null(r.sigma22.err);  // (the historical key names: not put_stats')
   j["sigma22_rel_fluct"] = number_or_null(r.sigma22.rel_fluct);
   j["sigma12_abs_mean"] = number_or_null(r.sigma12_abs.mean);
   j["sigma12_abs_rel_fluct"] = number_or_null(r.sigma12_abs.rel_fluct);
