@@ -5,6 +5,7 @@ target_link_libraries(catch_main PUBLIC Catch2::Catch2)
 function(frictionless_test name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:catch_main>)
   target_link_libraries(${name} PRIVATE frictionless_common Catch2::Catch2)
+  target_precompile_headers(${name} PRIVATE <catch2/catch.hpp>)  # parsed once per target, not per file
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
