@@ -398,7 +398,6 @@ void Engine::control_cell() {
         // first-order law far below the target (a gas being compressed): the largest rate, whatever
         // kappa (the inertial law gets there by itself: the cap on |rate| bounds its free fall)
         st_.erate[a] = -ctl.max_rate;
-        st_.cell_acc[a] = 0;
       } else {
         st_.erate[a] = law(st_.erate[a], sg(a, a) - ctl.target_axis[a], a);
       }

@@ -80,9 +80,7 @@ int do_prepare(Scene& s, bool json_out) {
   PackingStats st = analyze(e);
   json j;
   j["N"] = s.N;
-  j["kappa"] = o.contact.kappa;
-  j["zeta"] = o.contact.zeta;
-  j["damping_convention"] = to_string(o.contact.convention);
+  put_material(j, o.contact);
   j["seed"] = s.seed;
   if (s.young > 0) {
     j["young_Pa"] = s.young; j["poisson"] = s.poisson; j["pressure_Pa"] = s.pressure;

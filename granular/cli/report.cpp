@@ -43,14 +43,25 @@ void put_stats(json& j, const std::string& key, const SeriesStats& st, bool top1
 }
 }  // namespace
 
+void put_material(json& j, const HertzContact& c) {
+  j["kappa"] = c.kappa;
+  j["zeta"] = c.zeta;
+  j["damping_convention"] = to_string(c.convention);
+}
+
+void put_cell_law(json& j, CellLaw law, double mass, double damping, double relax_time, double max_rate) {
+  j["cell_law"] = to_string(law);
+  if (law == CellLaw::Inertial) { j["cell_mass"] = mass; j["cell_damping"] = damping; }
+  else j["relax_time"] = relax_time;
+  j["max_rate"] = max_rate;
+}
+
 json to_json(const ShearResult& r) {
   const ShearOptions& o = r.options;
   json j;
   j["N"] = r.N;
   j["I"] = r.I;
-  j["kappa"] = r.contact.kappa;
-  j["zeta"] = r.contact.zeta;
-  j["damping_convention"] = to_string(r.contact.convention);
+  put_material(j, r.contact);
   j["seed"] = r.seed;
   j["fixed_volume"] = o.fixed_volume;
   j["strain_total"] = r.strain_total;
@@ -64,10 +75,7 @@ json to_json(const ShearResult& r) {
   j["delta_e_norm"] = number_or_null(r.delta_e_norm.mean);
   j["delta_e_norm_err"] = number_or_null(r.delta_e_norm.err);
   j["sigma22"] = number_or_null(r.sigma22.mean);
-  j["cell_law"] = to_string(o.cell_law);
-  if (o.cell_law == CellLaw::Inertial) { j["cell_mass"] = o.cell_mass; j["cell_damping"] = o.cell_damping; }
-  else j["relax_time"] = o.relax_time;
-  j["max_rate"] = o.max_rate;
+  put_cell_law(j, o.cell_law, o.cell_mass, o.cell_damping, o.relax_time, o.max_rate);
   j["sigma22_mean"] = number_or_null(r.sigma22.mean);
   j["sigma22_mean_err"] = number_or_null(r.sigma22.err);  // (the historical key names: not put_stats')
   j["sigma22_rel_fluct"] = number_or_null(r.sigma22.rel_fluct);
@@ -131,9 +139,7 @@ json to_json(const StaticResult& r) {
   const TauRecord& m = r.records.back();
   json j;
   j["N"] = r.N;
-  j["kappa"] = r.contact.kappa;
-  j["zeta"] = r.contact.zeta;
-  j["damping_convention"] = to_string(r.contact.convention);
+  put_material(j, r.contact);
   j["seed"] = r.seed;
   j["mu_stat"] = r.mu_stat;
   j["tau_step"] = o.tau_step;
@@ -159,10 +165,7 @@ json to_json(const StaticResult& r) {
     j["bond_order_tau_max"] = bond_order_summary(r.bond_tau_max);
     j["ordered"] = r.ordered();
   }
-  j["cell_law"] = to_string(o.cell_law);
-  if (o.cell_law == CellLaw::Inertial) { j["cell_mass"] = o.cell_mass; j["cell_damping"] = o.cell_damping; }
-  else j["relax_time"] = o.relax_time;
-  j["max_rate"] = o.max_rate;
+  put_cell_law(j, o.cell_law, o.cell_mass, o.cell_damping, o.relax_time, o.max_rate);
   j["dt"] = r.dt;
   j["step_budget"] = o.step_budget;
   j["steps"] = r.steps;

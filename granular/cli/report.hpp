@@ -11,6 +11,10 @@
 namespace fl::granular::cli {
 
 json mat_json(const Mat3& m);
+// the material keys of every summary: kappa, zeta, damping_convention
+void put_material(json& j, const HertzContact& c);
+// the cell law's keys: cell_law, its parameters (cell_mass, cell_damping or relax_time), max_rate
+void put_cell_law(json& j, CellLaw law, double mass, double damping, double relax_time, double max_rate);
 json to_json(const SizeRow& r);
 json to_json(const Eq13Fit& f);
 json to_json(const SweepFits& f);
