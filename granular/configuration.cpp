@@ -88,6 +88,7 @@ void write_configuration(const std::string& path, const Configuration& c) {
   for (int a = 0; a < 3; ++a) o << " " << hex(k.target_axis[a]) << " " << hex(k.rate_axis[a]);
   o << " " << hex(k.shear_rate) << " " << hex(k.tau) << " " << hex(k.relax_time) << " " << hex(k.max_rate) << "\n";
   o << "cell_law " << to_string(k.law) << " " << hex(k.mass) << " " << hex(k.damping) << "\n";
+  o << "shear_law " << to_string(k.shear_law) << " " << hex(k.creep_rate) << " " << hex(k.creep_stress) << "\n";
   o << "cell_accelerations";
   for (double x : c.cell_acc) o << " " << hex(x);
   o << "\n";
@@ -188,6 +189,11 @@ Configuration read_configuration(const std::string& path) {
       c.control.law = parse_cell_law(t[1]);
       c.control.mass = parse_num(t[2], path, ln);
       c.control.damping = parse_num(t[3], path, ln);
+    } else if (k == "shear_law") {
+      need(3);
+      c.control.shear_law = parse_shear_law(t[1]);
+      c.control.creep_rate = parse_num(t[2], path, ln);
+      c.control.creep_stress = parse_num(t[3], path, ln);
     } else if (k == "cell_accelerations") {
       need(4);
       for (int a = 0; a < 4; ++a) c.cell_acc[a] = parse_num(t[1 + a], path, ln);

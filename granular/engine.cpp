@@ -39,9 +39,7 @@ Engine::Engine(const Model& model, State state) : model_(model), st_(std::move(s
   if (!(c.zeta >= 0) || !std::isfinite(c.zeta)) throw std::invalid_argument("zeta must be >= 0");
   if (st_.cell.min_width() < 2 * (1.0 + opt.skin))
     throw std::invalid_argument("cell too small for the cutoff: every width must exceed 2 (a + skin)");
-  if (!(st_.control.mass > 0) || !std::isfinite(st_.control.mass)) throw std::invalid_argument("cell mass c_W must be > 0");
-  if (!(st_.control.damping >= 0) || !std::isfinite(st_.control.damping)) throw std::invalid_argument("cell damping must be >= 0");
-  if (!(st_.control.max_rate > 0)) throw std::invalid_argument("cell max rate must be > 0");
+  check_control(st_.control);
   k_ = c.coeffs();
   const std::size_t n = st_.s.size();
   ws_.upred = st_.u;
@@ -64,7 +62,20 @@ Engine::Engine(const Model& model, State state) : model_(model), st_(std::move(s
   st_.has_dynamics = true;
 }
 
+void check_control(const CellControl& c) {
+  auto pos = [](double v, const char* what) {
+    if (!(v > 0) || !std::isfinite(v)) throw std::invalid_argument(std::string(what) + " must be > 0 and finite");
+  };
+  pos(c.mass, "cell mass c_W");
+  if (!(c.damping >= 0) || !std::isfinite(c.damping)) throw std::invalid_argument("cell damping must be >= 0");
+  pos(c.max_rate, "cell max rate");
+  pos(c.relax_time, "cell relaxation time");
+  pos(c.creep_rate, "shear creep rate I_S");
+  pos(c.creep_stress, "shear creep stress dtau_S");
+}
+
 void Engine::set_control(const CellControl& c) {
+  check_control(c);
   st_.control = c;
   for (int k = 0; k < 3; ++k)
     if (!c.stress_axis[k]) st_.erate[k] = c.rate_axis[k];
@@ -303,7 +314,7 @@ void Engine::kick_drift(double dt) {
     // first half kick of the cell's controlled degrees of freedom: the drift uses the half-step rate
     for (int a = 0; a < 3; ++a)
       if (ctl.stress_axis[a]) st_.erate[a] = cell_first_kick(st_.erate[a], st_.cell_acc[a], dt, ctl.max_rate);
-    if (ctl.stress_shear) st_.gdot = cell_first_kick(st_.gdot, st_.cell_acc[3], dt, ctl.max_rate);
+    if (ctl.shear_inertial()) st_.gdot = cell_first_kick(st_.gdot, st_.cell_acc[3], dt, ctl.max_rate);
   }
   const LeesEdwardsCell c0 = st_.cell;
   advance_cell(dt);
@@ -402,7 +413,12 @@ void Engine::control_cell() {
         st_.erate[a] = law(st_.erate[a], sg(a, a) - ctl.target_axis[a], a);
       }
     }
-  if (ctl.stress_shear) st_.gdot = law(st_.gdot, sg(0, 1) + ctl.tau, 3);
+  if (ctl.stress_shear) {
+    const double s12 = sg(0, 1) + ctl.tau;
+    st_.gdot = ctl.shear_law == ShearLaw::Creep
+                   ? std::clamp(ctl.creep_rate * s12 / ctl.creep_stress, -ctl.max_rate, ctl.max_rate)
+                   : law(st_.gdot, s12, 3);
+  }
 }
 
 // W = c_W N m L^2 (m = 1): with V = L^3 the breathing period is 2 pi sqrt(c_W) sound-crossing times
@@ -423,7 +439,7 @@ double Engine::cell_kinetic_energy() const {
   double k = 0;
   for (int a = 0; a < 3; ++a)
     if (ctl.stress_axis[a]) k += 0.5 * cell_inertia(a) * st_.erate[a] * st_.erate[a];
-  if (ctl.stress_shear) k += 0.5 * cell_inertia(3) * st_.gdot * st_.gdot;
+  if (ctl.shear_inertial()) k += 0.5 * cell_inertia(3) * st_.gdot * st_.gdot;
   return k;
 }
 
@@ -433,6 +449,13 @@ CellLaw parse_cell_law(const std::string& s) {
   throw std::invalid_argument("cell law must be 'first-order' or 'inertial', got '" + s + "'");
 }
 const char* to_string(CellLaw l) { return l == CellLaw::Inertial ? "inertial" : "first-order"; }
+
+ShearLaw parse_shear_law(const std::string& s) {
+  if (s == "cell") return ShearLaw::Cell;
+  if (s == "creep") return ShearLaw::Creep;
+  throw std::invalid_argument("shear law must be 'cell' or 'creep', got '" + s + "'");
+}
+const char* to_string(ShearLaw l) { return l == ShearLaw::Creep ? "creep" : "cell"; }
 
 // ---------------------------------------------------------------- observables
 Mat3 Engine::compute_stress(Mat3* contact_part) const { return compute_stress(contacts(), contact_part); }

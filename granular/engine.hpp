@@ -17,6 +17,8 @@
 //                 breathing mode, B + 4G/3 ~ 0.25-0.5 kappa P), and the same for gamma with L_2;
 //                 integrated with the grains by the velocity-Verlet stages (half kicks of e_a in
 //                 kick_drift and control_cell, drift of ln L_a with the half-step rate), |e_a| <= rate_max.
+// A stress-controlled shear may instead creep (ShearLaw::Creep, procedure S's default): gdot =
+// clamp( I_S s_12 / dtau_S, +-rate_max ) in units sqrt(aP/m), the same for any kappa.
 // First-order law: e_a = -rate_max while sigma_aa < P_a / 2 (a dilute gas is compressed at the
 // largest rate, whatever kappa); the inertial law needs no such rule (a gas free-falls at the capped
 // rate). tau_c and rate_max are in units of sqrt(m/(aP)).

@@ -2,10 +2,14 @@
 // Procedure S (paper Sec. II.B.3 and III.E): the quasistatic, stress-controlled counterpart of D.
 // From a procedure-O configuration, the shear stress tau = |sigma_12| is raised in steps
 // delta tau = 0.005 P with sigma_11 = sigma_22 = sigma_33 = P held by the cell; gdot is not
-// imposed but follows the first-order law of the engine (engine.hpp) that drives sigma_12 to -tau.
-// At each tau the pack is run until it is in equilibrium with the procedure-O tolerances, or until
-// a step budget is spent (paper: 5e7 steps). The largest tau reached in equilibrium gives
+// imposed but follows the shear law of the engine (engine.hpp) that drives sigma_12 to -tau —
+// by default the kappa-free creep law gdot = I_S (sigma_12 + tau) / dtau_S.
+// At each tau the pack is run until it is in equilibrium with the procedure-O tolerances. The tau
+// fails when the shear strain accumulated at it exceeds the fail strain (the pack flows), or when
+// the step budget is spent (paper: 5e7 steps, the backstop). The largest tau reached in equilibrium:
 //   mu_stat = |tau_max| / P        (paper Sec. III.E.1).
+// Since a run is deterministic, a run at fail strain g_f also gives mu_stat for any smaller g_f':
+// the first tau whose largest strain at tau (max_strain column) exceeds g_f' fails under g_f'.
 #include <functional>
 #include <string>
 #include <vector>
@@ -23,13 +27,17 @@ namespace fl::granular {
 struct StaticOptions {
   double tau_step = 0.005;      // delta tau / P
   double tau_limit = 1.0;       // stop (without failure) once this tau / P is in equilibrium
-  long step_budget = 2000000;   // steps allowed at each tau before it counts as failed
+  long step_budget = 50000000;  // steps allowed at each tau before it counts as failed (paper: 5e7)
+  double fail_strain = 0.05;    // a tau fails once the shear strain accumulated at it exceeds this
   EquilibriumTolerances tol;    // procedure O's
-  // cell control: tau_c = 0.02 equilibrates each tau 5x faster than procedure O's 0.1 and is still
-  // stable (docs/granular.md, procedure S)
+  // cell control of the axes: tau_c = 0.02 equilibrates each tau 5x faster than procedure O's 0.1 and
+  // is still stable (docs/granular.md, procedure S); rate_max bounds every cell rate
   double relax_time = 0.02, max_rate = 1e-3;
-  CellLaw cell_law = CellLaw::FirstOrder;     // the first-order law until procedure S is recalibrated
+  CellLaw cell_law = CellLaw::FirstOrder;
   double cell_mass = 0.01, cell_damping = 0.05; // inertial law: c_W, zeta_c
+  // the shear: kappa-free creep gdot = I_S (sigma_12 + tau) / dtau_S (ShearLaw::Cell: the axes' law)
+  ShearLaw shear_law = ShearLaw::Creep;
+  double creep_rate = 1e-4, creep_stress = 0.01;
   int check_interval = 100;     // steps between equilibrium tests
   int force_bins = 0;           // > 0: p(f) of the state at tau_max, bins on [0, 6)
   bool bond_order = false;      // Q4, Q6, fcc/hcp-like fractions at tau = 0 and tau_max (Appendix)
@@ -40,7 +48,10 @@ struct TauRecord {
   double tau, phi, gamma, z, z_backbone, rattlers, F12;
   double sigma11, sigma22, sigma33, sigma12;
   long steps;   // steps spent at this tau
-  double t;     // engine time at equilibrium
+  double t;     // engine time at equilibrium (or at failure)
+  double strain;      // shear strain accumulated at this tau (gamma at the end - gamma at its start)
+  double max_strain;  // the largest |strain| seen at the equilibrium tests at this tau
+  bool equilibrium;   // false: the failed tau (the last record of failed_record)
 };
 
 struct StaticResult {
@@ -51,6 +62,8 @@ struct StaticResult {
   double mu_stat = 0;            // |tau_max| / P
   bool failed = false;           // false: tau_limit was reached in equilibrium (mu_stat is then a lower bound)
   double failed_tau = NAN, strain_in_failed_tau = NAN;
+  std::string failure;           // "strain" (fail strain exceeded) or "budget" (step budget spent)
+  TauRecord failed_record{};     // the state when the failed tau was given up (with failed)
   double phi_iso = 0;
   std::vector<TauRecord> records;  // tau = 0, delta tau, ..., tau_max
   Configuration at_max;            // the equilibrium state at tau_max (for --out)
@@ -83,7 +96,12 @@ void check_static_options(const StaticOptions& o);
 StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long seed,
                          const std::function<void(const StaticProgress&)>& progress = {});
 
-// The per-tau table as CSV (one file; `sample` = the seed, so several runs can share a file).
+// mu_stat that a smaller fail strain would have given (exact: the run is deterministic; NAN when
+// fail_strain is not below the run's own, or the run did not fail).
+double mu_stat_at_fail_strain(const StaticResult& r, double fail_strain);
+
+// The per-tau table as CSV (one file; `sample` = the seed, so several runs can share a file;
+// `equilibrium` = 0 on the failed tau's row).
 std::vector<Column> static_table_columns();
 std::vector<double> static_table_row(unsigned long long seed, std::size_t N, const TauRecord& r);
 

@@ -28,6 +28,16 @@ enum class CellLaw { FirstOrder, Inertial };
 CellLaw parse_cell_law(const std::string& s);  // "first-order" | "inertial"
 const char* to_string(CellLaw l);
 
+// How a stress-controlled shear (procedure S) follows sigma_12 + tau:
+//   Cell  - as the axes (the CellLaw above; its first-order law is scaled by kappa);
+//   Creep - first order in inertial-number units, gdot sqrt(m/(aP)) = I_S (sigma_12 + tau) / dtau_S,
+//           |gdot| <= rate_max: a kappa-free creep law (a pack that flows at I carries
+//           tau - I dtau_S / I_S, within dtau_S of tau at I = I_S; paper Eq. 8: the material's own
+//           d mu*/dI is ~10-50 near the quasistatic limit, the law's dtau_S / I_S = 100 by default).
+enum class ShearLaw { Cell, Creep };
+ShearLaw parse_shear_law(const std::string& s);  // "cell" | "creep"
+const char* to_string(ShearLaw l);
+
 // Targets of the cell control (paper Table I): each axis and the shear are either held at a
 // fixed rate or driven to a target stress. Procedures change them between stages (set_control),
 // so they belong to the state, like mjData's controls.
@@ -43,7 +53,14 @@ struct CellControl {
   CellLaw law = CellLaw::FirstOrder;
   double mass = 0.01;                            // inertial: c_W in W = c_W N m L^2
   double damping = 0.05;                         // inertial: zeta_c, fraction of the critical damping
+  ShearLaw shear_law = ShearLaw::Cell;           // law of a stress-controlled shear
+  double creep_rate = 1e-4;                      // creep: I_S
+  double creep_stress = 0.01;                    // creep: dtau_S [P]
+  bool shear_inertial() const { return stress_shear && law == CellLaw::Inertial && shear_law == ShearLaw::Cell; }
 };
+
+// Throws std::invalid_argument naming a bad control parameter (non-positive, non-finite).
+void check_control(const CellControl& c);
 
 struct EngineOptions {
   double dt = 1e-3;

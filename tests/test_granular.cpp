@@ -433,6 +433,48 @@ TEST_CASE("stress-controlled shear: sigma_12 is driven to -tau with sigma_aa = P
   CHECK(e->cell().gamma() > gamma0);  // positive shear stress tau -> positive strain
 }
 
+TEST_CASE("creep shear law: gdot = I_S (sigma_12 + tau) / dtau_S whatever kappa, and it survives a restart exactly") {
+  const Configuration& c = testing::fixture_pack(128, 3);
+  for (double kappa : {8.4e3, 3.9e4}) {
+    Configuration ck = c;
+    ck.contact.kappa = kappa;
+    auto e = continue_engine(ck);
+    CellControl k = e->control();
+    for (int a = 0; a < 3; ++a) { k.stress_axis[a] = true; k.target_axis[a] = 1.0; }
+    k.stress_shear = true;
+    k.shear_law = ShearLaw::Creep;
+    k.creep_rate = 2e-4;
+    k.creep_stress = 0.02;
+    k.tau = 0.01;
+    e->set_control(k);
+    e->step();
+    const double s12 = e->stress()(0, 1) + k.tau;
+    INFO("kappa = " << kappa << ", sigma_12 + tau = " << s12);
+    CHECK(e->shear_rate() == Approx(2e-4 * s12 / 0.02).epsilon(1e-14));
+    k.tau = 10.0;  // a large stress error: the rate cap bounds the creep
+    e->set_control(k);
+    e->step();
+    CHECK(e->shear_rate() == k.max_rate);
+    // the law and its parameters are part of the restart state
+    const std::string path = (std::filesystem::temp_directory_path() / "fl_creep.cfg").string();
+    write_configuration(path, snapshot(*e, 3));
+    const Configuration r = read_configuration(path);
+    std::filesystem::remove(path);
+    CHECK(r.control.shear_law == ShearLaw::Creep);
+    CHECK(r.control.creep_rate == k.creep_rate);
+    CHECK(r.control.creep_stress == k.creep_stress);
+    Engine A(Model{r.contact, e->options()}, r);
+    e->run(50);
+    A.run(50);
+    CHECK(A.shear_rate() == e->shear_rate());
+    CHECK(A.cell().tilt == e->cell().tilt);
+  }
+  CellControl bad;
+  bad.creep_stress = 0;
+  auto e = continue_engine(c);
+  CHECK_THROWS_WITH(e->set_control(bad), Catch::Contains("dtau_S"));
+}
+
 TEST_CASE("inertial cell law: one degree of freedom under a linear stress law is a damped oscillator, integrated to second order") {
   // W x'' = V s - eta x',  s = -K x  ->  x(t) = e^{-g t} (cos(w t) + (g/w) sin(w t)),  g = eta/(2W), w^2 = V K/W - g^2
   const double W = 2.0, V = 3.0, K = 5.0, eta = 0.8;

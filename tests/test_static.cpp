@@ -32,10 +32,15 @@ void check_staircase(unsigned long long seed) {
     CHECK(std::abs(q.sigma22 - 1) < o.tol.stress);
     CHECK(std::abs(q.sigma33 - 1) < o.tol.stress);
     CHECK(std::abs(q.sigma12 + q.tau) < o.tol.stress);  // sigma_12 = -tau (sign convention)
-    // No dilatancy (Sec. III.E.2): the pack never expands beyond a few 1e-3. It may compact: seed 1
-    // starts loose (Phi_iso = 0.6310, seed 2: 0.6374) and jumps by +7e-3 in one rearrangement at
+    // No dilatancy (Sec. III.E.2): "the volume fraction hardly evolves with the stress deviator ...
+    // a slight compaction at the beginning of the shear and a small decompaction near the failure
+    // limit". Away from failure (two increments below tau_max) the pack does not expand beyond a few
+    // 1e-3; near it the decompaction stays small (seed 2 with the creep law: -2.9e-3 and -5.2e-3 at
+    // the last two taus, after strains of 0.05 and 0.02 at them). It may compact: seed 1 starts
+    // loose (Phi_iso = 0.6310, seed 2: 0.6374) and jumps by +7e-3 in one rearrangement at
     // tau = 0.15 P (docs/validation.md, procedure S) - not an ordering (fcc + hcp-like < 20 %).
-    CHECK(q.phi - r.phi_iso > -3e-3);
+    if (q.tau < r.mu_stat - 1.5 * o.tau_step) CHECK(q.phi - r.phi_iso > -3e-3);
+    CHECK(q.phi - r.phi_iso > -1e-2);
     CHECK(q.phi - r.phi_iso < 1e-2);
   }
   // the saved state at tau_max, rebuilt independently, is an equilibrium of procedure O's tolerances
@@ -56,6 +61,34 @@ void check_staircase(unsigned long long seed) {
 TEST_CASE("procedure S, N = 256, seed 1: equilibria, mu_stat within bounds, no dilatancy") { check_staircase(1); }
 TEST_CASE("procedure S, N = 256, seed 2: equilibria, mu_stat within bounds, no dilatancy") { check_staircase(2); }
 
+TEST_CASE("procedure S: a smaller fail strain gives the mu_stat that the larger run's per-tau strains predict") {
+  // A run is deterministic, so the tau at which a fail strain g' < g would have stopped it is the
+  // first whose largest strain exceeds g': a direct run at g' must end there, with the same taus.
+  const Configuration& c = pack(64, 4);
+  StaticOptions o;
+  o.tau_step = 0.01;
+  o.fail_strain = 0.2;
+  auto e1 = engine_of(c);
+  const StaticResult wide = procedure_s(*e1, o, 4);
+  REQUIRE(wide.failed);
+  // a g' just below the smallest largest-strain of the taus above 0 that exceeds tau = 0's (so that
+  // the narrow run passes tau = 0 and stops earlier than the wide one)
+  double g = o.fail_strain;
+  for (std::size_t k = 1; k < wide.records.size(); ++k)
+    if (wide.records[k].max_strain > wide.records[0].max_strain / 0.9) g = std::min(g, wide.records[k].max_strain);
+  const double g_narrow = 0.9 * g;
+  const double predicted = mu_stat_at_fail_strain(wide, g_narrow);
+  INFO("wide: mu_stat = " << wide.mu_stat << " (" << wide.failure << "), g' = " << g_narrow << " predicts " << predicted);
+  o.fail_strain = g_narrow;
+  auto e2 = engine_of(c);
+  const StaticResult narrow = procedure_s(*e2, o, 4);
+  CHECK(narrow.mu_stat == predicted);
+  CHECK(narrow.failure == "strain");
+  REQUIRE(narrow.records.size() < wide.records.size());  // the smaller fail strain changed the outcome
+  for (std::size_t k = 0; k < narrow.records.size(); ++k) CHECK(narrow.records[k].steps == wide.records[k].steps);
+  CHECK(narrow.failed_record.max_strain > g_narrow);
+}
+
 TEST_CASE("procedure S rejects bad options with the option's name") {
   const Configuration c = pack(64, 4);
   auto e = engine_of(c);
@@ -65,4 +98,10 @@ TEST_CASE("procedure S rejects bad options with the option's name") {
   o = StaticOptions{};
   o.step_budget = 10;
   CHECK_THROWS_WITH(procedure_s(*e, o, 4), Catch::Contains("--budget"));
+  o = StaticOptions{};
+  o.fail_strain = 0;
+  CHECK_THROWS_WITH(procedure_s(*e, o, 4), Catch::Contains("--fail-strain"));
+  o = StaticOptions{};
+  o.creep_rate = -1;
+  CHECK_THROWS_WITH(procedure_s(*e, o, 4), Catch::Contains("--creep-rate"));
 }

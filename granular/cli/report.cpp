@@ -1,5 +1,6 @@
 #include "report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -147,6 +148,19 @@ json to_json(const StaticResult& r) {
   j["failed"] = r.failed;
   j["failed_tau"] = number_or_null(r.failed_tau);
   j["strain_in_failed_tau"] = number_or_null(r.strain_in_failed_tau);
+  if (r.failed) {
+    j["failure"] = r.failure;
+    j["steps_in_failed_tau"] = r.failed_record.steps;
+  }
+  j["fail_strain"] = o.fail_strain;
+  // what smaller fail strains would have given (the same run: exact)
+  json cal = json::array();
+  for (double f : {0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5})
+    if (f <= o.fail_strain) cal.push_back({{"fail_strain", f}, {"mu_stat", number_or_null(mu_stat_at_fail_strain(r, f))}});
+  j["mu_stat_by_fail_strain"] = cal;
+  double max_strain_eq = 0;
+  for (const auto& q : r.records) max_strain_eq = std::max(max_strain_eq, q.max_strain);
+  j["largest_strain_at_an_equilibrated_tau"] = max_strain_eq;
   j["phi_iso"] = r.phi_iso;
   j["phi_at_tau0"] = r.records.front().phi;
   j["phi_at_tau_max"] = m.phi;
@@ -166,6 +180,8 @@ json to_json(const StaticResult& r) {
     j["ordered"] = r.ordered();
   }
   put_cell_law(j, o.cell_law, o.cell_mass, o.cell_damping, o.relax_time, o.max_rate);
+  j["shear_law"] = to_string(o.shear_law);
+  if (o.shear_law == ShearLaw::Creep) { j["creep_rate"] = o.creep_rate; j["creep_stress"] = o.creep_stress; }
   j["dt"] = r.dt;
   j["step_budget"] = o.step_budget;
   j["steps"] = r.steps;

@@ -21,7 +21,7 @@ struct StaticArgs {
   MaterialFlags material;
   long threads = 1, jobs = 0;
   double dt = 0, budget = 0;
-  std::string cell_law = "first-order";
+  std::string cell_law = "first-order", shear_law = "creep";
   bool json_out = false;
 };
 
@@ -43,6 +43,7 @@ int run_static(StaticArgs& a) {
     throw std::invalid_argument("--budget must be a whole number of steps >= 1");
   a.so.step_budget = static_cast<long>(a.budget);
   a.so.cell_law = parse_cell_law(a.cell_law);
+  a.so.shear_law = parse_shear_law(a.shear_law);
   check_static_options(a.so);
   std::vector<Configuration> cfgs;
   for (const auto& f : a.from) cfgs.push_back(load_configuration(f, a.material.contact()));
@@ -57,8 +58,10 @@ int run_static(StaticArgs& a) {
       [&](std::size_t i) { return a.from[i]; });
   if (!a.table.empty()) {
     CsvWriter w(a.table, static_table_columns());
-    for (std::size_t i = 0; i < res.size(); ++i)
+    for (std::size_t i = 0; i < res.size(); ++i) {
       for (const auto& r : res[i].records) w.row(static_table_row(cfgs[i].seed, cfgs[i].s.size(), r));
+      if (res[i].failed) w.row(static_table_row(cfgs[i].seed, cfgs[i].s.size(), res[i].failed_record));
+    }
   }
   if (!a.out.empty()) write_configuration(a.out, res[0].at_max);
   if (!a.out_dir.empty())
@@ -89,8 +92,8 @@ int run_static(StaticArgs& a) {
   }
   if (a.json_out) std::cout << json_text(out);
   else {
-    std::printf("procedure S: %zu run(s), delta tau = %g P, budget %ld steps per tau\n", res.size(), a.so.tau_step,
-                a.so.step_budget);
+    std::printf("procedure S: %zu run(s), delta tau = %g P, a tau fails after a strain of %g or %ld steps\n",
+                res.size(), a.so.tau_step, a.so.fail_strain, a.so.step_budget);
     std::printf("%6s %8s %8s %9s %9s %9s %7s %8s %8s\n", "N", "seed", "mu_stat", "phi_iso", "phi_max", "gamma_max",
                 "z_max", "steps", "wall_s");
     for (auto& r : res) {
@@ -119,6 +122,15 @@ Subcommand static_command() {
                 ->capture_default_str();
             app.add_option("--budget", a->budget, "steps allowed at each tau before it counts as failed (paper: 5e7)")
                 ->capture_default_str();
+            app.add_option("--fail-strain", so.fail_strain,
+                           "a tau fails once the shear strain accumulated at it exceeds this (the pack flows)")
+                ->capture_default_str();
+            app.add_option("--shear-law", a->shear_law,
+                           "law of the shear: creep (gdot = I_S (sigma12 + tau) / dtau_S, kappa-free) | cell (the --cell-law)")
+                ->capture_default_str();
+            app.add_option("--creep-rate", so.creep_rate, "creep law: I_S, the shear rate [sqrt(aP/m)] at a stress error dtau_S")
+                ->capture_default_str();
+            app.add_option("--creep-stress", so.creep_stress, "creep law: dtau_S [P]")->capture_default_str();
             app.add_option("--check-interval", so.check_interval, "steps between equilibrium tests")->capture_default_str();
             app.add_option("--force-tol", so.tol.force, "equilibrium: max net force on a grain [P a^2]")->capture_default_str();
             app.add_option("--stress-tol", so.tol.stress, "equilibrium: stress error (relative on sigma_aa, |sigma12 + tau|/P)")
