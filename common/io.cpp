@@ -1,29 +1,62 @@
 #include "io.hpp"
 
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
 #include <iomanip>
 #include <stdexcept>
 
 namespace fl {
 
+void check_writable(const std::string& path, const std::string& what) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw std::invalid_argument(what + ": empty file name");
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw std::invalid_argument(what + " '" + path + "' is a directory, not a file");
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::is_directory(dir, ec))
+    throw std::invalid_argument(what + " '" + path + "': the directory '" + dir.string() + "' does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw std::invalid_argument(what + " '" + path + "': the directory '" + dir.string() + "' is not writable");
+}
+
+std::string temporary_name(const std::string& path) {
+  static std::atomic<unsigned long> counter{0};
+  return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+}
+
 CsvWriter::CsvWriter(const std::string& path, std::vector<Column> columns)
-    : path_(path), ncol_(columns.size()) {
-  out_.open(path_ + ".tmp");
-  if (!out_) throw std::runtime_error("cannot write '" + path_ + "'");
+    : path_(path), tmp_(temporary_name(path)), ncol_(columns.size()), unwinding_(std::uncaught_exceptions()) {
+  check_writable(path_, "output file");
+  out_.open(tmp_);
+  if (!out_) throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
   for (std::size_t i = 0; i < columns.size(); ++i)
     out_ << (i ? "," : "") << columns[i].name << " [" << columns[i].unit << "]";
   out_ << '\n' << std::setprecision(12);
 }
 
 CsvWriter::~CsvWriter() {
+  if (out_.is_open() && std::uncaught_exceptions() > unwinding_) {  // the run failed: no partial table
+    out_.close();
+    std::remove(tmp_.c_str());
+    return;
+  }
   try { close(); } catch (...) {}
 }
-CsvWriter::CsvWriter(CsvWriter&& o) noexcept : path_(std::move(o.path_)), ncol_(o.ncol_), out_(std::move(o.out_)) {}
+CsvWriter::CsvWriter(CsvWriter&& o) noexcept
+    : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), ncol_(o.ncol_), out_(std::move(o.out_)), unwinding_(o.unwinding_) {}
 CsvWriter& CsvWriter::operator=(CsvWriter&& o) noexcept {
   if (this != &o) {
     try { close(); } catch (...) {}
-    path_ = std::move(o.path_); ncol_ = o.ncol_; out_ = std::move(o.out_);
+    path_ = std::move(o.path_); tmp_ = std::move(o.tmp_); ncol_ = o.ncol_; out_ = std::move(o.out_);
+    unwinding_ = o.unwinding_;
   }
   return *this;
 }
@@ -38,20 +71,37 @@ void CsvWriter::row(std::initializer_list<double> v) { row(std::vector<double>(v
 void CsvWriter::close() {
   if (!out_.is_open()) return;
   out_.close();
-  if (!out_ || std::rename((path_ + ".tmp").c_str(), path_.c_str()) != 0)
-    throw std::runtime_error("cannot finish writing '" + path_ + "'");
+  if (!out_) {
+    std::remove(tmp_.c_str());
+    throw std::runtime_error("error writing '" + path_ + "' (disk full?)");
+  }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp_.c_str());
+    throw std::runtime_error("cannot rename the finished table onto '" + path_ + "': " + why);
+  }
 }
 
 void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error("cannot write '" + path + "': it is a directory");
+  const std::string tmp = temporary_name(path);
   {
     std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error("cannot write '" + path + "'");
+    if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
     f << text;
     f.flush();
-    if (!f) throw std::runtime_error("error writing '" + path + "'");
+    if (!f) {
+      f.close();
+      std::remove(tmp.c_str());
+      throw std::runtime_error("error writing '" + path + "' (disk full?)");
+    }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename onto '" + path + "'");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename onto '" + path + "': " + why);
+  }
 }
 
 std::string json_text(const json& j) { return j.dump(2) + "\n"; }

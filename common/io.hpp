@@ -20,7 +20,9 @@ struct Column {
 class CsvWriter {
 public:
   CsvWriter() = default;
-  // Opens path.tmp; close() (or the destructor) renames it to path.
+  // Opens a temporary next to path (a name unique to this process and writer); close() or the
+  // destructor renames it to path - except while an exception unwinds the stack: a run that
+  // failed leaves no partial table in place (the temporary is removed).
   CsvWriter(const std::string& path, std::vector<Column> columns);
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
@@ -33,12 +35,21 @@ public:
   void close();
 
 private:
-  std::string path_;
+  std::string path_, tmp_;
   std::size_t ncol_ = 0;
   std::ofstream out_;
+  int unwinding_ = 0;  // std::uncaught_exceptions() at construction
 };
 
-// Write text atomically (throws std::runtime_error with the path on failure).
+// Throws std::invalid_argument naming `what` (e.g. "--out") when `path` cannot be written: it is a
+// directory, or its directory is missing or not writable. Called before the work starts.
+void check_writable(const std::string& path, const std::string& what);
+// A temporary file name next to path, unique to this process and call (two runs writing the same
+// file never share a temporary).
+std::string temporary_name(const std::string& path);
+
+// Write text atomically: a temporary_name, then rename (throws std::runtime_error with the path and
+// the system's reason on failure; the temporary is removed).
 void write_file_atomic(const std::string& path, const std::string& text);
 // Pretty JSON with a trailing newline; NaN/inf become null.
 std::string json_text(const json& j);

@@ -443,6 +443,58 @@ double Engine::cell_kinetic_energy() const {
   return k;
 }
 
+// ---------------------------------------------------------------- FIRE
+namespace {
+// the inertial cell's controlled degrees of freedom: rate and acceleration of axis 0..2, shear 3
+template <class F> void for_cell_dofs(const CellControl& c, F&& f) {
+  if (c.law != CellLaw::Inertial) return;
+  for (int a = 0; a < 3; ++a)
+    if (c.stress_axis[a]) f(a);
+  if (c.shear_inertial()) f(3);
+}
+}  // namespace
+
+Engine::FireSums Engine::fire_sums() const {
+  FireSums r{0, 0, 0};
+  for (std::size_t i = 0; i < st_.u.size(); ++i) {
+    const Vec3& u = st_.u[i];
+    const Vec3& f = st_.f[i];
+    r.power += f.x * u.x + f.y * u.y + f.z * u.z;
+    r.v2 += u.x * u.x + u.y * u.y + u.z * u.z;
+    r.f2 += f.x * f.x + f.y * f.y + f.z * f.z;
+  }
+  for_cell_dofs(st_.control, [&](int d) {
+    const double W = cell_inertia(d), v = d < 3 ? st_.erate[d] : st_.gdot;
+    r.power += W * st_.cell_acc[d] * v;  // F~ v~ = (W x'' / sqrt W)(sqrt W x')
+    r.v2 += W * v * v;
+    r.f2 += W * st_.cell_acc[d] * st_.cell_acc[d];
+  });
+  return r;
+}
+
+void Engine::fire_mix(double alpha, const FireSums& sums) {
+  if (!(sums.f2 > 0)) return;
+  const double c = alpha * std::sqrt(sums.v2 / sums.f2);  // alpha |v~| / |F~|
+  for (std::size_t i = 0; i < st_.u.size(); ++i) {
+    Vec3& u = st_.u[i];
+    const Vec3& f = st_.f[i];
+    u.x = (1 - alpha) * u.x + c * f.x;
+    u.y = (1 - alpha) * u.y + c * f.y;
+    u.z = (1 - alpha) * u.z + c * f.z;
+  }
+  const double cap = st_.control.max_rate;
+  for_cell_dofs(st_.control, [&](int d) {
+    // v~ = sqrt W x' and F~ = sqrt W x'': the mixing of v~ is the same mixing of x' with x''
+    double& v = d < 3 ? st_.erate[d] : st_.gdot;
+    v = std::clamp((1 - alpha) * v + c * st_.cell_acc[d], -cap, cap);
+  });
+}
+
+void Engine::fire_freeze() {
+  for (Vec3& u : st_.u) u = {0, 0, 0};
+  for_cell_dofs(st_.control, [&](int d) { (d < 3 ? st_.erate[d] : st_.gdot) = 0; });
+}
+
 CellLaw parse_cell_law(const std::string& s) {
   if (s == "first-order") return CellLaw::FirstOrder;
   if (s == "inertial") return CellLaw::Inertial;

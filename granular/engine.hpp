@@ -91,6 +91,14 @@ public:
   // For tests: recompute forces now (no integration step).
   void refresh_forces();
 
+  // ---- FIRE minimisation (Bitzek et al., PRL 97, 170201 (2006); granular/fire.hpp drives it) over
+  // the grains' peculiar velocities and the inertial cell's controlled rates, in mass-weighted
+  // coordinates v~ = sqrt(M) v, F~ = F / sqrt(M) (grains M = m = 1, F = f; cell dof M = W, F = W x'').
+  struct FireSums { double power, v2, f2; };         // F~.v~, |v~|^2, |F~|^2
+  FireSums fire_sums() const;
+  void fire_mix(double alpha, const FireSums& sums);  // v~ <- (1 - alpha) v~ + alpha |v~| F~ / |F~|
+  void fire_freeze();                                 // v~ = 0 (the motion went uphill)
+
 private:
   // derived and scratch data: never part of a restart
   struct Workspace {

@@ -3,9 +3,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "analysis.hpp"
+#include "common/io.hpp"
 #include "common/step_driver.hpp"
 
 namespace fl::granular {
@@ -22,7 +25,149 @@ TauRecord record(const Engine& e, const std::vector<Engine::ContactRecord>& cs, 
           max_strain, equilibrium};
 }
 
+std::string hexf(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%a", x);
+  return b;
+}
+
+// The options a resumed staircase must share with the run that wrote the checkpoint, as text.
+std::vector<std::pair<std::string, std::string>> fingerprint(const StaticOptions& o, double dt) {
+  return {{"--method", to_string(o.method)},          {"--tau-step", hexf(o.tau_step)},
+          {"--budget", std::to_string(o.step_budget)},
+          {"--fail-strain", hexf(o.fail_strain)},     {"--force-tol", hexf(o.tol.force)},
+          {"--stress-tol", hexf(o.tol.stress)},       {"--kinetic-tol", hexf(o.tol.kinetic)},
+          {"--relax-time", hexf(o.relax_time)},       {"--max-rate", hexf(o.max_rate)},
+          {"--cell-law", to_string(o.cell_law)},      {"--cell-mass", hexf(o.cell_mass)},
+          {"--cell-damping", hexf(o.cell_damping)},   {"--shear-law", to_string(o.shear_law)},
+          {"--creep-rate", hexf(o.creep_rate)},       {"--creep-stress", hexf(o.creep_stress)},
+          {"--check-interval", std::to_string(o.check_interval)}, {"--bond-order", o.bond_order ? "1" : "0"},
+          {"--dt", hexf(dt)}};
+}
+
+constexpr double TauRecord::*kRecordFields[] = {
+    &TauRecord::tau,     &TauRecord::phi,     &TauRecord::gamma,   &TauRecord::z,       &TauRecord::z_backbone,
+    &TauRecord::rattlers, &TauRecord::F12,    &TauRecord::sigma11, &TauRecord::sigma22, &TauRecord::sigma33,
+    &TauRecord::sigma12, &TauRecord::t,       &TauRecord::strain,  &TauRecord::max_strain};
+
+void write_static_checkpoint(const std::string& path, const Engine& e, unsigned long long seed, const StaticOptions& o,
+                             const StaticCheckpoint& ck) {
+  write_configuration(path, snapshot(e, seed));
+  std::ostringstream t;
+  t << "# frictionless static checkpoint v1\nconfig_steps " << e.steps() << "\n";
+  for (const auto& [k, v] : fingerprint(o, e.options().dt)) t << "option " << k << " " << v << "\n";
+  t << "next_k " << ck.next_k << "\nstep0 " << ck.step0 << "\ngamma0 " << hexf(ck.gamma0) << "\nphi_iso "
+    << hexf(ck.phi_iso) << "\nwall_s " << hexf(ck.wall_s) << "\n";
+  if (ck.has_bond_order)
+    t << "bond_tau0 " << hexf(ck.bond_tau0.mean_Q4) << " " << hexf(ck.bond_tau0.mean_Q6) << " "
+      << hexf(ck.bond_tau0.fcc_fraction) << " " << hexf(ck.bond_tau0.hcp_fraction) << "\n";
+  for (const auto& r : ck.records) {
+    t << "record " << r.steps;
+    for (auto f : kRecordFields) t << " " << hexf(r.*f);
+    t << "\n";
+  }
+  t << "end\n";
+  write_file_atomic(path + ".static", t.str());
+}
+
 }  // namespace
+
+StaticCheckpoint read_static_checkpoint(const std::string& path, const StaticOptions& o, long config_steps, double dt) {
+  const std::string file = path + ".static";
+  std::ifstream f(file);
+  if (!f) throw std::runtime_error("cannot read '" + file + "' (the static checkpoint's records)");
+  auto bad = [&](const std::string& what) { return std::runtime_error(file + ": " + what); };
+  auto num = [&](const std::string& tok) {
+    char* end = nullptr;
+    const double v = std::strtod(tok.c_str(), &end);
+    if (tok.empty() || *end != '\0' || !std::isfinite(v)) throw bad("not a finite number: '" + tok + "'");
+    return v;
+  };
+  auto whole = [&](const std::string& tok) {
+    std::size_t n = 0;
+    long v = 0;
+    try { v = std::stol(tok, &n); } catch (const std::exception&) { n = 0; }
+    if (n == 0 || n != tok.size() || v < 0) throw bad("not a whole number >= 0: '" + tok + "'");
+    return v;
+  };
+  std::string line;
+  std::getline(f, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != "# frictionless static checkpoint v1") throw bad("bad header (not a static checkpoint)");
+  StaticCheckpoint ck;
+  const auto want = fingerprint(o, dt);
+  std::size_t options_seen = 0;
+  bool ended = false, have_next = false, have_steps = false;
+  while (std::getline(f, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream is(line);
+    std::vector<std::string> t;
+    for (std::string w; is >> w;) t.push_back(w);
+    if (t.empty()) continue;
+    const std::string& k = t[0];
+    auto need = [&](std::size_t n) { if (t.size() != n + 1) throw bad("'" + k + "' needs " + std::to_string(n) + " value(s)"); };
+    if (k == "end") { ended = true; break; }
+    if (k == "config_steps") {
+      need(1);
+      if (whole(t[1]) != config_steps)
+        throw bad("written for a configuration at step " + t[1] + ", but '" + path + "' is at step " +
+                  std::to_string(config_steps) + " (an interrupted write? restart from the pack)");
+      have_steps = true;
+    } else if (k == "option") {
+      need(2);
+      bool known = false;
+      for (const auto& [name, v] : want)
+        if (name == t[1]) {
+          known = true;
+          if (v != t[2]) {
+            auto shown = [](const std::string& x) {  // hex floats as decimals
+              char* end = nullptr;
+              const double d = std::strtod(x.c_str(), &end);
+              if (x.rfind("0x", 0) != 0 && x.rfind("-0x", 0) != 0) return x;
+              char b[40];
+              std::snprintf(b, sizeof b, "%.17g", d);
+              return std::string(b);
+            };
+            throw std::invalid_argument(name + " differs from the checkpoint's (" + shown(t[2]) + " there, " + shown(v) +
+                                        " here)");
+          }
+        }
+      if (!known) throw bad("unknown option '" + t[1] + "'");
+      ++options_seen;
+    } else if (k == "next_k") { need(1); ck.next_k = whole(t[1]); have_next = true; }
+    else if (k == "step0") { need(1); ck.step0 = whole(t[1]); }
+    else if (k == "gamma0") { need(1); ck.gamma0 = num(t[1]); }
+    else if (k == "phi_iso") { need(1); ck.phi_iso = num(t[1]); }
+    else if (k == "wall_s") { need(1); ck.wall_s = num(t[1]); }
+    else if (k == "bond_tau0") {
+      need(4);
+      ck.has_bond_order = true;
+      ck.bond_tau0.mean_Q4 = num(t[1]); ck.bond_tau0.mean_Q6 = num(t[2]);
+      ck.bond_tau0.fcc_fraction = num(t[3]); ck.bond_tau0.hcp_fraction = num(t[4]);
+    } else if (k == "record") {
+      need(1 + std::size(kRecordFields));
+      TauRecord r{};
+      r.steps = whole(t[1]);
+      for (std::size_t i = 0; i < std::size(kRecordFields); ++i) r.*kRecordFields[i] = num(t[2 + i]);
+      r.equilibrium = true;
+      ck.records.push_back(r);
+    } else throw bad("unknown key '" + k + "'");
+  }
+  if (!ended) throw bad("truncated (no 'end' line)");
+  if (!have_steps || !have_next) throw bad("missing config_steps or next_k");
+  if (options_seen != want.size()) throw bad("missing options (" + std::to_string(options_seen) + " of " + std::to_string(want.size()) + ")");
+  if (ck.records.empty() || ck.next_k != static_cast<long>(ck.records.size()))
+    throw bad("next_k does not follow the records");
+  if (ck.step0 > config_steps) throw bad("step0 lies after the configuration's step count");
+  return ck;
+}
+
+StaticMethod parse_static_method(const std::string& s) {
+  if (s == "dynamics") return StaticMethod::Dynamics;
+  if (s == "fire") return StaticMethod::Fire;
+  throw std::invalid_argument("--method must be 'dynamics' or 'fire', got '" + s + "'");
+}
+const char* to_string(StaticMethod m) { return m == StaticMethod::Fire ? "fire" : "dynamics"; }
 
 void check_static_options(const StaticOptions& o) {
   auto pos = [](double v, const char* name) {
@@ -48,7 +193,7 @@ void check_static_options(const StaticOptions& o) {
 
 
 StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long seed,
-                         const std::function<void(const StaticProgress&)>& progress) {
+                         const std::function<void(const StaticProgress&)>& progress, const StaticCheckpoint* resume) {
   check_static_options(o);
   const auto t0 = std::chrono::steady_clock::now();
   CellControl c = e.control();
@@ -63,10 +208,17 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
   c.law = o.cell_law;
   c.mass = o.cell_mass;
   c.damping = o.cell_damping;
+  const bool fire = o.method == StaticMethod::Fire;
+  if (fire) {  // the enthalpy's own gradient on every cell dof: inertial, undamped (FIRE dissipates)
+    c.law = CellLaw::Inertial;
+    c.damping = 0;
+    c.shear_law = ShearLaw::Cell;
+  }
+  if (resume) c.tau = resume->records.back().tau;  // the control the checkpoint's state was in
   e.set_control(c);
-  const long step0 = e.steps();
-  const double gamma0 = e.cell().gamma();
-  const double phi_iso = e.solid_fraction();
+  const long step0 = resume ? resume->step0 : e.steps();
+  const double gamma0 = resume ? resume->gamma0 : e.cell().gamma();
+  const double phi_iso = resume ? resume->phi_iso : e.solid_fraction();
 
   StaticResult res;
   res.N = e.size();
@@ -74,10 +226,23 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
   res.seed = seed;
   res.options = o;
   res.phi_iso = phi_iso;
-  if (o.bond_order) { res.has_bond_order = true; res.bond_tau0 = bond_order(e); }
+  if (o.bond_order) {
+    res.has_bond_order = true;
+    res.bond_tau0 = resume ? resume->bond_tau0 : bond_order(e);
+  }
+  if (resume) {
+    res.records = resume->records;
+    res.at_max = snapshot(e, seed);
+  }
+  StaticCheckpoint ck;
+  if (!o.checkpoint.empty()) {
+    ck.step0 = step0; ck.gamma0 = gamma0; ck.phi_iso = phi_iso;
+    ck.has_bond_order = o.bond_order; ck.bond_tau0 = res.bond_tau0;
+  }
+  const double wall_before = resume ? resume->wall_s : 0.0;
   EquilibriumState last_eq{};
   // tau_k = k delta tau, k = 0, 1, ...: k = 0 relaxes the residual sigma_12 of the isotropic state
-  for (long k = 0;; ++k) {
+  for (long k = resume ? resume->next_k : 0;; ++k) {
     const double tau = k * o.tau_step;
     if (tau > o.tau_limit * (1 + 1e-12)) break;
     c.tau = tau;
@@ -103,7 +268,9 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
                 last_eq.kinetic_per_grain});
     };
     if (progress) rules.progress = [&] { report(false, e.steps() - s0, NAN); };
-    const DriveResult dr = drive(e, rules);
+    Fire minimiser;
+    StepObserver fire_step{1, false, [&](long) { minimiser(e); }};
+    const DriveResult dr = fire ? drive(e, rules, std::span<StepObserver>(&fire_step, 1)) : drive(e, rules);
     if (dr.reason == StopReason::Failure)
       throw std::runtime_error("procedure S: " + dr.message + " at tau/P = " + std::to_string(tau));
     const bool reached = dr.reason == StopReason::Predicate && !flowed;
@@ -118,8 +285,12 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
     }
     res.records.push_back(record(e, cs, tau, gamma0, g0, e.steps() - s0, max_strain, true));
     res.at_max = snapshot(e, seed);
-    if (o.force_bins > 0) res.pf_at_tau_max = force_distribution(cs, o.force_bins);
-    if (o.bond_order) res.bond_tau_max = bond_order(e);
+    if (!o.checkpoint.empty()) {
+      ck.next_k = k + 1;
+      ck.records = res.records;
+      ck.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      write_static_checkpoint(o.checkpoint, e, seed, o, ck);
+    }
     if (progress) report(true, res.records.back().steps, res.records.back().z);
   }
   if (res.records.empty())
@@ -129,10 +300,16 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
                                  : "the configuration did not reach equilibrium at tau = 0 within the step budget "
                                    "(is it a procedure-O state? raise --budget)");
   res.mu_stat = res.records.back().tau;
+  // what is asked of the state at tau_max, once (it is the saved state: a resumed run has it too)
+  if (o.force_bins > 0 || o.bond_order) {
+    auto m = continue_engine(res.at_max, e.options().dt);
+    if (o.force_bins > 0) res.pf_at_tau_max = force_distribution(m->contacts(), o.force_bins);
+    if (o.bond_order) res.bond_tau_max = bond_order(*m);
+  }
   res.dt = e.options().dt;
   res.steps = e.steps() - step0;
   res.threads = e.options().threads;
-  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
 

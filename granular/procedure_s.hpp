@@ -20,11 +20,20 @@
 #include "common/io.hpp"
 #include "configuration.hpp"
 #include "engine.hpp"
+#include "fire.hpp"
 #include "procedure_o.hpp"
 
 namespace fl::granular {
 
+// How each tau is relaxed: Dynamics - the damped dynamics of the grains and the cell laws below;
+// Fire - FIRE minimisation of the enthalpy at fixed stress (fire.hpp) over the grains and the
+// inertial cell (axes and shear, no cell damping): the protocol-free reference.
+enum class StaticMethod { Dynamics, Fire };
+StaticMethod parse_static_method(const std::string& s);  // "dynamics" | "fire"
+const char* to_string(StaticMethod m);
+
 struct StaticOptions {
+  StaticMethod method = StaticMethod::Dynamics;
   double tau_step = 0.005;      // delta tau / P
   double tau_limit = 1.0;       // stop (without failure) once this tau / P is in equilibrium
   long step_budget = 50000000;  // steps allowed at each tau before it counts as failed (paper: 5e7)
@@ -41,6 +50,7 @@ struct StaticOptions {
   int check_interval = 100;     // steps between equilibrium tests
   int force_bins = 0;           // > 0: p(f) of the state at tau_max, bins on [0, 6)
   bool bond_order = false;      // Q4, Q6, fcc/hcp-like fractions at tau = 0 and tau_max (Appendix)
+  std::string checkpoint;       // written after every equilibrated tau (empty: none); see StaticCheckpoint
 };
 
 // One equilibrated state of the staircase.
@@ -88,13 +98,30 @@ struct StaticProgress {
   double sigma_err[3], sigma12, max_force, kinetic_per_grain;
 };
 
+// A checkpoint of a staircase, written after every equilibrated tau: the configuration file `path`
+// (the equilibrium at the last tau, hex floats: exact) and `path.static` (the records so far, the
+// run's origin and the options that shape the staircase, the configuration's step count as a
+// consistency check). A run resumed from it continues exactly as the uninterrupted run.
+struct StaticCheckpoint {
+  long next_k = 0;             // the tau index to run next (tau = next_k delta tau)
+  long step0 = 0;              // the engine's step count at the start of the staircase
+  double gamma0 = 0, phi_iso = 0, wall_s = 0;
+  std::vector<TauRecord> records;
+  bool has_bond_order = false;
+  BondOrder bond_tau0;         // its scalars (mean Q4, Q6, fcc and hcp fractions)
+};
+// Reads path.static; throws naming the file and the field, or the option that differs from `o`.
+StaticCheckpoint read_static_checkpoint(const std::string& path, const StaticOptions& o, long config_steps, double dt);
+
 // Throws std::invalid_argument naming the command-line option of a bad value.
 void check_static_options(const StaticOptions& o);
 
 // e: engine built from a procedure-O configuration (its control is replaced here).
 // progress: called about every 2 s with a line of text.
+// resume: a checkpoint read by read_static_checkpoint, e built from its configuration.
 StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long seed,
-                         const std::function<void(const StaticProgress&)>& progress = {});
+                         const std::function<void(const StaticProgress&)>& progress = {},
+                         const StaticCheckpoint* resume = nullptr);
 
 // mu_stat that a smaller fail strain would have given (exact: the run is deterministic; NAN when
 // fail_strain is not below the run's own, or the run did not fail).

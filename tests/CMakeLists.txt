@@ -81,6 +81,16 @@ add_test(NAME "granular cli: collide reports a sticking pair" COMMAND ${CMAKE_CO
 granular_cli_fails("shear needs --from or --resume" "exactly one of --from or --resume" shear --I 0.1)
 granular_cli_fails("static rejects a fractional budget" "--budget must be a whole number" static --from ${CMAKE_CURRENT_SOURCE_DIR}/data/none.cfg --budget 2.5)
 granular_cli_fails("static rejects a negative tau step" "--tau-step must be > 0" static --from ${CMAKE_CURRENT_SOURCE_DIR}/data/none.cfg --tau-step -1)
+granular_cli_fails("static --resume with --from is an error" "give no --from" static --resume x.cfg --from y.cfg)
+# outputs are checked before any work: a path in a missing directory, or a directory, fails at once
+granular_cli_fails("an output in a missing directory fails before the run" "does not exist"
+                   static --from ${FIXTURE_DIR}/pack_N64_s4.cfg --table /nonexistent/dir/t.csv)
+granular_cli_fails("a directory as --series fails before the run" "is a directory"
+                   shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 0.1 --strain 1 --series ${CMAKE_CURRENT_BINARY_DIR})
+granular_cli_fails("a directory as --out of prepare fails before the run" "is a directory"
+                   prepare --N 64 --out ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties("granular cli: an output in a missing directory fails before the run"
+                     "granular cli: a directory as --series fails before the run" PROPERTIES FIXTURES_REQUIRED granular_packs)
 add_test(NAME "granular cli: prepare, shear, sweep and static print the contract JSON keys"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_granular_sweep.cmake)

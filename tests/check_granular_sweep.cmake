@@ -29,11 +29,16 @@ if(NOT r4 EQUAL 0)
   message(FATAL_ERROR "static failed (${r4})")
 endif()
 require_json_keys("${o4}" "static --json" N kappa zeta seed mu_stat tau_steps phi_iso phi_at_tau_max gamma_at_tau_max z_at_tau_max F12_at_tau_max
-            steps wall_s)
+            steps wall_s fail_strain mu_stat_by_fail_strain method shear_law)
 string(JSON ntau GET "${o4}" tau_steps)
 file(STRINGS ${d}/s.csv rows)
 list(LENGTH rows nrows)
-math(EXPR expected "${ntau} + 2")  # header + tau = 0 + each equilibrated increment
+string(JSON failed GET "${o4}" failed)
+if(failed)
+  math(EXPR expected "${ntau} + 3")  # header + tau = 0 + each equilibrated increment + the failed tau
+else()
+  math(EXPR expected "${ntau} + 2")
+endif()
 if(NOT nrows EQUAL expected)
   message(FATAL_ERROR "static --table: ${nrows} lines, expected ${expected}")
 endif()

@@ -1,6 +1,7 @@
 // Procedure S (paper Sec. II.B.3): stress-controlled quasistatic shear of small packs.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 #include "granular/analysis.hpp"
@@ -87,6 +88,80 @@ TEST_CASE("procedure S: a smaller fail strain gives the mu_stat that the larger 
   REQUIRE(narrow.records.size() < wide.records.size());  // the smaller fail strain changed the outcome
   for (std::size_t k = 0; k < narrow.records.size(); ++k) CHECK(narrow.records[k].steps == wide.records[k].steps);
   CHECK(narrow.failed_record.max_strain > g_narrow);
+}
+
+TEST_CASE("FIRE and the damped dynamics find the same equilibria of a pack below its first rearrangement") {
+  // Both end at a minimum of the enthalpy at fixed stress (procedure-O tolerances); while the
+  // contact network does not rearrange the minimum is unique, so the states agree to the
+  // tolerances' precision, and the FIRE state rebuilt independently is an equilibrium.
+  const Configuration& c = pack(256, 2);
+  StaticOptions o;
+  o.tau_step = 0.02;
+  o.tau_limit = 0.04;  // the seed-2 pack first rearranges at tau = 0.07 (procedure S tables)
+  auto e1 = engine_of(c);
+  const StaticResult dyn = procedure_s(*e1, o, 2);
+  o.method = StaticMethod::Fire;
+  auto e2 = engine_of(c);
+  const StaticResult fire = procedure_s(*e2, o, 2);
+  REQUIRE(dyn.records.size() == 3);
+  REQUIRE(fire.records.size() == 3);
+  for (std::size_t k = 0; k < 3; ++k) {
+    INFO("tau = " << dyn.records[k].tau);
+    CHECK(std::abs(fire.records[k].phi - dyn.records[k].phi) < 1e-5);
+    CHECK(std::abs(fire.records[k].gamma - dyn.records[k].gamma) < 1e-4);
+    CHECK(std::abs(fire.records[k].sigma12 + fire.records[k].tau) < o.tol.stress);
+  }
+  auto m = engine_of(fire.at_max);
+  m->refresh_forces();
+  CHECK(m->max_force_residual() < o.tol.force);
+}
+
+TEST_CASE("a staircase resumed from its checkpoint ends exactly as the uninterrupted one") {
+  const Configuration& c = pack(64, 4);
+  StaticOptions o;
+  o.tau_step = 0.01;
+  o.fail_strain = 0.1;
+  o.bond_order = true;
+  auto ea = engine_of(c);
+  const StaticResult whole = procedure_s(*ea, o, 4);
+  REQUIRE(whole.failed);
+  REQUIRE(whole.records.size() >= 4);
+  // the same staircase stopped after its third tau (as a killed run's last checkpoint), then resumed
+  const std::string path = (std::filesystem::temp_directory_path() / "fl_static_ck.cfg").string();
+  StaticOptions first = o;
+  first.checkpoint = path;
+  first.tau_limit = 2 * o.tau_step;
+  auto eb = engine_of(c);
+  const StaticResult part = procedure_s(*eb, first, 4);
+  CHECK_FALSE(part.failed);
+  const Configuration ckc = read_configuration(path);
+  StaticOptions second = o;
+  second.checkpoint = path;
+  const StaticCheckpoint ck = read_static_checkpoint(path, second, ckc.steps, eb->options().dt);
+  CHECK(ck.next_k == 3);
+  auto ec = engine_of(ckc);
+  const StaticResult resumed = procedure_s(*ec, second, 4, {}, &ck);
+  CHECK(resumed.mu_stat == whole.mu_stat);
+  CHECK(resumed.steps == whole.steps);
+  CHECK(resumed.failed_tau == whole.failed_tau);
+  REQUIRE(resumed.records.size() == whole.records.size());
+  for (std::size_t k = 0; k < whole.records.size(); ++k) {
+    CHECK(resumed.records[k].gamma == whole.records[k].gamma);
+    CHECK(resumed.records[k].phi == whole.records[k].phi);
+  }
+  CHECK(resumed.at_max.cell.tilt == whole.at_max.cell.tilt);
+  CHECK(resumed.bond_tau0.mean_Q6 == whole.bond_tau0.mean_Q6);
+  CHECK(resumed.bond_tau_max.mean_Q6 == whole.bond_tau_max.mean_Q6);
+  // a checkpoint continued with other options is refused, naming the option (the resumed run went
+  // on checkpointing into the same file: read its step count again)
+  const long steps_now = read_configuration(path).steps;
+  StaticOptions other = second;
+  other.tau_step = 0.02;
+  CHECK_THROWS_WITH(read_static_checkpoint(path, other, steps_now, eb->options().dt), Catch::Contains("--tau-step"));
+  // a configuration that does not belong to the records (an interrupted write) is refused
+  CHECK_THROWS_WITH(read_static_checkpoint(path, second, steps_now + 1, eb->options().dt), Catch::Contains("at step"));
+  std::filesystem::remove(path);
+  std::filesystem::remove(path + ".static");
 }
 
 TEST_CASE("procedure S rejects bad options with the option's name") {

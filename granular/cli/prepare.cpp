@@ -139,6 +139,7 @@ struct PrepareArgs {
 int run_prepare(PrepareArgs& a) {
   if (!a.scene_file.empty()) load_scene(a.scene_file, a.scene);
   validate_scene(a.scene);
+  if (!a.scene.out.empty()) check_writable(a.scene.out, "--out");
   if (a.print_scene) { std::cout << scene_toml(a.scene); return 0; }
   return do_prepare(a.scene, a.json_out);
 }

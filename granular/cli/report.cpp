@@ -179,9 +179,15 @@ json to_json(const StaticResult& r) {
     j["bond_order_tau_max"] = bond_order_summary(r.bond_tau_max);
     j["ordered"] = r.ordered();
   }
-  put_cell_law(j, o.cell_law, o.cell_mass, o.cell_damping, o.relax_time, o.max_rate);
-  j["shear_law"] = to_string(o.shear_law);
-  if (o.shear_law == ShearLaw::Creep) { j["creep_rate"] = o.creep_rate; j["creep_stress"] = o.creep_stress; }
+  j["method"] = to_string(o.method);
+  if (o.method == StaticMethod::Fire) {
+    put_cell_law(j, CellLaw::Inertial, o.cell_mass, 0.0, o.relax_time, o.max_rate);
+    j["shear_law"] = to_string(ShearLaw::Cell);
+  } else {
+    put_cell_law(j, o.cell_law, o.cell_mass, o.cell_damping, o.relax_time, o.max_rate);
+    j["shear_law"] = to_string(o.shear_law);
+    if (o.shear_law == ShearLaw::Creep) { j["creep_rate"] = o.creep_rate; j["creep_stress"] = o.creep_stress; }
+  }
   j["dt"] = r.dt;
   j["step_budget"] = o.step_budget;
   j["steps"] = r.steps;

@@ -25,6 +25,10 @@ struct ShearArgs {
 
 int run_shear(ShearArgs& a) {
   if (a.from.empty() == a.resume.empty()) throw std::invalid_argument("give exactly one of --from or --resume");
+  // outputs are checked before the run: a bad path fails now, not after hours of shear
+  if (!a.out.empty()) check_writable(a.out, "--out");
+  if (!a.series.empty()) check_writable(a.series, "--series");
+  if (!a.so.checkpoint.empty()) check_writable(a.so.checkpoint, "--checkpoint");
   a.so.cell_law = parse_cell_law(a.cell_law);
   const std::string path = a.resume.empty() ? a.from : a.resume;
   Configuration c = a.resume.empty() ? load_configuration(path, a.material.contact(), a.lammps_gdot)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "common/parallel_jobs.hpp"
 #include "granular/ensemble.hpp"
@@ -16,12 +17,12 @@ namespace fl::granular::cli {
 namespace {
 struct StaticArgs {
   std::vector<std::string> from;
-  std::string table, out, out_dir;
+  std::string table, out, out_dir, resume;
   StaticOptions so;
   MaterialFlags material;
   long threads = 1, jobs = 0;
   double dt = 0, budget = 0;
-  std::string cell_law = "first-order", shear_law = "creep";
+  std::string cell_law = "first-order", shear_law = "creep", method = "dynamics";
   bool json_out = false;
 };
 
@@ -38,22 +39,42 @@ json size_table(const std::vector<StaticResult>& res, bool skip_ordered, json& f
 }
 
 int run_static(StaticArgs& a) {
-  if (!a.out.empty() && a.from.size() != 1) throw std::invalid_argument("--out needs exactly one --from");
+  if (!a.out.empty() && a.from.size() + (a.resume.empty() ? 0 : 1) != 1)
+    throw std::invalid_argument("--out needs exactly one run (one --from, or --resume)");
+  if (!a.out.empty()) check_writable(a.out, "--out");
+  if (!a.table.empty()) check_writable(a.table, "--table");
+  if (!a.out_dir.empty()) check_writable(a.out_dir + "/x.tau_max.cfg", "--out-dir");
   if (!(a.budget >= 1 && a.budget <= 1e15) || a.budget != std::floor(a.budget))
     throw std::invalid_argument("--budget must be a whole number of steps >= 1");
   a.so.step_budget = static_cast<long>(a.budget);
   a.so.cell_law = parse_cell_law(a.cell_law);
   a.so.shear_law = parse_shear_law(a.shear_law);
+  a.so.method = parse_static_method(a.method);
   check_static_options(a.so);
+  if (!a.so.checkpoint.empty() && a.from.size() + (a.resume.empty() ? 0 : 1) != 1)
+    throw std::invalid_argument("--checkpoint needs exactly one run (one --from, or --resume)");
+  if (!a.resume.empty()) {
+    if (!a.from.empty()) throw std::invalid_argument("--resume continues a checkpoint: give no --from");
+    if (a.so.checkpoint.empty()) a.so.checkpoint = a.resume;  // keep checkpointing into the same file
+    a.from = {a.resume};
+  }
+  if (a.from.empty()) throw std::invalid_argument("--from (a procedure-O configuration) or --resume (a checkpoint) is required");
+  if (!a.so.checkpoint.empty()) check_writable(a.so.checkpoint, "--checkpoint");
   std::vector<Configuration> cfgs;
   for (const auto& f : a.from) cfgs.push_back(load_configuration(f, a.material.contact()));
+  std::optional<StaticCheckpoint> ck;
+  if (!a.resume.empty()) {
+    const double dt = a.dt > 0 ? a.dt : default_dt(cfgs[0].contact);
+    ck = read_static_checkpoint(a.resume, a.so, cfgs[0].steps, dt);
+  }
   std::vector<StaticResult> res(cfgs.size());
   parallel_jobs(
       cfgs.size(), a.jobs,
       [&](std::size_t i) {
         auto e = continue_engine(cfgs[i], a.dt, static_cast<int>(a.threads));
         const auto print = progress_printer();
-        res[i] = procedure_s(*e, a.so, cfgs[i].seed, [&](const StaticProgress& p) { print(progress_line(p)); });
+        res[i] = procedure_s(*e, a.so, cfgs[i].seed, [&](const StaticProgress& p) { print(progress_line(p)); },
+                             ck ? &*ck : nullptr);
       },
       [&](std::size_t i) { return a.from[i]; });
   if (!a.table.empty()) {
@@ -114,9 +135,17 @@ Subcommand static_command() {
             StaticOptions& so = a->so;
             a->budget = double(so.step_budget);  // a double so that 5e7 is accepted
             app.add_option("--from", a->from,
-                           "procedure-O configuration(s) (ours, or LAMMPS data); several: run in parallel, fit Eq. 13")
-                ->required();
+                           "procedure-O configuration(s) (ours, or LAMMPS data); several: run in parallel, fit Eq. 13");
+            app.add_option("--checkpoint", so.checkpoint,
+                           "after every equilibrated tau write FILE (the state) and FILE.static (records, options)");
+            app.add_option("--resume", a->resume,
+                           "continue the staircase of this checkpoint (with the options it was started with: a "
+                           "mismatch is an error); it keeps checkpointing into the same file");
             add_material_flags(app, a->material);
+            app.add_option("--method", a->method,
+                           "relaxation at each tau: dynamics (damped MD with the cell and shear laws) | fire (FIRE "
+                           "minimisation of the enthalpy at fixed stress over grains and an undamped inertial cell)")
+                ->capture_default_str();
             app.add_option("--tau-step", so.tau_step, "shear stress increment delta tau [P]")->capture_default_str();
             app.add_option("--tau-limit", so.tau_limit, "stop once this tau [P] is in equilibrium (mu_stat is then a lower bound)")
                 ->capture_default_str();

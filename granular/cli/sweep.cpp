@@ -29,6 +29,8 @@ struct SweepArgs {
 
 int run_sweep(const SweepArgs& a) {
   const std::vector<double> Is = parse_number_list(a.list, "--I");
+  if (!a.out.empty()) check_writable(a.out, "--out");
+  if (!a.series_dir.empty()) check_writable(a.series_dir + "/D_I.csv", "--series-dir");
   ShearOptions base = a.so;
   base.cell_law = parse_cell_law(a.cell_law);
   std::vector<double> strains = parse_number_list(a.strain, "--strain");
