@@ -37,7 +37,9 @@ struct PrepareOptions {
   double skin = 0.2;
   int threads = 1;
   double relax_time = 0.1, max_rate = 1e-3;
-  CellLaw cell_law = CellLaw::FirstOrder;
+  // the inertial law (issue 11): at N = 4000 the same Phi_iso as the first-order law within the
+  // paper's spread, in 36 % fewer steps at kappa1 (docs/validation.md, procedure O)
+  CellLaw cell_law = CellLaw::Inertial;
   double cell_mass = 0.01, cell_damping = 0.05;
   EquilibriumTolerances tol;
   long max_steps = 20000000;

@@ -23,7 +23,7 @@ struct Scene {
   double phi0 = 0.3;
   // [cell]
   double relax_time = 0.1, max_rate = 1e-3;
-  std::string cell_law = "first-order";
+  std::string cell_law = "inertial";
   double cell_mass = 0.01, cell_damping = 0.05;
   // [integration]
   double dt = 0;  // 0: 1/40 of the contact period at 10 P a^2

@@ -1,15 +1,20 @@
 #!/usr/bin/env python3
 """The fail-strain calibration of procedure S from `granular static --json` outputs.
 
-Usage: static_calibration.py DIR   (reads DIR/S_*.json, writes DIR/calibration.txt and prints it)
+Usage: static_calibration.py DIR [--update]   (reads DIR/S_*.json, writes DIR/calibration.txt and
+prints it; --update also replaces the block between the static_calibration.py markers of
+docs/validation.md)
 Per N and kappa, and per N over both kappas: mean, standard deviation and standard error of mu_stat
 at each fail strain that the runs resolve (mu_stat_by_fail_strain, exact replays of the same runs);
 shear-ordered samples (bond-order flag, paper Appendix) are counted apart. A plateau is where the
-mean moves by less than its standard error between neighbouring fail strains."""
+mean moves by less than its standard error between neighbouring fail strains. Verdicts against
+Table IV (docs/data/paper_values.json) per N and fail strain, both kappas pooled as the paper does:
+z = (ours - paper) / sqrt(sem_ours^2 + (std_paper / sqrt(S_N))^2); |z| <= 2 agrees."""
 import glob
 import json
 import math
 import os
+import re
 import sys
 
 
@@ -31,12 +36,16 @@ def fmt(s):
     return "%7.4f +- %.4f (n=%d)" % (m, se, n)
 
 
-def main():
-    d = sys.argv[1]
-    runs = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(d, "S_*.json")))]
+def variant_of(path):
+    """The variant tag of S_<TAG>N<N>_k..._s....json (empty: the default dynamics runs)."""
+    m = re.match(r"S_(.*?)N\d+_k", os.path.basename(path))
+    return m.group(1).rstrip("_") if m else "?"
+
+
+def table(runs, fails, table4, label):
     out = []
-    out.append("# procedure S, creep law: mu_stat against the fail strain (mean +- standard error over packs)")
-    out.append("# runs: %d; shear-ordered samples left out: %d" % (len(runs), sum(1 for r in runs if r.get("ordered"))))
+    out.append("## variant: %s (%d runs; shear-ordered samples left out: %d)" % (
+        label, len(runs), sum(1 for r in runs if r.get("ordered"))))
     out.append("%6s %8s %5s %8s %8s %7s %8s %10s %8s" % ("N", "kappa", "seed", "mu_stat", "fail_at", "how", "strain",
                                                          "steps", "wall_s"))
     for r in runs:
@@ -44,25 +53,74 @@ def main():
             r["N"], r["kappa"], r["seed"], r["mu_stat"],
             "%.3f" % r["failed_tau"] if r["failed_tau"] is not None else "-", r.get("failure", "-"),
             r["largest_strain_at_an_equilibrated_tau"], r["steps"], r["wall_s"], "  ordered" if r.get("ordered") else ""))
-    fails = sorted({c["fail_strain"] for r in runs for c in r["mu_stat_by_fail_strain"]})
     groups = {}
     for r in runs:
         if r.get("ordered"):
             continue
         groups.setdefault((r["N"], r["kappa"]), []).append(r)
         groups.setdefault((r["N"], "both"), []).append(r)
+
+    def at(rs, f):
+        xs = [c["mu_stat"] for r in rs for c in r["mu_stat_by_fail_strain"]
+              if c["fail_strain"] == f and c["mu_stat"] is not None]
+        return stats(xs) if len(xs) == len(rs) else None
+
     out.append("")
+    out.append("mean mu_stat +- standard error against the fail strain g_f")
     out.append("%6s %8s " % ("N", "kappa") + " ".join("%22s" % ("g_f = %g" % f) for f in fails))
     for (N, k) in sorted(groups, key=lambda t: (t[0], str(t[1]))):
         rs = groups[(N, k)]
-        row = []
+        out.append("%6d %8s " % (N, k if k == "both" else "%.3g" % k) + " ".join(fmt(at(rs, f)) for f in fails))
+    out.append("")
+    out.append("against Table IV (both kappas pooled; z = (ours - paper) / combined standard error)")
+    for N in sorted({N for (N, k) in groups}):
+        if N not in table4:
+            continue
+        t = table4[N]
+        se_p = t["std"] / math.sqrt(t["S_N"])
+        cells = []
         for f in fails:
-            xs = [c["mu_stat"] for r in rs for c in r["mu_stat_by_fail_strain"]
-                  if c["fail_strain"] == f and c["mu_stat"] is not None]
-            row.append(fmt(stats(xs) if len(xs) == len(rs) else None))
-        out.append("%6d %8s " % (N, k if k == "both" else "%.3g" % k) + " ".join(row))
+            st = at(groups[(N, "both")], f)
+            if st is None or st[2] is None:
+                cells.append("g_f = %g: -" % f)
+                continue
+            z = (st[0] - t["mu_stat"]) / math.sqrt(st[2] ** 2 + se_p ** 2)
+            cells.append("g_f = %g: %.3f, z = %+.1f %s" % (f, st[0], z, "agrees" if abs(z) <= 2 else
+                                                           ("low" if z < 0 else "high")))
+        out.append("N = %d, paper %.3f +- %.3f (std, %d samples): " % (N, t["mu_stat"], t["std"], t["S_N"]) +
+                   "; ".join(cells))
+    return out
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    d = args[0]
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    paper = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))
+    table4 = {r["N"]: r for r in paper["table_IV"]["rows"]}
+    by_variant = {}
+    for f in sorted(glob.glob(os.path.join(d, "S_*.json"))):
+        by_variant.setdefault(variant_of(f), []).append(json.load(open(f)))
+    out = ["# procedure S: mu_stat against the fail strain (scripts/static_calibration.py %s)" % os.path.relpath(d, here)]
+    for v in sorted(by_variant):
+        runs = by_variant[v]
+        fails = sorted({c["fail_strain"] for r in runs for c in r["mu_stat_by_fail_strain"]})
+        r0 = runs[0]
+        label = "%s (method %s, shear law %s%s, max rate %g)" % (
+            v or "default", r0.get("method", "dynamics"), r0.get("shear_law", "?"),
+            (", I_S = %g, dtau_S = %g" % (r0["creep_rate"], r0["creep_stress"])) if "creep_rate" in r0 else "",
+            r0["max_rate"])
+        out.append("")
+        out += table(runs, fails, table4, label)
     text = "\n".join(out) + "\n"
     open(os.path.join(d, "calibration.txt"), "w").write(text)
+    if "--update" in sys.argv:
+        doc = os.path.join(here, "docs", "validation.md")
+        body = open(doc).read()
+        a, b = "<!-- static_calibration.py begin -->", "<!-- static_calibration.py end -->"
+        if a in body and b in body:
+            body = body[: body.index(a) + len(a)] + "\n```\n" + text + "```\n" + body[body.index(b):]
+            open(doc, "w").write(body)
     print(text, end="")
 
 

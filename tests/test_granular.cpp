@@ -443,15 +443,16 @@ TEST_CASE("creep shear law: gdot = I_S (sigma_12 + tau) / dtau_S whatever kappa,
     for (int a = 0; a < 3; ++a) { k.stress_axis[a] = true; k.target_axis[a] = 1.0; }
     k.stress_shear = true;
     k.shear_law = ShearLaw::Creep;
-    k.creep_rate = 2e-4;
+    k.creep_rate = 2e-6;  // small enough that the rate stays below the cap for this stress error
     k.creep_stress = 0.02;
     k.tau = 0.01;
     e->set_control(k);
     e->step();
     const double s12 = e->stress()(0, 1) + k.tau;
     INFO("kappa = " << kappa << ", sigma_12 + tau = " << s12);
-    CHECK(e->shear_rate() == Approx(2e-4 * s12 / 0.02).epsilon(1e-14));
-    k.tau = 10.0;  // a large stress error: the rate cap bounds the creep
+    REQUIRE(std::abs(2e-6 * s12 / 0.02) < k.max_rate);
+    CHECK(e->shear_rate() == Approx(2e-6 * s12 / 0.02).epsilon(1e-14));
+    k.tau = 1e4;  // a large stress error: the rate cap bounds the creep
     e->set_control(k);
     e->step();
     CHECK(e->shear_rate() == k.max_rate);

@@ -36,10 +36,10 @@ void check_staircase(unsigned long long seed) {
     // No dilatancy (Sec. III.E.2): "the volume fraction hardly evolves with the stress deviator ...
     // a slight compaction at the beginning of the shear and a small decompaction near the failure
     // limit". Away from failure (two increments below tau_max) the pack does not expand beyond a few
-    // 1e-3; near it the decompaction stays small (seed 2 with the creep law: -2.9e-3 and -5.2e-3 at
-    // the last two taus, after strains of 0.05 and 0.02 at them). It may compact: seed 1 starts
-    // loose (Phi_iso = 0.6310, seed 2: 0.6374) and jumps by +7e-3 in one rearrangement at
-    // tau = 0.15 P (docs/validation.md, procedure S) - not an ordering (fcc + hcp-like < 20 %).
+    // 1e-3; near it the decompaction stays small (a first-order-law pack of seed 2 with the creep
+    // law: -2.9e-3 and -5.2e-3 at the last two taus, after strains of 0.05 and 0.02 at them). It may
+    // compact: a loose pack (a first-order-law seed 1, Phi_iso = 0.6310) jumped by +7e-3 in one
+    // rearrangement at tau = 0.15 P (docs/validation.md, procedure S), not an ordering.
     if (q.tau < r.mu_stat - 1.5 * o.tau_step) CHECK(q.phi - r.phi_iso > -3e-3);
     CHECK(q.phi - r.phi_iso > -1e-2);
     CHECK(q.phi - r.phi_iso < 1e-2);
@@ -94,15 +94,17 @@ TEST_CASE("FIRE and the damped dynamics find the same equilibria of a pack below
   // Both end at a minimum of the enthalpy at fixed stress (procedure-O tolerances); while the
   // contact network does not rearrange the minimum is unique, so the states agree to the
   // tolerances' precision, and the FIRE state rebuilt independently is an equilibrium.
-  const Configuration& c = pack(256, 2);
+  // the seed-1 pack strains by < 5e-4 per increment up to tau = 0.04 (elastic), and first
+  // rearranges at tau = 0.06 (strain 8e-3; `granular static --tau-step 0.02 --table`)
+  const Configuration& c = pack(256, 1);
   StaticOptions o;
   o.tau_step = 0.02;
-  o.tau_limit = 0.04;  // the seed-2 pack first rearranges at tau = 0.07 (procedure S tables)
+  o.tau_limit = 0.04;
   auto e1 = engine_of(c);
-  const StaticResult dyn = procedure_s(*e1, o, 2);
+  const StaticResult dyn = procedure_s(*e1, o, 1);
   o.method = StaticMethod::Fire;
   auto e2 = engine_of(c);
-  const StaticResult fire = procedure_s(*e2, o, 2);
+  const StaticResult fire = procedure_s(*e2, o, 1);
   REQUIRE(dyn.records.size() == 3);
   REQUIRE(fire.records.size() == 3);
   for (std::size_t k = 0; k < 3; ++k) {
