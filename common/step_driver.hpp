@@ -56,6 +56,11 @@ namespace detail {
 inline long next_multiple(long k, long every) { return k >= 0 ? (k / every + 1) * every : -((-k - 1) / every) * every; }
 }  // namespace detail
 
+namespace detail {
+template <class S> const S& cs_of(const S& s) { return s; }
+}  // namespace detail
+using detail::cs_of;
+
 template <FixedStepper S>
 DriveResult drive(S& s, const StepRules& r, std::span<StepObserver> observers = {}) {
   if (r.max_steps <= 0 && !r.until) throw std::invalid_argument("drive: no stopping rule (max_steps or until)");
@@ -85,6 +90,14 @@ DriveResult drive(S& s, const StepRules& r, std::span<StepObserver> observers = 
       res.reason = StopReason::Failure;
       res.message = non_finite_message("at step " + std::to_string(s.steps()));
       break;
+    }
+    // a stepper that can tell a blow-up before it turns non-finite (S::blowup(): empty when healthy)
+    if constexpr (requires { { cs_of(s).blowup() } -> std::convertible_to<std::string>; }) {
+      if (const std::string why = s.blowup(); !why.empty()) {
+        res.reason = StopReason::Failure;
+        res.message = "blow-up at step " + std::to_string(s.steps()) + ": " + why;
+        break;
+      }
     }
     observe(kn);
     if (r.until && kn % r.until_every == 0 && r.until()) { res.reason = StopReason::Predicate; break; }

@@ -1,5 +1,7 @@
 #include "engine.hpp"
 
+#include <thread>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -32,11 +34,13 @@ Engine::Engine(const Model& model, State state) : model_(model), st_(std::move(s
   if (!(opt.dt > 0) || !std::isfinite(opt.dt)) throw std::invalid_argument("dt must be > 0");
   if (!(opt.skin > 0)) throw std::invalid_argument("skin must be > 0");
   if (opt.threads < 1) throw std::invalid_argument("threads must be >= 1");
+  if (const unsigned hw = std::max(1u, std::thread::hardware_concurrency()); opt.threads > 4 * static_cast<int>(hw))
+    throw std::invalid_argument("threads = " + std::to_string(opt.threads) + " is more than 4x the " + std::to_string(hw) +
+                                " hardware threads of this machine (each thread needs a core of its own)");
 #ifndef _OPENMP
   if (opt.threads > 1) throw std::invalid_argument("threads > 1 needs a build with OpenMP (this one has none)");
 #endif
-  if (!(c.kappa > 0) || !std::isfinite(c.kappa)) throw std::invalid_argument("kappa must be > 0");
-  if (!(c.zeta >= 0) || !std::isfinite(c.zeta)) throw std::invalid_argument("zeta must be >= 0");
+  check_material(c);
   if (st_.cell.min_width() < 2 * (1.0 + opt.skin))
     throw std::invalid_argument("cell too small for the cutoff: every width must exceed 2 (a + skin)");
   check_control(st_.control);
@@ -95,6 +99,29 @@ bool Engine::finite() const {
     s += (u.x + u.y + u.z + f.x + f.y + f.z) * 0;
   }
   return s == 0 && st_.stress.allFinite() && std::isfinite(st_.cell.L1 * st_.cell.L2 * st_.cell.L3 + st_.cell.tilt);
+}
+
+std::string Engine::blowup() const {
+  double worst = 0;
+  int axis = -1;
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(st_.stress(a, a)) > worst) { worst = std::abs(st_.stress(a, a)); axis = a; }
+  const double ke = kinetic_energy() / std::max<std::size_t>(1, size());
+  std::string what;
+  char b[200];
+  if (worst > 1e3) {
+    std::snprintf(b, sizeof b, "sigma_%d%d = %.3g P", axis + 1, axis + 1, st_.stress(axis, axis));
+    what = b;
+  } else if (ke > 1e2) {
+    std::snprintf(b, sizeof b, "kinetic energy %.3g P a^3 per grain", ke);
+    what = b;
+  } else {
+    return {};
+  }
+  std::snprintf(b, sizeof b, " in a pack held at P = 1: dt = %.3g is too large for the contact (kappa = %g: "
+                "the default dt is %.3g, 1/40 of the contact period at 10 P a^2)",
+                model_.options.dt, model_.contact.kappa, default_dt(model_.contact));
+  return what + b;
 }
 
 CellFrame Engine::frame() const {

@@ -23,6 +23,7 @@
 // largest rate, whatever kappa); the inertial law needs no such rule (a gas free-falls at the capped
 // rate). tau_c and rate_max are in units of sqrt(m/(aP)).
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "contact_kernel.hpp"
@@ -48,6 +49,10 @@ public:
   void run(long nsteps) { for (long k = 0; k < nsteps; ++k) step(); }
   // Whether velocities, forces and the stress are all finite (checked by the step driver).
   bool finite() const;
+  // Empty while the run is physical; else what blew up, with the advice (checked by the step
+  // driver with finite()): a normal stress beyond 1e3 P or a kinetic energy beyond 1e2 P a^3 per
+  // grain in a pack held at P - the signature of a time step too large for the contact.
+  std::string blowup() const;
 
   // ---- model and state (the engine owns the invariants)
   const Model& model() const { return model_; }

@@ -43,8 +43,13 @@ struct PairCollision final : OdeSystem {
 };
 }  // namespace
 
+void check_material(const HertzContact& c) {
+  if (!(c.kappa > 0) || !std::isfinite(c.kappa)) throw std::invalid_argument("kappa must be > 0 and finite");
+  if (!(c.zeta >= 0) || !(c.zeta <= 1e3)) throw std::invalid_argument("zeta must be in [0, 1e3] (1 is about critical)");
+}
+
 CollisionResult collide(const HertzContact& c, double v0) {
-  if (!(c.kappa > 0) || !(c.zeta >= 0)) throw std::invalid_argument("collide: kappa must be > 0 and zeta >= 0");
+  check_material(c);
   if (!(v0 > 0)) throw std::invalid_argument("collide: impact velocity must be > 0");
   PairCollision sys(c);
   // time scale: Hertz collision time ~ (m^2 / (E~^2 a v0))^{1/5}

@@ -53,6 +53,8 @@ struct CollisionResult {
   double peak_overlap = 0;     // in units of a
   double peak_force = 0;
 };
+// Throws std::invalid_argument for a kappa or zeta outside the model's range.
+void check_material(const HertzContact& c);
 CollisionResult collide(const HertzContact& c, double v0 = 1.0);
 
 // zeta giving a requested e_N in (0, 1) for the convention (bisection on collide()).

@@ -135,8 +135,15 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
 
 ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed, std::vector<Sample> samples,
                         long start_step, const std::function<void(const ShearProgress&)>& progress) {
-  if (!(o.I > 0) || !std::isfinite(o.I)) throw std::invalid_argument("--I must be > 0");
+  // the paper's range is I = 1e-5 ... 0.56; beyond 1 the grains no longer form a dense flow
+  if (!(o.I > 0) || !(o.I <= 1)) throw std::invalid_argument("--I must be in (0, 1] (the paper: 1e-5 ... 0.56)");
   if (!(o.strain > 0) || !std::isfinite(o.strain)) throw std::invalid_argument("--strain must be > 0");
+  if (!(o.sample_strain >= 0) || !std::isfinite(o.sample_strain)) throw std::invalid_argument("--sample-strain must be >= 0");
+  if (!(o.relax_time > 0) || !std::isfinite(o.relax_time)) throw std::invalid_argument("--relax-time must be > 0");
+  if (!(o.max_rate > 0) || !std::isfinite(o.max_rate)) throw std::invalid_argument("--max-rate must be > 0");
+  if (!(o.control_tol > 0)) throw std::invalid_argument("--control-tol must be > 0");
+  if (!(o.checkpoint_strain >= 0) || !std::isfinite(o.checkpoint_strain))
+    throw std::invalid_argument("--checkpoint-every must be >= 0");
   auto t0 = std::chrono::steady_clock::now();
   CellControl c = e.control();
   for (int a = 0; a < 3; ++a) { c.stress_axis[a] = false; c.rate_axis[a] = 0; c.target_axis[a] = 1.0; }
@@ -156,6 +163,11 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   const long total = std::max<long>(1, std::lround(o.strain / (o.I * dt)));
   const double ss = o.sample_strain > 0 ? o.sample_strain : 1e-3;
   const long every = std::max<long>(10, std::lround(ss / (o.I * dt)));
+  // averages with error bars need a steady state of many samples: refuse a run too short for any
+  if (total / every < 20)
+    throw std::invalid_argument("--strain " + std::to_string(o.strain) + " gives " + std::to_string(total / every) +
+                                " samples at --sample-strain " + std::to_string(ss) +
+                                ": at least 20 are needed (raise --strain or lower --sample-strain)");
   if (!samples.empty() && static_cast<long>(samples.size()) != (e.steps() - step0) / every + 1)
     throw std::runtime_error("checkpoint: its " + std::to_string(samples.size()) + " samples do not match " +
                              std::to_string(e.steps() - step0) + " steps at this --I and --sample-strain " +

@@ -1,5 +1,9 @@
 #include "procedure_o.hpp"
 
+#include <unistd.h>
+
+#include <cstdio>
+
 #include "common/step_driver.hpp"
 
 #include <chrono>
@@ -58,10 +62,25 @@ std::vector<Vec3> random_gas(std::size_t N, double phi0, std::mt19937_64& rng, d
   return r;
 }
 
+// Memory: about 0.47 kB per grain (state, workspace, neighbour list, bins; measured as the max RSS
+// of `granular bench --from <N = 500 pack> --replicate 2, 4, 8`: 7.1, 18.9, 124 MB at N = 4000,
+// 32000, 256000). Counting 1 kB (a 2x margin), refuse before allocating what the machine lacks.
+void check_memory_for(std::size_t N) {
+  const double need = 1024.0 * double(N);
+  const double have = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+  if (have > 0 && need > 0.8 * have) {
+    char b[200];
+    std::snprintf(b, sizeof b, "N = %zu needs up to %.3g GB (0.5-1 kB per grain); this machine has %.3g GB", N, need / 1e9,
+                  have / 1e9);
+    throw std::invalid_argument(b);
+  }
+}
+
 PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(const Engine&, const EquilibriumState&)>& progress,
                           const std::function<void(const Engine&)>& sample, long sample_interval) {
   auto t0 = std::chrono::steady_clock::now();
   if (o.N < 2) throw std::invalid_argument("N must be >= 2");
+  check_memory_for(o.N);
   std::mt19937_64 rng(o.seed);
   double L;
   std::vector<Vec3> r = random_gas(o.N, o.phi0, rng, L);

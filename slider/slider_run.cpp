@@ -183,6 +183,25 @@ RunSummary run_experiment(RunConfig c) {
                      0.5 * p.M * (yy[IVX] * yy[IVX] + yy[IVY] * yy[IVY])});
     }});
   }
+  // a fixed step must resolve the motion, and the run must end in a bounded number of steps
+  const bool fixed_step = io.method == "verlet" || io.method == "rk4";
+  if (fixed_step) {
+    const double t_scale = p.drive == Drive::Piston ? T : std::sqrt(p.M * lambda / p.W);  // one period, or the free-fall time
+    if (!(io.dt > 0) || !std::isfinite(io.dt)) throw std::invalid_argument("--dt must be a positive number");
+    if (io.dt > t_scale / 20) {
+      char b[200];
+      std::snprintf(b, sizeof b, "--dt %.3g does not resolve the motion: it must be <= 1/20 of %s = %.3g", io.dt,
+                    p.drive == Drive::Piston ? "the piston period lambda/V" : "the time sqrt(M lambda/W)", t_scale / 20);
+      throw std::invalid_argument(b);
+    }
+    const double nsteps = stop.t_end / io.dt;
+    if (nsteps > 1e10) {
+      char b[240];
+      std::snprintf(b, sizeof b, "the run would take %.3g steps of dt = %.3g (more than 1e10)%s", nsteps, io.dt,
+                    soft ? ": lower --stiffness (the soft contact's period sets dt) or give a larger --dt" : ": give a larger --dt");
+      throw std::invalid_argument(b);
+    }
+  }
   if (!c.timeseries.empty()) {
     ts = std::make_unique<CsvWriter>(c.timeseries, std::vector<Column>{{"t", "time"}, {"x", "length"}, {"y", "length"},
         {"vx", "length/time"}, {"vy", "length/time"}, {"x_piston", "length"}, {"F_piston", "force"},
@@ -196,7 +215,7 @@ RunSummary run_experiment(RunConfig c) {
     }});
   }
   RunResult rr = run(*sys, *integ, t, y, stop, obs);
-  if (ts) ts->close();
+  // a failed run leaves no time series in place (the writer discards it while the error unwinds)
   if (rigid && rigid->failed()) throw std::runtime_error(rigid->error());
   if (rr.reason == StopReason::Failure) throw std::runtime_error("integration failed: " + rr.message);
   for (double v : y)
@@ -210,6 +229,15 @@ RunSummary run_experiment(RunConfig c) {
   const double residual = Wd - y[IDS] - loss - dE;
   const double scale = std::max({std::abs(Wd), p.W * prof->H(), 1e-300});
   s.energy_residual = residual / scale;
+  // the energy balance is the run's own accuracy check: beyond 1 % the numbers are not the model's
+  // (the event method closes it to ~1e-10, the soft one to ~1e-4 at the default dt)
+  if (!(std::abs(s.energy_residual) <= 1e-2)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "the energy balance is violated by %.3g of the piston work: the integration is "
+                  "inaccurate (try a smaller --dt, --rtol or --event-tol)", s.energy_residual);
+    throw std::runtime_error(b);
+  }
+  if (ts) ts->close();
   s.impact_loss_fraction = Wd > 0 ? loss / Wd : NaN;
   s.x_final = y[IX];
 
