@@ -1,6 +1,12 @@
+# the build's `git describe`, regenerated at every build (written only when it changes)
+set(FL_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+add_custom_target(frictionless_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${FL_VERSION_CPP} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${FL_VERSION_CPP} COMMENT "" VERBATIM)
 add_library(frictionless_common STATIC
   fixed_step.cpp sundials_integrator.cpp integrator.cpp run_loop.cpp statistics.cpp io.cpp
-  parallel_jobs.cpp number_list.cpp)
+  parallel_jobs.cpp number_list.cpp provenance.cpp ${FL_VERSION_CPP})
+add_dependencies(frictionless_common frictionless_version)
 target_include_directories(frictionless_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(Threads REQUIRED)
 target_link_libraries(frictionless_common PUBLIC Threads::Threads

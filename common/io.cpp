@@ -1,5 +1,7 @@
 #include "io.hpp"
 
+#include "provenance.hpp"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -104,7 +106,12 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   }
 }
 
-std::string json_text(const json& j) { return j.dump(2) + "\n"; }
+std::string json_text(const json& j) {
+  if (!j.is_object() || j.contains("provenance")) return j.dump(2) + "\n";
+  json k = j;
+  k["provenance"] = provenance();
+  return k.dump(2) + "\n";
+}
 
 json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 

@@ -51,7 +51,8 @@ std::string temporary_name(const std::string& path);
 // Write text atomically: a temporary_name, then rename (throws std::runtime_error with the path and
 // the system's reason on failure; the temporary is removed).
 void write_file_atomic(const std::string& path, const std::string& text);
-// Pretty JSON with a trailing newline; NaN/inf become null.
+// Pretty JSON with a trailing newline; NaN/inf become null. An object gets a "provenance" entry
+// (provenance.hpp: version, command line, start time) unless it has one.
 std::string json_text(const json& j);
 // A finite number, or null (for "does not apply" / undefined).
 json number_or_null(double x);

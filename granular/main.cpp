@@ -1,5 +1,6 @@
 // granular: the 3D frictionless bead-pack engine (Peyneau & Roux 2008, Sec. II). A registry of
 // subcommands (cli/registry.cpp), one file each under cli/; the science is in the library.
+#include "common/provenance.hpp"
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -9,6 +10,7 @@
 #include "cli/subcommand.hpp"
 
 int main(int argc, char** argv) {
+  fl::set_command_line(argc, argv);
   CLI::App app{"granular: frictionless bead packs (Peyneau & Roux 2008). Reduced units a = m = P = 1.\n"
                "Docs: docs/granular.md"};
   app.require_subcommand(1);

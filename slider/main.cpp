@@ -1,5 +1,6 @@
 // slider: the paper's toy model (Peyneau & Roux 2008, Sec. III.E; docs/slider.md). Options in
 // cli_options.cpp, the model in the slider library, reports in report.cpp.
+#include "common/provenance.hpp"
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +13,7 @@ using namespace fl;
 using namespace fl::slider;
 
 int main(int argc, char** argv) {
+  fl::set_command_line(argc, argv);
   CLI::App app{"slider: an object pushed over a periodic bumpy profile (Peyneau & Roux 2008, Sec. III.E).\n"
                "Static friction mu_S = max slope; dynamic friction mu_D -> H/lambda in the slow limit; no net dilatancy.\n"
                "Units: any consistent set (defaults: lambda = M = W = 1). Docs: docs/slider.md"};

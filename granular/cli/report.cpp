@@ -155,8 +155,9 @@ json to_json(const StaticResult& r) {
   j["fail_strain"] = o.fail_strain;
   // what smaller fail strains would have given (the same run: exact)
   json cal = json::array();
-  for (double f : {0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5})
-    if (f <= o.fail_strain) cal.push_back({{"fail_strain", f}, {"mu_stat", number_or_null(mu_stat_at_fail_strain(r, f))}});
+  for (double f : {0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0})
+    if (f < o.fail_strain) cal.push_back({{"fail_strain", f}, {"mu_stat", number_or_null(mu_stat_at_fail_strain(r, f))}});
+  cal.push_back({{"fail_strain", o.fail_strain}, {"mu_stat", number_or_null(mu_stat_at_fail_strain(r, o.fail_strain))}});
   j["mu_stat_by_fail_strain"] = cal;
   double max_strain_eq = 0;
   for (const auto& q : r.records) max_strain_eq = std::max(max_strain_eq, q.max_strain);

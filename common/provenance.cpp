@@ -1,0 +1,30 @@
+#include "provenance.hpp"
+
+#include <ctime>
+
+namespace fl {
+
+namespace {
+std::string& command() { static std::string c; return c; }
+std::string& started() { static std::string s; return s; }
+}  // namespace
+
+void set_command_line(int argc, char** argv) {
+  std::string c;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool quote = a.empty() || a.find_first_of(" \t\"'$") != std::string::npos;
+    c += (i ? " " : "") + (quote ? "'" + a + "'" : a);
+  }
+  command() = c;
+  char b[32];
+  const std::time_t t = std::time(nullptr);
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  started() = b;
+}
+
+nlohmann::json provenance() {
+  return {{"version", build_version()}, {"command", command()}, {"started_utc", started()}};
+}
+
+}  // namespace fl

@@ -1,0 +1,14 @@
+#pragma once
+// Provenance of every JSON output (json_text adds it): the build's `git describe`, the command line,
+// and when the run started (UTC), so a data file names the code and the command that made it.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fl {
+
+const char* build_version();                    // generated at build time (cmake/version.cmake)
+void set_command_line(int argc, char** argv);   // called once by each program's main
+nlohmann::json provenance();                    // {version, command, started_utc}
+
+}  // namespace fl
