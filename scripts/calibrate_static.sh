@@ -6,6 +6,8 @@
 # them (mu_stat_by_fail_strain) and scripts/static_calibration.py tabulates the plateau question.
 # Usage: scripts/calibrate_static.sh [N:S ...]   (default: 256:4 500:4)
 # Resumable: a run whose JSON exists is skipped. JOBS (default: all cores) runs at a time.
+# The packs are procedure O with the first-order cell law (the calibration began before procedure O's
+# default became the inertial law; PREP_OPTS overrides, in a separate OUT).
 # METHOD=fire relaxes each tau by FIRE instead (granular static --method fire); EXTRA adds options
 # (e.g. EXTRA="--max-rate 3e-4"); TAG names the variant in the file names (S_<TAG>N...).
 # Output: docs/data/static_creep/ (OUT overrides): O_*.json (packs' summaries; the packs themselves
@@ -19,6 +21,7 @@ jobs="${JOBS:-$(nproc)}"
 method="${METHOD:-dynamics}"
 extra="${EXTRA:-}"
 vtag="${TAG:-}"
+prep="${PREP_OPTS:---cell-law first-order}"
 [ "$method" = dynamics ] || [ -n "$vtag" ] || vtag="${method}_"
 mkdir -p "$d"
 specs=("$@")
@@ -32,7 +35,7 @@ for spec in "${specs[@]}"; do
       tag="${vtag}$pt"
       [ -s "$d/S_$tag.json" ] && continue
       p="$d/O_$pt.cfg"
-      cmds+=("[ -s $p ] || $g prepare --N $N --kappa $kappa --seed $seed --out $p --json > $d/O_$pt.json 2>/dev/null; \
+      cmds+=("[ -s $p ] || $g prepare --N $N --kappa $kappa --seed $seed $prep --out $p --json > $d/O_$pt.json 2>/dev/null; \
 $g static --from $p --method $method --fail-strain $fail $extra --bond-order --table $d/S_$tag.csv --json > $d/S_$tag.tmp 2> $d/S_$tag.log \
 && mv $d/S_$tag.tmp $d/S_$tag.json")
     done
