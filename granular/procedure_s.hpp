@@ -37,7 +37,9 @@ struct StaticOptions {
   double tau_step = 0.005;      // delta tau / P
   double tau_limit = 1.0;       // stop (without failure) once this tau / P is in equilibrium
   long step_budget = 50000000;  // steps allowed at each tau before it counts as failed (paper: 5e7)
-  double fail_strain = 0.05;    // a tau fails once the shear strain accumulated at it exceeds this
+  // a tau fails once the shear strain accumulated at it exceeds this; 0.5 from the calibration
+  // (docs/validation.md: mu_stat(g_f) levels off between 0.2 and 0.5 at N = 500, still rises at 256)
+  double fail_strain = 0.5;
   EquilibriumTolerances tol;    // procedure O's
   // cell control of the axes: tau_c = 0.02 equilibrates each tau 5x faster than procedure O's 0.1 and
   // is still stable (docs/granular.md, procedure S); rate_max bounds every cell rate

@@ -24,6 +24,7 @@ void check_staircase(unsigned long long seed) {
   StaticOptions o;
   o.tau_step = 0.01;      // coarser than the paper's 0.005 P to keep CI short
   o.step_budget = 500000;
+  o.fail_strain = 0.05;   // (the default 0.5 lets a failing tau flow 10x longer)
   const StaticResult r = procedure_s(*e, o, seed);
   INFO("mu_stat = " << r.mu_stat << ", phi_iso = " << r.phi_iso << ", tau steps " << r.tau_steps());
   REQUIRE(r.records.size() >= 2);
