@@ -5,7 +5,8 @@
 # per-tau table gives mu_stat for every smaller fail strain exactly (procedure_s.hpp); the JSON lists
 # them (mu_stat_by_fail_strain) and scripts/static_calibration.py tabulates the plateau question.
 # Usage: scripts/calibrate_static.sh [N:S ...]   (default: 256:4 500:4)
-# Resumable: a run whose JSON exists is skipped. JOBS (default: all cores) runs at a time.
+# Resumable: a run whose JSON exists is skipped; an unfinished one resumes from its checkpoint
+# (ck_<tag>.cfg and .static, written after every equilibrated tau). JOBS (default: all cores).
 # The packs are procedure O with the first-order cell law (the calibration began before procedure O's
 # default became the inertial law; PREP_OPTS overrides, in a separate OUT).
 # METHOD=fire relaxes each tau by FIRE instead (granular static --method fire); EXTRA adds options
@@ -35,9 +36,12 @@ for spec in "${specs[@]}"; do
       tag="${vtag}$pt"
       [ -s "$d/S_$tag.json" ] && continue
       p="$d/O_$pt.cfg"
-      cmds+=("[ -s $p ] || $g prepare --N $N --kappa $kappa --seed $seed $prep --out $p --json > $d/O_$pt.json 2>/dev/null; \
-$g static --from $p --method $method --fail-strain $fail $extra --bond-order --table $d/S_$tag.csv --json > $d/S_$tag.tmp 2> $d/S_$tag.log \
-&& mv $d/S_$tag.tmp $d/S_$tag.json")
+      ck="$d/ck_$tag.cfg"  # checkpoint after every equilibrated tau: an interrupted run resumes there
+      opts="--method $method --fail-strain $fail $extra --bond-order --table $d/S_$tag.csv --json"
+      cmds+=("if [ -s $ck.static ]; then $g static --resume $ck $opts > $d/S_$tag.tmp 2>> $d/S_$tag.log; else \
+{ [ -s $p ] || $g prepare --N $N --kappa $kappa --seed $seed $prep --out $p --json > $d/O_$pt.json 2>/dev/null; } && \
+$g static --from $p --checkpoint $ck $opts > $d/S_$tag.tmp 2> $d/S_$tag.log; fi \
+&& mv $d/S_$tag.tmp $d/S_$tag.json && rm -f $ck $ck.static")
     done
   done
 done
