@@ -36,10 +36,28 @@ Configuration snapshot(const Engine& e, unsigned long long seed) {
 }
 
 std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int threads) {
+  // a configuration must be a pack of unit spheres: not a dilute gas, not squeezed, no grain
+  // inside another (the force law is meant for overlaps of a few 1e-3 a)
+  const double phi = double(c.s.size()) * M_PI / 6.0 / (c.cell.L1 * c.cell.L2 * c.cell.L3);
+  if (!(phi >= 1e-3) || !(phi <= 0.75)) {
+    char b[200];
+    std::snprintf(b, sizeof b, "solid fraction %.3g of %zu unit grains in a %.4g x %.4g x %.4g cell: %s", phi, c.s.size(),
+                  c.cell.L1, c.cell.L2, c.cell.L3,
+                  phi > 0.75 ? "beyond any packing of spheres (a squeezed cell?)" : "below 1e-3, not a pack (a box too large?)");
+    throw std::invalid_argument(b);
+  }
   EngineOptions eo;
   eo.dt = dt > 0 ? dt : default_dt(c.contact);
   eo.threads = threads;
-  return std::make_unique<Engine>(Model{c.contact, eo}, c);
+  auto e = std::make_unique<Engine>(Model{c.contact, eo}, c);
+  for (const auto& k : e->contacts())
+    if (k.overlap > 0.5) {
+      char b[200];
+      std::snprintf(b, sizeof b, "grains %d and %d overlap by %.3g a (coincident or nested grains: not a pack)", k.i, k.j,
+                    k.overlap);
+      throw std::invalid_argument(b);
+    }
+  return e;
 }
 
 Configuration load_configuration(const std::string& path, const HertzContact& lammps_material, double lammps_gdot,
@@ -109,7 +127,8 @@ Configuration read_configuration(const std::string& path) {
   if (!fin) throw std::runtime_error("cannot read configuration '" + path + "'");
   std::stringstream all;
   all << fin.rdbuf();
-  const std::string text = all.str();
+  std::string text = all.str();
+  std::erase(text, '\r');  // a file that went through Windows (CRLF) reads the same
   if (text.size() < 4 || text.compare(text.size() - 4, 4, "end\n") != 0) {
     if (text.rfind("# frictionless granular configuration v1", 0) != 0)
       throw std::runtime_error(path + ": not a frictionless configuration file (bad first line)");
@@ -261,7 +280,7 @@ Configuration read_lammps_data(const std::string& path) {
     if (t[0] == "Velocities") { section = "velocities"; continue; }
     if (std::isalpha(static_cast<unsigned char>(t[0][0]))) { section = "other"; continue; }
     if (section.empty()) {
-      if (t.size() >= 2 && t[1] == "atoms") natoms = std::stol(t[0]);
+      if (t.size() >= 2 && t[1] == "atoms") natoms = static_cast<long>(parse_num(t[0], path, ln));
       else if (t.size() >= 4 && t[2] == "xlo") { lo[0] = parse_num(t[0], path, ln); hi[0] = parse_num(t[1], path, ln); ++have_box; }
       else if (t.size() >= 4 && t[2] == "ylo") { lo[1] = parse_num(t[0], path, ln); hi[1] = parse_num(t[1], path, ln); ++have_box; }
       else if (t.size() >= 4 && t[2] == "zlo") { lo[2] = parse_num(t[0], path, ln); hi[2] = parse_num(t[1], path, ln); ++have_box; }
@@ -274,7 +293,8 @@ Configuration read_lammps_data(const std::string& path) {
     }
     if (section == "atoms") {
       if (t.size() < 7) throw std::runtime_error(path + ":" + std::to_string(ln) + ": atom line needs id type diameter density x y z");
-      const long id = std::stol(t[0]);
+      const long id = static_cast<long>(parse_num(t[0], path, ln));
+      if (pos.count(id)) throw std::runtime_error(path + ":" + std::to_string(ln) + ": atom id " + t[0] + " appears twice");
       const double d = parse_num(t[2], path, ln), rho = parse_num(t[3], path, ln);
       if (std::abs(d - 1.0) > 1e-9) throw std::runtime_error(path + ": grain diameters must be 1 (reduced units), got " + t[2]);
       if (std::abs(rho * M_PI / 6.0 - 1.0) > 1e-9) throw std::runtime_error(path + ": grain masses must be 1 (density 6/pi)");
@@ -286,13 +306,25 @@ Configuration read_lammps_data(const std::string& path) {
   }
   if (have_box != 3) throw std::runtime_error(path + ": box bounds missing");
   if (natoms < 2 || static_cast<long>(pos.size()) != natoms)
-    throw std::runtime_error(path + ": header says " + std::to_string(natoms) + " atoms, found " + std::to_string(pos.size()));
+    throw std::runtime_error(path + ": header says " + std::to_string(natoms) + " atoms, found " + std::to_string(pos.size()) +
+                             " distinct atom ids");
+  for (int a = 0; a < 3; ++a)
+    if (!(hi[a] > lo[a]) || !std::isfinite(hi[a] - lo[a]))
+      throw std::runtime_error(path + ": box bounds " + std::string(1, "xyz"[a]) + "hi must exceed " + std::string(1, "xyz"[a]) +
+                               "lo (got " + std::to_string(lo[a]) + " " + std::to_string(hi[a]) + ")");
   c.cell.L1 = hi[0] - lo[0];
   c.cell.L2 = hi[1] - lo[1];
   c.cell.L3 = hi[2] - lo[2];
-  c.cell.tilt = xy;
-  while (c.cell.tilt > 0.5 * c.cell.L1) { c.cell.tilt -= c.cell.L1; ++c.cell.flips; }
-  while (c.cell.tilt < -0.5 * c.cell.L1) { c.cell.tilt += c.cell.L1; --c.cell.flips; }
+  // LAMMPS keeps |xy| <= L1/2 (it flips the box); accept any finite tilt up to 1e6 L1, brought into
+  // [-L1/2, L1/2] with the flips counted (one division, not a loop)
+  if (!std::isfinite(xy) || std::abs(xy) > 1e6 * c.cell.L1) {
+    char b[160];
+    std::snprintf(b, sizeof b, ": tilt xy = %.4g is not a sheared box of width %.4g (|xy| <= 1e6 L1)", xy, c.cell.L1);
+    throw std::runtime_error(path + b);
+  }
+  const double nflip = std::round(xy / c.cell.L1);
+  c.cell.tilt = xy - nflip * c.cell.L1;
+  c.cell.flips = static_cast<long>(nflip);
   for (auto& [id, p] : pos) {
     const Vec3 r{p.x - lo[0], p.y - lo[1], p.z - lo[2]};
     Vec3 s = c.cell.to_scaled(r);

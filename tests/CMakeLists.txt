@@ -91,6 +91,35 @@ granular_cli_fails("a directory as --out of prepare fails before the run" "is a 
                    prepare --N 64 --out ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties("granular cli: an output in a missing directory fails before the run"
                      "granular cli: a directory as --series fails before the run" PROPERTIES FIXTURES_REQUIRED granular_packs)
+# hostile input files (tests/data): each refused with a message naming the cause, no hang, no crash
+set(D ${CMAKE_CURRENT_SOURCE_DIR}/data)
+granular_cli_fails("LAMMPS box with swapped bounds is refused" "yhi must exceed ylo" analyze ${D}/lammps_swapped_bounds.data)
+granular_cli_fails("LAMMPS box with a huge tilt is refused at once" "is not a sheared box" analyze ${D}/lammps_huge_tilt.data)
+granular_cli_fails("LAMMPS file with a duplicate atom id is refused" "appears twice" analyze ${D}/lammps_duplicate_id.data)
+granular_cli_fails("a box far too large for its grains is refused" "not a pack" analyze ${D}/lammps_dilute.data)
+granular_cli_fails("a squeezed cell is refused" "beyond any packing" analyze ${D}/lammps_squeezed.data)
+granular_cli_fails("coincident grains are refused" "overlap by 1 a" analyze ${D}/lammps_coincident.data)
+granular_cli_fails("a time step that blows up the shear is an error naming dt" "blow-up at step.*dt = 0.05 is too large"
+                   shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 0.01 --strain 0.5 --dt 0.05)
+granular_cli_fails("a shear too short for error bars is refused" "at least 20 are needed"
+                   shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 0.01 --strain 0.001)
+granular_cli_fails("an inertial number beyond 1 is refused" "--I must be in"
+                   shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 1e6)
+granular_cli_fails("a huge zeta is refused, not integrated for ever" "zeta must be in" collide --zeta 1e9)
+granular_cli_fails("more threads than the machine can run are refused" "hardware threads"
+                   shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 0.01 --threads 100000)
+add_test(NAME "granular cli: a CRLF configuration reads as the original"
+         COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DIN=${FIXTURE_DIR}/pack_N64_s4.cfg
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pack_crlf.cfg -P ${CMAKE_CURRENT_SOURCE_DIR}/check_crlf.cmake)
+set_tests_properties("granular cli: a time step that blows up the shear is an error naming dt"
+                     "granular cli: a shear too short for error bars is refused"
+                     "granular cli: an inertial number beyond 1 is refused"
+                     "granular cli: more threads than the machine can run are refused"
+                     "granular cli: a CRLF configuration reads as the original" PROPERTIES FIXTURES_REQUIRED granular_packs)
+slider_cli_fails("a fixed step that does not resolve the motion is refused" "does not resolve the motion"
+                 --profile sine --integrator rk4 --dt 1e300)
+slider_cli_fails("a soft contact too stiff to integrate is refused, not run for ever" "would take"
+                 --profile sine --method soft --stiffness 1e300)
 add_test(NAME "granular cli: prepare, shear, sweep and static print the contract JSON keys"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_granular_sweep.cmake)
