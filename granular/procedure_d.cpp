@@ -171,7 +171,8 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   if (!samples.empty() && static_cast<long>(samples.size()) != (e.steps() - step0) / every + 1)
     throw std::runtime_error("checkpoint: its " + std::to_string(samples.size()) + " samples do not match " +
                              std::to_string(e.steps() - step0) + " steps at this --I and --sample-strain " +
-                             "(resume with the options the run was started with)");
+                             "(resume with the options the run was started with; with those, the configuration and its "
+                             ".samples come from different checkpoints: a write interrupted between the two files)");
   const long ck_every =
       o.checkpoint_strain > 0 ? every * std::max<long>(1, std::lround(o.checkpoint_strain / (o.I * dt) / every)) : 0;
   // profiles and p(f) of the samples taken in this invocation (a resumed run starts them anew):

@@ -196,13 +196,19 @@ for I in (1e-3, 0.1, 0.32):
 p("")
 p("Cost of each run (wall s, one core): " + ", ".join(f"{r['_kappa']}/s{r['_seed']}/I{r['_I']:g}{('/' + r['_tag']) if r['_tag'] else ''}: {r['wall_s']:.0f}" for r in runs))
 text = "\n".join(out)
+doc = os.path.join(here, "docs", "validation.md")
+body = open(doc).read()
+a, b = "<!-- cell_summary.py begin -->", "<!-- cell_summary.py end -->"
+new_body = body[: body.index(a) + len(a)] + "\n" + text.split("\n", 1)[1].strip() + "\n" + body[body.index(b):]
+if "--check" in sys.argv:
+    # the docs check (ctest label docs): the generated block must be what the committed data give
+    if new_body != body:
+        sys.exit("docs/validation.md: the cell_summary.py block is out of date with docs/data/cell "
+                 "(run scripts/cell_summary.py --update)")
+    print("docs/validation.md: the cell_summary.py block matches the data")
+    sys.exit(0)
 if "--update" in sys.argv:
     # docs/data/cell/summary.md, and the block between the markers of docs/validation.md
     open(os.path.join(d, "summary.md"), "w").write(text + "\n")
-    doc = os.path.join(here, "docs", "validation.md")
-    body = open(doc).read()
-    a, b = "<!-- cell_summary.py begin -->", "<!-- cell_summary.py end -->"
-    if a in body and b in body:
-        body = body[: body.index(a) + len(a)] + "\n" + text.split("\n", 1)[1].strip() + "\n" + body[body.index(b):]
-        open(doc, "w").write(body)
+    open(doc, "w").write(new_body)
 print(text)

@@ -113,14 +113,19 @@ def main():
         out.append("")
         out += table(runs, fails, table4, label)
     text = "\n".join(out) + "\n"
+    doc = os.path.join(here, "docs", "validation.md")
+    body = open(doc).read()
+    a, b = "<!-- static_calibration.py begin -->", "<!-- static_calibration.py end -->"
+    new_body = body[: body.index(a) + len(a)] + "\n```\n" + text + "```\n" + body[body.index(b):]
+    if "--check" in sys.argv:  # the docs check (ctest label docs)
+        if new_body != body:
+            sys.exit("docs/validation.md: the static_calibration.py block is out of date with " + os.path.relpath(d, here) +
+                     " (run scripts/static_calibration.py " + os.path.relpath(d, here) + " --update)")
+        print("docs/validation.md: the static_calibration.py block matches the data")
+        return
     open(os.path.join(d, "calibration.txt"), "w").write(text)
     if "--update" in sys.argv:
-        doc = os.path.join(here, "docs", "validation.md")
-        body = open(doc).read()
-        a, b = "<!-- static_calibration.py begin -->", "<!-- static_calibration.py end -->"
-        if a in body and b in body:
-            body = body[: body.index(a) + len(a)] + "\n```\n" + text + "```\n" + body[body.index(b):]
-            open(doc, "w").write(body)
+        open(doc, "w").write(new_body)
     print(text, end="")
 
 

@@ -135,3 +135,14 @@ target_link_libraries(slider_bench PRIVATE slider_model)
 granular_cli_fails("a sigma_22 control failure is an error" "sigma_22 control failed"
                    shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 0.2 --strain 1 --cell-law first-order --relax-time 1000)
 set_tests_properties("granular cli: a sigma_22 control failure is an error" PROPERTIES FIXTURES_REQUIRED granular_packs)
+
+# The docs check (label docs): the generated blocks of docs/validation.md are what the committed
+# data give (scripts/*.py --check; regenerate with --update).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME "docs: the sigma_22-law verdicts in validation.md are up to date with docs/data/cell"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/cell_summary.py ${CMAKE_SOURCE_DIR}/docs/data/cell --check)
+add_test(NAME "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/static_calibration.py ${CMAKE_SOURCE_DIR}/docs/data/static_creep --check)
+set_tests_properties("docs: the sigma_22-law verdicts in validation.md are up to date with docs/data/cell"
+                     "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
+                     PROPERTIES LABELS docs)
