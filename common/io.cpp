@@ -16,6 +16,18 @@
 
 namespace fl {
 
+namespace {
+// The last step of every atomic write: the finished temporary replaces path, or is removed and the
+// failure names the path and the system's reason.
+void commit_temporary(const std::string& tmp, const std::string& path) {
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename the finished file onto '" + path + "': " + why);
+  }
+}
+}  // namespace
+
 void check_writable(const std::string& path, const std::string& what) {
   namespace fs = std::filesystem;
   if (path.empty()) throw std::invalid_argument(what + ": empty file name");
@@ -77,11 +89,7 @@ void CsvWriter::close() {
     std::remove(tmp_.c_str());
     throw std::runtime_error("error writing '" + path_ + "' (disk full?)");
   }
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp_.c_str());
-    throw std::runtime_error("cannot rename the finished table onto '" + path_ + "': " + why);
-  }
+  commit_temporary(tmp_, path_);
 }
 
 void write_file_atomic(const std::string& path, const std::string& text) {
@@ -99,11 +107,7 @@ void write_file_atomic(const std::string& path, const std::string& text) {
       throw std::runtime_error("error writing '" + path + "' (disk full?)");
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename onto '" + path + "': " + why);
-  }
+  commit_temporary(tmp, path);
 }
 
 std::string json_text(const json& j) {
