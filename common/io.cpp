@@ -41,6 +41,12 @@ void check_writable(const std::string& path, const std::string& what) {
     throw std::invalid_argument(what + " '" + path + "': the directory '" + dir.string() + "' is not writable");
 }
 
+std::string hex_float(double x) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%a", x);
+  return b;
+}
+
 std::string temporary_name(const std::string& path) {
   static std::atomic<unsigned long> counter{0};
   return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);

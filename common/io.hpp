@@ -48,6 +48,8 @@ void check_writable(const std::string& path, const std::string& what);
 // file never share a temporary).
 std::string temporary_name(const std::string& path);
 
+// A double as a C99 hex float ("%a"): exact, for restart files.
+std::string hex_float(double x);
 // Write text atomically: a temporary_name, then rename (throws std::runtime_error with the path and
 // the system's reason on failure; the temporary is removed).
 void write_file_atomic(const std::string& path, const std::string& text);

@@ -12,11 +12,7 @@
 namespace fl::granular {
 
 namespace {
-std::string hex(double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%a", x);
-  return b;
-}
+std::string hex(double x) { return hex_float(x); }
 double parse_num(const std::string& tok, const std::string& path, int line) {
   char* end = nullptr;
   const double v = std::strtod(tok.c_str(), &end);

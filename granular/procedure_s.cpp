@@ -25,24 +25,18 @@ TauRecord record(const Engine& e, const std::vector<Engine::ContactRecord>& cs, 
           max_strain, equilibrium};
 }
 
-std::string hexf(double x) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%a", x);
-  return b;
-}
-
 // The options a resumed staircase must share with the run that wrote the checkpoint, as text.
 std::vector<std::pair<std::string, std::string>> fingerprint(const StaticOptions& o, double dt) {
-  return {{"--method", to_string(o.method)},          {"--tau-step", hexf(o.tau_step)},
+  return {{"--method", to_string(o.method)},          {"--tau-step", hex_float(o.tau_step)},
           {"--budget", std::to_string(o.step_budget)},
-          {"--fail-strain", hexf(o.fail_strain)},     {"--force-tol", hexf(o.tol.force)},
-          {"--stress-tol", hexf(o.tol.stress)},       {"--kinetic-tol", hexf(o.tol.kinetic)},
-          {"--relax-time", hexf(o.relax_time)},       {"--max-rate", hexf(o.max_rate)},
-          {"--cell-law", to_string(o.cell_law)},      {"--cell-mass", hexf(o.cell_mass)},
-          {"--cell-damping", hexf(o.cell_damping)},   {"--shear-law", to_string(o.shear_law)},
-          {"--creep-rate", hexf(o.creep_rate)},       {"--creep-stress", hexf(o.creep_stress)},
+          {"--fail-strain", hex_float(o.fail_strain)},     {"--force-tol", hex_float(o.tol.force)},
+          {"--stress-tol", hex_float(o.tol.stress)},       {"--kinetic-tol", hex_float(o.tol.kinetic)},
+          {"--relax-time", hex_float(o.relax_time)},       {"--max-rate", hex_float(o.max_rate)},
+          {"--cell-law", to_string(o.cell_law)},      {"--cell-mass", hex_float(o.cell_mass)},
+          {"--cell-damping", hex_float(o.cell_damping)},   {"--shear-law", to_string(o.shear_law)},
+          {"--creep-rate", hex_float(o.creep_rate)},       {"--creep-stress", hex_float(o.creep_stress)},
           {"--check-interval", std::to_string(o.check_interval)}, {"--bond-order", o.bond_order ? "1" : "0"},
-          {"--dt", hexf(dt)}};
+          {"--dt", hex_float(dt)}};
 }
 
 constexpr double TauRecord::*kRecordFields[] = {
@@ -56,14 +50,14 @@ void write_static_checkpoint(const std::string& path, const Engine& e, unsigned 
   std::ostringstream t;
   t << "# frictionless static checkpoint v1\nconfig_steps " << e.steps() << "\n";
   for (const auto& [k, v] : fingerprint(o, e.options().dt)) t << "option " << k << " " << v << "\n";
-  t << "next_k " << ck.next_k << "\nstep0 " << ck.step0 << "\ngamma0 " << hexf(ck.gamma0) << "\nphi_iso "
-    << hexf(ck.phi_iso) << "\nwall_s " << hexf(ck.wall_s) << "\n";
+  t << "next_k " << ck.next_k << "\nstep0 " << ck.step0 << "\ngamma0 " << hex_float(ck.gamma0) << "\nphi_iso "
+    << hex_float(ck.phi_iso) << "\nwall_s " << hex_float(ck.wall_s) << "\n";
   if (ck.has_bond_order)
-    t << "bond_tau0 " << hexf(ck.bond_tau0.mean_Q4) << " " << hexf(ck.bond_tau0.mean_Q6) << " "
-      << hexf(ck.bond_tau0.fcc_fraction) << " " << hexf(ck.bond_tau0.hcp_fraction) << "\n";
+    t << "bond_tau0 " << hex_float(ck.bond_tau0.mean_Q4) << " " << hex_float(ck.bond_tau0.mean_Q6) << " "
+      << hex_float(ck.bond_tau0.fcc_fraction) << " " << hex_float(ck.bond_tau0.hcp_fraction) << "\n";
   for (const auto& r : ck.records) {
     t << "record " << r.steps;
-    for (auto f : kRecordFields) t << " " << hexf(r.*f);
+    for (auto f : kRecordFields) t << " " << hex_float(r.*f);
     t << "\n";
   }
   t << "end\n";
