@@ -1,3 +1,4 @@
+#include <Eigen/Sparse>
 #include "profile.hpp"
 
 #include <algorithm>
@@ -133,35 +134,29 @@ public:
     for (auto& xi : x) xi -= x0_;
     // mean height (of the spline, by Simpson on the data as a good approximation) removed below
     xs_ = x; ys_ = y;
-    // periodic spline second derivatives M_i: solve cyclic tridiagonal system (Sherman-Morrison-free
-    // dense Gauss elimination is fine for tables of modest size)
+    // periodic spline second derivatives M_i: a cyclic tridiagonal, symmetric positive definite
+    // system, solved sparse (Eigen's LDLT: O(n), where a dense solve was O(n^3) - 18 s at 4001 points)
     std::vector<double> hgt(n);
     for (std::size_t i = 0; i < n; ++i) hgt[i] = x[i + 1] - x[i];
-    std::vector<std::vector<double>> A(n, std::vector<double>(n, 0.0));
-    std::vector<double> b(n);
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(3 * n);
+    Eigen::VectorXd b(n);
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t im = (i + n - 1) % n;
       const double hm = hgt[im], hp = hgt[i];
-      A[i][im] += hm / 6; A[i][i] += (hm + hp) / 3; A[i][(i + 1) % n] += hp / 6;
-      b[i] = (y[i + 1] - y[i]) / hp - (y[i] - y[im]) / hm;
+      const int r = static_cast<int>(i);
+      t.emplace_back(r, static_cast<int>(im), hm / 6);
+      t.emplace_back(r, r, (hm + hp) / 3);
+      t.emplace_back(r, static_cast<int>((i + 1) % n), hp / 6);
+      b[r] = (y[i + 1] - y[i]) / hp - (y[i] - y[im]) / hm;
     }
-    // Gaussian elimination with partial pivoting
-    for (std::size_t c = 0; c < n; ++c) {
-      std::size_t p = c;
-      for (std::size_t r = c + 1; r < n; ++r) if (std::abs(A[r][c]) > std::abs(A[p][c])) p = r;
-      std::swap(A[c], A[p]); std::swap(b[c], b[p]);
-      for (std::size_t r = c + 1; r < n; ++r) {
-        const double f = A[r][c] / A[c][c];
-        for (std::size_t k = c; k < n; ++k) A[r][k] -= f * A[c][k];
-        b[r] -= f * b[c];
-      }
-    }
+    Eigen::SparseMatrix<double> A(static_cast<int>(n), static_cast<int>(n));
+    A.setFromTriplets(t.begin(), t.end());  // duplicates (n <= 2) are summed
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+    if (ldlt.info() != Eigen::Success) throw std::invalid_argument("table profile: the spline system is singular");
+    const Eigen::VectorXd m = ldlt.solve(b);
     M_.assign(n + 1, 0.0);
-    for (std::size_t c = n; c-- > 0;) {
-      double s = b[c];
-      for (std::size_t k = c + 1; k < n; ++k) s -= A[c][k] * M_[k];
-      M_[c] = s / A[c][c];
-    }
+    for (std::size_t i = 0; i < n; ++i) M_[i] = m[static_cast<int>(i)];
     M_[n] = M_[0];
     // mean (exact integral of the spline) and peak-to-peak
     double integral = 0;
