@@ -39,8 +39,16 @@ json size_table(const std::vector<StaticResult>& res, bool skip_ordered, json& f
 }
 
 int run_static(StaticArgs& a) {
-  if (!a.out.empty() && a.from.size() + (a.resume.empty() ? 0 : 1) != 1)
-    throw std::invalid_argument("--out needs exactly one run (one --from, or --resume)");
+  if (!a.resume.empty()) {
+    if (!a.from.empty()) throw std::invalid_argument("--resume continues a checkpoint: give no --from");
+    if (a.so.checkpoint.empty()) a.so.checkpoint = a.resume;  // keep checkpointing into the same file
+    a.from = {a.resume};
+  }
+  if (a.from.empty()) throw std::invalid_argument("--from (a procedure-O configuration) or --resume (a checkpoint) is required");
+  if (a.from.size() != 1) {
+    if (!a.out.empty()) throw std::invalid_argument("--out needs exactly one run (one --from, or --resume)");
+    if (!a.so.checkpoint.empty()) throw std::invalid_argument("--checkpoint needs exactly one run (one --from, or --resume)");
+  }
   if (!a.out.empty()) check_writable(a.out, "--out");
   if (!a.table.empty()) check_writable(a.table, "--table");
   if (!a.out_dir.empty()) check_writable(a.out_dir + "/x.tau_max.cfg", "--out-dir");
@@ -51,27 +59,17 @@ int run_static(StaticArgs& a) {
   a.so.shear_law = parse_shear_law(a.shear_law);
   a.so.method = parse_static_method(a.method);
   check_static_options(a.so);
-  if (!a.so.checkpoint.empty() && a.from.size() + (a.resume.empty() ? 0 : 1) != 1)
-    throw std::invalid_argument("--checkpoint needs exactly one run (one --from, or --resume)");
-  if (!a.resume.empty()) {
-    if (!a.from.empty()) throw std::invalid_argument("--resume continues a checkpoint: give no --from");
-    if (a.so.checkpoint.empty()) a.so.checkpoint = a.resume;  // keep checkpointing into the same file
-    a.from = {a.resume};
-  }
-  if (a.from.empty()) throw std::invalid_argument("--from (a procedure-O configuration) or --resume (a checkpoint) is required");
   if (!a.so.checkpoint.empty()) check_writable(a.so.checkpoint, "--checkpoint");
   std::vector<Configuration> cfgs;
   for (const auto& f : a.from) cfgs.push_back(load_configuration(f, a.material.contact()));
-  std::optional<StaticCheckpoint> ck;
-  if (!a.resume.empty()) {
-    const double dt = a.dt > 0 ? a.dt : default_dt(cfgs[0].contact);
-    ck = read_static_checkpoint(a.resume, a.so, cfgs[0].steps, dt);
-  }
   std::vector<StaticResult> res(cfgs.size());
   parallel_jobs(
       cfgs.size(), a.jobs,
       [&](std::size_t i) {
         auto e = continue_engine(cfgs[i], a.dt, static_cast<int>(a.threads));
+        // a resumed run: its records, checked against these options and the engine's own dt
+        std::optional<StaticCheckpoint> ck;
+        if (!a.resume.empty()) ck = read_static_checkpoint(a.resume, a.so, cfgs[i].steps, e->options().dt);
         const auto print = progress_printer();
         res[i] = procedure_s(*e, a.so, cfgs[i].seed, [&](const StaticProgress& p) { print(progress_line(p)); },
                              ck ? &*ck : nullptr);
