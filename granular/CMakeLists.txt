@@ -1,7 +1,7 @@
 # OpenMP is optional: without it the engine runs one thread and refuses --threads > 1.
 find_package(OpenMP COMPONENTS CXX)
 find_package(toml11 REQUIRED)
-add_library(granular_engine STATIC hertz_contact.cpp neighbor_list.cpp engine.cpp analysis.cpp configuration.cpp
+add_library(granular_engine STATIC hertz_contact.cpp neighbor_list.cpp simd_target.cpp pair_forces.cpp grain_kernels.cpp engine.cpp analysis.cpp configuration.cpp
   procedure_o.cpp procedure_d.cpp procedure_s.cpp scene.cpp ensemble.cpp)
 target_include_directories(granular_engine PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granular_engine PUBLIC frictionless_common toml11::toml11)
@@ -9,6 +9,8 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(granular_engine PUBLIC OpenMP::OpenMP_CXX)
 endif()
 target_compile_options(granular_engine PRIVATE $<$<CONFIG:Release>:-O3>)
+# the vectorised force loop: sqrt without errno (so it vectorises), omp simd even without OpenMP
+set_source_files_properties(pair_forces.cpp grain_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fopenmp-simd;-Wno-psabi")
 set_source_files_properties(scene.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 
 add_executable(granular main.cpp cli/registry.cpp cli/report.cpp cli/prepare.cpp cli/collide.cpp

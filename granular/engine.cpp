@@ -1,5 +1,6 @@
 #include "engine.hpp"
 
+#include <cstdint>
 #include <thread>
 
 #include <algorithm>
@@ -11,9 +12,29 @@
 #endif
 
 #include "cell_law.hpp"
+#include "grain_kernels.hpp"
 #include "common/velocity_verlet.hpp"
 
 namespace fl::granular {
+
+namespace {
+int thread_index() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+// this thread's share [i0, i1) of n grains in a parallel region (static, contiguous)
+std::pair<long, long> thread_range(long n) {
+#ifdef _OPENMP
+  const long t = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+  const long t = 0, nt = 1;
+#endif
+  return {n * t / nt, n * (t + 1) / nt};
+}
+}  // namespace
 
 Engine::Engine(const HertzContact& contact, const LeesEdwardsCell& cell, std::vector<Vec3> s, std::vector<Vec3> u,
                const CellControl& control, const EngineOptions& opt)
@@ -48,12 +69,23 @@ Engine::Engine(const Model& model, State state) : model_(model), st_(std::move(s
   const std::size_t n = st_.s.size();
   ws_.upred = st_.u;
   ws_.disp.assign(n, {0, 0, 0});
+  ws_.rows_store.assign(8 * n + 8, 0.0);
+  ws_.rows = ws_.rows_store.data();
+  ws_.rows += (8 - (reinterpret_cast<std::uintptr_t>(ws_.rows) / sizeof(double)) % 8) % 8;  // 64-byte aligned
   if (opt.threads > 1) ws_.foreign.assign(opt.threads, {});
   const bool exact = st_.has_dynamics && st_.f.size() == n;
   if (!exact) {
     for (int k = 0; k < 3; ++k) st_.erate[k] = st_.control.stress_axis[k] ? 0.0 : st_.control.rate_axis[k];
     st_.gdot = st_.control.stress_shear ? 0.0 : st_.control.shear_rate;
   }
+  // The force loop and the list builder take the minimum image of |ds| < 1.5 without rounding calls:
+  // positions far outside the cell (an unwrapped input file) are wrapped first. Positions within
+  // 0.25 of it (a checkpoint written between two wraps) are left as they are: a restart stays exact.
+  for (const Vec3& p : st_.s)
+    if (!(p.x >= -0.25 && p.x < 1.25 && p.y >= -0.25 && p.y < 1.25 && p.z >= -0.25 && p.z < 1.25)) {
+      wrap_positions();
+      break;
+    }
   rebuild();
   if (exact) {
     // the forces of the last step (evaluated with the predicted velocities): exact continuation
@@ -170,56 +202,6 @@ void Engine::advance_cell(double dt) {
   }
 }
 
-namespace {
-// Hertz + viscous forces over the half list for grains [i0, i1) (paper Eqs. 1-2, contact_kernel.hpp);
-// accumulates forces into fo, sum F d n (x) n into S[0..5] (xx yy zz xy xz yz) and the number of
-// overlapping pairs into S[6]. Templated on the features the scene uses, so that an undamped or
-// unclamped run pays nothing for them. Forces on grains j >= jsplit (another thread's range) are
-// appended to `foreign` instead.
-template <bool Damping, bool Clamp>
-void pair_forces(const Vec3* __restrict s, const Vec3* __restrict u, Vec3* __restrict fo, std::vector<ForeignForce>* foreign,
-                 int jsplit, const std::size_t* __restrict start, const int* __restrict nb, int i0, int i1,
-                 const CellFrame& P, const ContactCoeffs& K, double* __restrict S) {
-  double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, ncont = 0;
-  for (int i = i0; i < i1; ++i) {
-    const Vec3 si = s[i];
-    const Vec3 ui = u[i];
-    double fix = 0, fiy = 0, fiz = 0;
-    const std::size_t k1 = start[i + 1];
-    for (std::size_t k = start[i]; k < k1; ++k) {
-      const int j = nb[k];
-      PairContact c;
-      if (!pair_contact<Damping, Clamp>(si, s[j], ui, u[j], P, K, c)) continue;
-      ncont += 1;
-      const double F = c.F;
-      const double fx = F * c.nx, fy = F * c.ny, fz = F * c.nz;
-      fix -= fx; fiy -= fy; fiz -= fz;
-      if (j < jsplit) {
-        fo[j].x += fx; fo[j].y += fy; fo[j].z += fz;
-      } else {
-        foreign->push_back({j, fx, fy, fz});
-      }
-      const double Fd = F * c.d;
-      sxx += Fd * c.nx * c.nx; syy += Fd * c.ny * c.ny; szz += Fd * c.nz * c.nz;
-      sxy += Fd * c.nx * c.ny; sxz += Fd * c.nx * c.nz; syz += Fd * c.ny * c.nz;
-    }
-    fo[i].x += fix; fo[i].y += fiy; fo[i].z += fiz;
-  }
-  S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz; S[6] += ncont;
-}
-
-void pair_forces_dispatch(bool damping, bool clamp, const Vec3* s, const Vec3* u, Vec3* fo,
-                          std::vector<ForeignForce>* foreign, int jsplit, const std::size_t* start, const int* nb,
-                          int i0, int i1, const CellFrame& P, const ContactCoeffs& K, double* S) {
-  if (damping) {
-    if (clamp) pair_forces<true, true>(s, u, fo, foreign, jsplit, start, nb, i0, i1, P, K, S);
-    else pair_forces<true, false>(s, u, fo, foreign, jsplit, start, nb, i0, i1, P, K, S);
-  } else {
-    if (clamp) pair_forces<false, true>(s, u, fo, foreign, jsplit, start, nb, i0, i1, P, K, S);
-    else pair_forces<false, false>(s, u, fo, foreign, jsplit, start, nb, i0, i1, P, K, S);
-  }
-}
-}  // namespace
 
 void Engine::compute_forces(const std::vector<Vec3>& uu) {
   const int n = static_cast<int>(st_.s.size());
@@ -228,6 +210,18 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
   const CellFrame P = frame();
   const bool clamp = model_.contact.clamp;
   const bool damping = k_.cv != 0.0;
+  const PairKernel kernel = model_.options.kernel;
+  const int* pi = ws_.nl.owners().data();
+  // one block (64 entries) of slack per buffer: the vectorised stage writes whole blocks
+  if (ws_.fbuf.size() < 6 * (nb.size() + 64)) ws_.fbuf.resize(6 * (nb.size() + nb.size() / 8 + 64));
+  const std::size_t stride = ws_.fbuf.size() / 6;
+  double* fbx = ws_.fbuf.data();
+  const double* rows = nullptr;
+  if (kernel == PairKernel::Simd) {
+    if (&uu != &ws_.upred || !ws_.rows_fresh) pack_rows(uu);  // else kick_drift packed them
+    rows = ws_.rows;
+  }
+  ws_.rows_fresh = false;
   std::vector<Vec3>& f = st_.f;
   double S[7] = {0, 0, 0, 0, 0, 0, 0};
   const int nt = model_.options.threads;
@@ -251,8 +245,8 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
       mine.clear();
       std::fill(f.begin() + b[t], f.begin() + b[t + 1], Vec3{0, 0, 0});
 #pragma omp barrier
-      pair_forces_dispatch(damping, clamp, st_.s.data(), uu.data(), f.data(), &mine, b[t + 1], start.data(),
-                           nb.data(), b[t], b[t + 1], P, k_, Sl[t].data());
+      pair_forces(kernel, {st_.s.data(), uu.data(), f.data(), start.data(), nb.data(), pi, rows, fbx, fbx + stride, fbx + 2 * stride, stride, b[t], b[t + 1], b[t + 1], &mine,
+                           P, k_, damping, clamp}, Sl[t].data());
 #pragma omp barrier
       for (int q = 0; q < t; ++q)
         for (const ForeignForce& ff : ws_.foreign[q])
@@ -264,11 +258,19 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
 #endif
   {
     std::fill(f.begin(), f.end(), Vec3{0, 0, 0});
-    pair_forces_dispatch(damping, clamp, st_.s.data(), uu.data(), f.data(), nullptr, n, start.data(), nb.data(), 0, n,
-                         P, k_, S);
+    pair_forces(kernel, {st_.s.data(), uu.data(), f.data(), start.data(), nb.data(), pi, rows, fbx, fbx + stride, fbx + 2 * stride, stride, 0, n, n, nullptr, P, k_, damping, clamp},
+                S);
   }
   ws_.contact_stress_sum << S[0], S[3], S[4], S[3], S[1], S[5], S[4], S[5], S[2];
   ws_.overlapping_pairs = static_cast<long>(S[6]);
+}
+
+// packed rows {s, 0, u, 0}: one aligned 64-byte line per grain for the vectorised gather
+void Engine::pack_rows(const std::vector<Vec3>& uu) {
+  double* r = ws_.rows;
+  for (std::size_t i = 0; i < st_.s.size(); ++i, r += 8) {
+    r[0] = st_.s[i].x; r[1] = st_.s[i].y; r[2] = st_.s[i].z; r[4] = uu[i].x; r[5] = uu[i].y; r[6] = uu[i].z;
+  }
 }
 
 // m a = F - m G u (SLLOD) from the current forces and peculiar velocities, outside the step's
@@ -335,7 +337,6 @@ void Engine::canonical_bookkeeping() {
 // then the grains: half kick (u -> u_half), velocity predictor for the dashpots, drift with h^{-1}
 // at mid-step, displacement since the list build.
 void Engine::kick_drift(double dt) {
-  const double hdt = 0.5 * dt;
   const CellControl& ctl = st_.control;
   if (ctl.law == CellLaw::Inertial) {
     // first half kick of the cell's controlled degrees of freedom: the drift uses the half-step rate
@@ -350,62 +351,54 @@ void Engine::kick_drift(double dt) {
   const double L1m = 0.5 * (c0.L1 + c.L1), L2m = 0.5 * (c0.L2 + c.L2), L3m = 0.5 * (c0.L3 + c.L3);
   // mid-step tilt in the (possibly flipped) current scaled frame: the old tilt seen in the new frame
   const double tilt_mid = 0.5 * (c0.tilt - (c.flips - c0.flips) * c0.L1 + c.tilt);
-  const double iL1 = 1.0 / L1m, iL2 = 1.0 / L2m, iL3 = 1.0 / L3m;
-  double dmax2 = 0;
+  const DriftStage stage{st_.u.data(), st_.s.data(), st_.a.data(), ws_.upred.data(), ws_.disp.data(),
+                         model_.options.kernel == PairKernel::Simd ? ws_.rows : nullptr,
+                         dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid};
   const long nn = static_cast<long>(st_.s.size());
-  Vec3* __restrict u = st_.u.data();
-  Vec3* __restrict s = st_.s.data();
-  const Vec3* __restrict a = st_.a.data();
-  Vec3* __restrict up = ws_.upred.data();
-  Vec3* __restrict disp = ws_.disp.data();
-#pragma omp parallel for num_threads(model_.options.threads) schedule(static) reduction(max : dmax2) if (model_.options.threads > 1)
-  for (long i = 0; i < nn; ++i) {
-    Vec3& v = u[i];
-    v.x += hdt * a[i].x; v.y += hdt * a[i].y; v.z += hdt * a[i].z;
-    up[i] = {v.x + hdt * a[i].x, v.y + hdt * a[i].y, v.z + hdt * a[i].z};
-    const double sy = v.y * iL2;
-    s[i].x += dt * (v.x - tilt_mid * sy) * iL1;
-    s[i].y += dt * sy;
-    s[i].z += dt * v.z * iL3;
-    Vec3& d = disp[i];
-    d.x += dt * v.x; d.y += dt * v.y; d.z += dt * v.z;
-    dmax2 = std::max(dmax2, d.x * d.x + d.y * d.y + d.z * d.z);
+  double dmax2 = 0;
+  const int nt = model_.options.threads;
+  if (nt == 1) {
+    dmax2 = granular::kick_drift(stage, 0, nn);
+  } else {
+#pragma omp parallel num_threads(nt) reduction(max : dmax2)
+    {
+      const auto [i0, i1] = thread_range(nn);
+      dmax2 = granular::kick_drift(stage, i0, i1);
+    }
   }
   ws_.dmax2 = dmax2;
+  ws_.rows_fresh = stage.rows != nullptr;
 }
 
 // Stage 2: neighbours (rebuilt when the skin may be crossed, or after a flip), contact forces
 // with the predicted velocities.
 void Engine::contact_forces() {
-  if (ws_.flipped) { wrap_positions(); rebuild(); } else maybe_rebuild(ws_.dmax2);
+  if (ws_.flipped) { wrap_positions(); rebuild(); ws_.rows_fresh = false; } else maybe_rebuild(ws_.dmax2);
   compute_forces(ws_.upred);
 }
 
 // Stage 3: second half kick, m u' = F - m G u (with the predicted velocity), accelerations for the
 // next step, and the stress of the step when a control needs it.
 void Engine::kick_and_measure(double dt) {
-  const double hdt = 0.5 * dt;
   const double e1 = st_.erate[0], e2 = st_.erate[1], e3 = st_.erate[2], gd = st_.gdot;
   const bool stress_now = need_stress();
+  const KickStage stage{ws_.upred.data(), st_.f.data(), st_.u.data(), st_.a.data(), dt, e1, e2, e3, gd};
   const long nn = static_cast<long>(st_.s.size());
-  const Vec3* __restrict up = ws_.upred.data();
-  const Vec3* __restrict f = st_.f.data();
-  Vec3* __restrict u = st_.u.data();
-  Vec3* __restrict a = st_.a.data();
-  double kxx = 0, kyy = 0, kzz = 0, kxy = 0, kxz = 0, kyz = 0;
-#pragma omp parallel for num_threads(model_.options.threads) schedule(static) reduction(+ : kxx, kyy, kzz, kxy, kxz, kyz) if (model_.options.threads > 1)
-  for (long i = 0; i < nn; ++i) {
-    const Vec3& p = up[i];
-    Vec3& v = u[i];
-    v.x += hdt * (f[i].x - (e1 * p.x + gd * p.y));
-    v.y += hdt * (f[i].y - e2 * p.y);
-    v.z += hdt * (f[i].z - e3 * p.z);
-    a[i] = {f[i].x - (e1 * v.x + gd * v.y), f[i].y - e2 * v.y, f[i].z - e3 * v.z};
-    if (stress_now) {
-      kxx += v.x * v.x; kyy += v.y * v.y; kzz += v.z * v.z;
-      kxy += v.x * v.y; kxz += v.x * v.z; kyz += v.y * v.z;
+  double k6[6] = {0, 0, 0, 0, 0, 0};
+  const int nt = model_.options.threads;
+  if (nt == 1) {
+    granular::kick(stage, 0, nn, stress_now ? k6 : nullptr);
+  } else {
+    std::vector<std::array<double, 6>> kt(nt, std::array<double, 6>{0, 0, 0, 0, 0, 0});
+#pragma omp parallel num_threads(nt)
+    {
+      const auto [i0, i1] = thread_range(nn);
+      granular::kick(stage, i0, i1, stress_now ? kt[thread_index()].data() : nullptr);
     }
+    for (int t = 0; t < nt; ++t)
+      for (int q = 0; q < 6; ++q) k6[q] += kt[t][q];
   }
+  const double kxx = k6[0], kyy = k6[1], kzz = k6[2], kxy = k6[3], kxz = k6[4], kyz = k6[5];
   if (stress_now) {
     Mat3 K;
     K << kxx, kxy, kxz, kxy, kyy, kyz, kxz, kyz, kzz;

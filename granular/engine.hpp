@@ -28,11 +28,10 @@
 
 #include "contact_kernel.hpp"
 #include "neighbor_list.hpp"
+#include "pair_forces.hpp"
 #include "state.hpp"
 
 namespace fl::granular {
-
-struct ForeignForce { int j; double fx, fy, fz; };  // a force on another thread's grain
 
 class Engine {
 public:
@@ -110,6 +109,10 @@ private:
     NeighborList nl;
     LeesEdwardsCell cell_at_build;
     std::vector<Vec3> upred, disp;                 // predicted velocities, displacement since the list build
+    std::vector<double> fbuf;                      // per-entry forces and separations of the vectorised force loop (6 blocks)
+    std::vector<double> rows_store;                // its packed grain rows (pair_forces.hpp) ...
+    double* rows = nullptr;                        // ... 64-byte aligned in rows_store
+    bool rows_fresh = false;                       // kick_drift packed them with this step's s, u_pred
     std::vector<std::vector<ForeignForce>> foreign;  // per thread
     Mat3 contact_stress_sum = Mat3::Zero();        // sum F d n n of the last force evaluation
     long overlapping_pairs = 0;
@@ -130,6 +133,7 @@ private:
   void control_cell();
   void compute_forces(const std::vector<Vec3>& u_for_damping);
   void accelerations_from_forces();
+  void pack_rows(const std::vector<Vec3>& u_for_damping);
   void advance_cell(double dt);
   void maybe_rebuild(double max_disp2);
   void rebuild();

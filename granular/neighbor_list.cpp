@@ -18,7 +18,15 @@ void NeighborList::build_brute(const std::vector<Vec3>& s, const LeesEdwardsCell
     }
   }
   start_[n] = j_.size();
+  fill_owners();
   ++builds_;
+}
+
+void NeighborList::fill_owners() {
+  const std::size_t n = start_.size() - 1;
+  i_.resize(j_.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = start_[i]; k < start_[i + 1]; ++k) i_[k] = static_cast<int>(i);
 }
 
 void NeighborList::build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double rc) {
@@ -44,8 +52,10 @@ void NeighborList::build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell
   j_.clear();
   j_.reserve(static_cast<std::size_t>(n) * 8);
   const double rc2 = rc * rc;
+  const double L1 = cell.L1, L2 = cell.L2, L3 = cell.L3, tilt = cell.tilt;
   for (int i = 0; i < n; ++i) {
     start_[i] = j_.size();
+    const Vec3 si = s[i];
     const int b = bin_of_[i];
     const int bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
     for (int dz = -1; dz <= 1; ++dz) {
@@ -56,8 +66,14 @@ void NeighborList::build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell
           const int cx = (bx + dx + nb[0]) % nb[0];
           for (int j = bin_head_[(cz * nb[1] + cy) * nb[0] + cx]; j >= 0; j = bin_next_[j]) {
             if (j <= i) continue;
-            const Vec3 r = cell.min_image({s[j].x - s[i].x, s[j].y - s[i].y, s[j].z - s[i].z});
-            if (r.x * r.x + r.y * r.y + r.z * r.z < rc2) j_.push_back(j);
+            // minimum image without a rounding call, as the force loop: |ds| < 1.5 (positions
+            // wrapped every 500 steps)
+            double dx = s[j].x - si.x, dy = s[j].y - si.y, dz = s[j].z - si.z;
+            dx -= double(dx > 0.5) - double(dx < -0.5);
+            dy -= double(dy > 0.5) - double(dy < -0.5);
+            dz -= double(dz > 0.5) - double(dz < -0.5);
+            const double rx = L1 * dx + tilt * dy, ry = L2 * dy, rz = L3 * dz;
+            if (rx * rx + ry * ry + rz * rz < rc2) j_.push_back(j);
           }
         }
       }
@@ -65,6 +81,7 @@ void NeighborList::build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell
     std::sort(j_.begin() + static_cast<std::ptrdiff_t>(start_[i]), j_.end());
   }
   start_[n] = j_.size();
+  fill_owners();
   ++builds_;
 }
 

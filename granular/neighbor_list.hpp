@@ -19,11 +19,13 @@ public:
   std::size_t pairs() const { return j_.size(); }
   const std::vector<std::size_t>& start() const { return start_; }
   const std::vector<int>& neighbors() const { return j_; }
+  const std::vector<int>& owners() const { return i_; }  // the i of every entry (flattened pair loops)
   long builds() const { return builds_; }
 
 private:
+  void fill_owners();
   std::vector<std::size_t> start_;   // CSR: neighbours of i are j_[start_[i] .. start_[i+1])
-  std::vector<int> j_;
+  std::vector<int> j_, i_;
   std::vector<int> bin_head_, bin_next_, bin_of_;
   long builds_ = 0;
 };

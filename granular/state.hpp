@@ -12,6 +12,7 @@
 
 #include "hertz_contact.hpp"
 #include "lees_edwards_cell.hpp"
+#include "pair_forces.hpp"
 
 namespace fl::granular {
 
@@ -67,6 +68,7 @@ struct EngineOptions {
   double skin = 0.2;   // Verlet skin, in units of a
   int threads = 1;
   long sort_interval = 1000;   // reorder grains along the bins every this many steps (cache locality); 0: never
+  PairKernel kernel = default_pair_kernel();  // force loop (pair_forces.hpp): vectorised, or the scalar reference
 };
 
 struct Model {

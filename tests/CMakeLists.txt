@@ -58,6 +58,12 @@ target_include_directories(test_granular PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CUR
 catch_discover_tests(test_granular TEST_PREFIX "test_granular: " PROPERTIES FIXTURES_REQUIRED granular_packs)
 granular_test_properties(test_granular)
 
+add_executable(test_pair_forces test_pair_forces.cpp $<TARGET_OBJECTS:catch_main>)
+target_link_libraries(test_pair_forces PRIVATE frictionless_common Catch2::Catch2 granular_engine)
+target_include_directories(test_pair_forces PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+catch_discover_tests(test_pair_forces TEST_PREFIX "test_pair_forces: " PROPERTIES FIXTURES_REQUIRED granular_packs)
+granular_test_properties(test_pair_forces)
+
 frictionless_test(test_ensemble test_ensemble.cpp)
 target_link_libraries(test_ensemble PRIVATE granular_engine)
 

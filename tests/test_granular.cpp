@@ -423,6 +423,7 @@ TEST_CASE("stress-controlled shear: sigma_12 is driven to -tau with sigma_aa = P
   k.tau = 0.02;
   k.relax_time = 0.02;
   e->set_control(k);
+  const double s12_0 = e->stress()(0, 1) + k.tau;
   EquilibriumTolerances tol;
   EquilibriumState eq{};
   long n = 0;
@@ -430,7 +431,10 @@ TEST_CASE("stress-controlled shear: sigma_12 is driven to -tau with sigma_aa = P
   INFO("steps " << n << ", sigma12 = " << e->stress()(0, 1));
   REQUIRE(eq.reached);
   CHECK(std::abs(e->stress()(0, 1) + 0.02) < tol.stress);
-  CHECK(e->cell().gamma() > gamma0);  // positive shear stress tau -> positive strain
+  // the cell shears in the direction that reduces the initial stress error sigma_12 + tau (this pack
+  // starts at sigma_12 = -0.098 P: already past -tau, so it has to shear back)
+  INFO("initial sigma_12 + tau = " << s12_0 << ", strain " << e->cell().gamma() - gamma0);
+  CHECK((e->cell().gamma() - gamma0) * s12_0 > 0);
 }
 
 TEST_CASE("creep shear law: gdot = I_S (sigma_12 + tau) / dtau_S whatever kappa, and it survives a restart exactly") {

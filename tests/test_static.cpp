@@ -91,32 +91,47 @@ TEST_CASE("procedure S: a smaller fail strain gives the mu_stat that the larger 
   CHECK(narrow.failed_record.max_strain > g_narrow);
 }
 
-TEST_CASE("FIRE and the damped dynamics find the same equilibria of a pack below its first rearrangement") {
-  // Both end at a minimum of the enthalpy at fixed stress (procedure-O tolerances); while the
-  // contact network does not rearrange the minimum is unique, so the states agree to the
-  // tolerances' precision, and the FIRE state rebuilt independently is an equilibrium.
-  // the seed-1 pack strains by < 5e-4 per increment up to tau = 0.04 (elastic), and first
-  // rearranges at tau = 0.06 (strain 8e-3; `granular static --tau-step 0.02 --table`)
+TEST_CASE("FIRE and the damped dynamics find the same equilibria of a pack loaded elastically from one minimum") {
+  // Both end at a minimum of the enthalpy at fixed stress (procedure-O tolerances). From one
+  // relaxed state (the seed-1 pack's equilibrium at tau = 0.005, found by the dynamics) a load small enough
+  // not to rearrange the contacts has a unique minimum nearby, so the states agree to the
+  // tolerances' precision (|sigma_12 + tau| < 1e-4 P: a strain of ~2e-6 at G ~ 50 P), and the FIRE
+  // state rebuilt independently is an equilibrium. (From the procedure-O pack itself the two
+  // methods relax its residual sigma_12 ~ 0.1 P through slightly different rearrangements: strains
+  // differ by ~3e-5 already at tau = 0, ~2e-4 at tau = 0.04.)
   const Configuration& c = pack(256, 1);
   StaticOptions o;
-  o.tau_step = 0.02;
-  o.tau_limit = 0.04;
-  auto e1 = engine_of(c);
+  o.tau_step = 0.005;
+  o.tau_limit = 0.005;
+  auto e0 = engine_of(c);
+  const Configuration relaxed = procedure_s(*e0, o, 1).at_max;
+  o.tau_limit = 0.01;
+  auto e1 = engine_of(relaxed);
   const StaticResult dyn = procedure_s(*e1, o, 1);
   o.method = StaticMethod::Fire;
-  auto e2 = engine_of(c);
+  auto e2 = engine_of(relaxed);
   const StaticResult fire = procedure_s(*e2, o, 1);
   REQUIRE(dyn.records.size() == 3);
   REQUIRE(fire.records.size() == 3);
+  const double g0 = relaxed.cell.gamma();
+  CHECK(dyn.records[2].gamma - dyn.records[0].gamma > 1e-4);  // the load strains the pack (G ~ 50 P)
   for (std::size_t k = 0; k < 3; ++k) {
-    INFO("tau = " << dyn.records[k].tau);
-    CHECK(std::abs(fire.records[k].phi - dyn.records[k].phi) < 1e-5);
-    CHECK(std::abs(fire.records[k].gamma - dyn.records[k].gamma) < 1e-4);
+    INFO("tau = " << dyn.records[k].tau << ": strain dynamics " << dyn.records[k].gamma - g0 << ", FIRE "
+                  << fire.records[k].gamma - g0);
+    CHECK(std::abs(fire.records[k].phi - dyn.records[k].phi) < 1e-6);
+    CHECK(std::abs(fire.records[k].gamma - dyn.records[k].gamma) < 2e-5);
     CHECK(std::abs(fire.records[k].sigma12 + fire.records[k].tau) < o.tol.stress);
   }
+  // the FIRE minimum rebuilt independently is a rest state of the damped dynamics: held at the same
+  // stresses for 2000 steps it creeps (|sigma_12 + tau| ~ 1e-4 drives the creep law) by less than
+  // 5 % of the elastic strain of one tau step
   auto m = engine_of(fire.at_max);
-  m->refresh_forces();
-  CHECK(m->max_force_residual() < o.tol.force);
+  const double gf = m->cell().gamma(), step_strain = dyn.records[2].gamma - dyn.records[1].gamma;
+  m->run(2000);
+  INFO("strain over 2000 steps of dynamics from the FIRE state: " << m->cell().gamma() - gf << " (one tau step: "
+                                                                   << step_strain << ")");
+  CHECK(std::abs(m->cell().gamma() - gf) < 0.05 * step_strain);
+  CHECK(std::abs(m->stress()(0, 1) + o.tau_limit) < 10 * o.tol.stress);
 }
 
 TEST_CASE("a staircase resumed from its checkpoint ends exactly as the uninterrupted one") {

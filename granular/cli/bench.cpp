@@ -8,6 +8,7 @@
 
 #include "common/io.hpp"
 #include "common/statistics.hpp"
+#include "granular/simd_target.hpp"
 #include "subcommand.hpp"
 
 namespace fl::granular::cli {
@@ -17,6 +18,7 @@ struct BenchArgs {
   std::string file;
   double I = 0.03, dt = 1e-3, skin = 0.2;
   long steps = 5000, threads = 1, replicate = 1;
+  std::string kernel = "auto";
   bool fixed_volume = false, averages = false, json_out = false;
   MaterialFlags material;
 };
@@ -32,6 +34,7 @@ int run_bench(const BenchArgs& a) {
   eo.dt = a.dt;
   eo.threads = static_cast<int>(a.threads);
   eo.skin = a.skin;
+  eo.kernel = parse_pair_kernel(a.kernel);
   c.control = ctl;
   Engine e(Model{c.contact, eo}, c);
   e.set_control(ctl);  // shear at --I whatever the file's own control (a held shear takes its rate now)
@@ -51,7 +54,7 @@ int run_bench(const BenchArgs& a) {
   }
   const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double pps = double(e.size()) * a.steps / w;
-  json j{{"N", e.size()}, {"steps", a.steps}, {"threads", a.threads}, {"dt", a.dt}, {"I", a.I},
+  json j{{"N", e.size()}, {"steps", a.steps}, {"threads", a.threads}, {"kernel", to_string(eo.kernel)}, {"simd_target", to_string(simd_target())}, {"dt", a.dt}, {"I", a.I},
          {"sigma22_control", !a.fixed_volume}, {"wall_s", w}, {"particle_steps_per_s", pps},
          {"ns_per_particle_step", 1e9 / pps}, {"neighbor_builds", e.neighbor_builds() - b0},
          {"pairs_in_list", e.neighbor_pairs()}, {"mu", std::abs(e.stress()(0, 1)) / e.stress()(1, 1)},
@@ -78,6 +81,8 @@ Subcommand bench_command() {
             app.add_option("--steps", a->steps, "steps to time")->capture_default_str();
             app.add_option("--threads", a->threads, "OpenMP threads")->capture_default_str();
             app.add_option("--skin", a->skin, "Verlet skin")->capture_default_str();
+            app.add_option("--kernel", a->kernel, "force loop: auto (simd on AVX-512, else scalar), simd (vectorised) or scalar (the reference)")
+                ->capture_default_str();
             app.add_option("--replicate", a->replicate, "replicate the configuration R x R x R times")->capture_default_str();
             add_material_flags(app, a->material, "tangent");  // the peer deck's default variant A
             app.add_flag("--fixed-volume", a->fixed_volume, "hold L2 fixed (default: sigma_22 = P controlled, as the peer deck)");

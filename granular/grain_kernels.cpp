@@ -1,0 +1,110 @@
+#include "grain_kernels.hpp"
+
+#include <algorithm>
+
+#include "simd_target.hpp"
+
+namespace fl::granular {
+
+namespace {
+template <bool Rows>
+[[gnu::always_inline]] inline double drift_loop(const DriftStage& d, long i0, long i1) {
+  const double hdt = 0.5 * d.dt, dt = d.dt, iL1 = d.iL1, iL2 = d.iL2, iL3 = d.iL3, tm = d.tilt_mid;
+  Vec3* __restrict u = d.u;
+  Vec3* __restrict s = d.s;
+  const Vec3* __restrict a = d.a;
+  Vec3* __restrict up = d.upred;
+  Vec3* __restrict disp = d.disp;
+  double dmax2 = 0;
+  for (long i = i0; i < i1; ++i) {
+    const double vx = u[i].x + hdt * a[i].x, vy = u[i].y + hdt * a[i].y, vz = u[i].z + hdt * a[i].z;
+    u[i] = {vx, vy, vz};
+    up[i] = {vx + hdt * a[i].x, vy + hdt * a[i].y, vz + hdt * a[i].z};
+    const double sy = vy * iL2;
+    s[i].x += dt * (vx - tm * sy) * iL1;
+    s[i].y += dt * sy;
+    s[i].z += dt * vz * iL3;
+    if constexpr (Rows) {
+      double* r = d.rows + 8 * i;
+      r[0] = s[i].x; r[1] = s[i].y; r[2] = s[i].z; r[4] = up[i].x; r[5] = up[i].y; r[6] = up[i].z;
+    }
+    const double dx = disp[i].x + dt * vx, dy = disp[i].y + dt * vy, dz = disp[i].z + dt * vz;
+    disp[i] = {dx, dy, dz};
+    dmax2 = std::max(dmax2, dx * dx + dy * dy + dz * dz);
+  }
+  return dmax2;
+}
+
+double drift_baseline(const DriftStage& d, long i0, long i1) {
+  return d.rows ? drift_loop<true>(d, i0, i1) : drift_loop<false>(d, i0, i1);
+}
+#if defined(FL_MULTI_TARGET)
+FL_TARGET_AVX2 double drift_avx2(const DriftStage& d, long i0, long i1) {
+  return d.rows ? drift_loop<true>(d, i0, i1) : drift_loop<false>(d, i0, i1);
+}
+FL_TARGET_AVX512 double drift_avx512(const DriftStage& d, long i0, long i1) {
+  return d.rows ? drift_loop<true>(d, i0, i1) : drift_loop<false>(d, i0, i1);
+}
+#endif
+}  // namespace
+
+double kick_drift(const DriftStage& d, long i0, long i1) {
+#if defined(FL_MULTI_TARGET)
+  switch (simd_target()) {
+    case SimdTarget::Avx512: return drift_avx512(d, i0, i1);
+    case SimdTarget::Avx2: return drift_avx2(d, i0, i1);
+    default: break;
+  }
+#endif
+  return drift_baseline(d, i0, i1);
+}
+
+namespace {
+template <bool Stress>
+[[gnu::always_inline]] inline void kick_loop(const KickStage& k, long i0, long i1, double* K) {
+  const double hdt = 0.5 * k.dt, e1 = k.e1, e2 = k.e2, e3 = k.e3, gd = k.gd;
+  const Vec3* __restrict up = k.upred;
+  const Vec3* __restrict f = k.f;
+  Vec3* __restrict u = k.u;
+  Vec3* __restrict a = k.a;
+  [[maybe_unused]] double kxx = 0, kyy = 0, kzz = 0, kxy = 0, kxz = 0, kyz = 0;
+  for (long i = i0; i < i1; ++i) {
+    const Vec3 p = up[i];
+    const double vx = u[i].x + hdt * (f[i].x - (e1 * p.x + gd * p.y));
+    const double vy = u[i].y + hdt * (f[i].y - e2 * p.y);
+    const double vz = u[i].z + hdt * (f[i].z - e3 * p.z);
+    u[i] = {vx, vy, vz};
+    a[i] = {f[i].x - (e1 * vx + gd * vy), f[i].y - e2 * vy, f[i].z - e3 * vz};
+    if constexpr (Stress) {
+      kxx += vx * vx; kyy += vy * vy; kzz += vz * vz;
+      kxy += vx * vy; kxz += vx * vz; kyz += vy * vz;
+    }
+  }
+  if constexpr (Stress) { K[0] += kxx; K[1] += kyy; K[2] += kzz; K[3] += kxy; K[4] += kxz; K[5] += kyz; }
+}
+
+void kick_baseline(const KickStage& k, long i0, long i1, double* K) {
+  if (K) kick_loop<true>(k, i0, i1, K); else kick_loop<false>(k, i0, i1, nullptr);
+}
+#if defined(FL_MULTI_TARGET)
+FL_TARGET_AVX2 void kick_avx2(const KickStage& k, long i0, long i1, double* K) {
+  if (K) kick_loop<true>(k, i0, i1, K); else kick_loop<false>(k, i0, i1, nullptr);
+}
+FL_TARGET_AVX512 void kick_avx512(const KickStage& k, long i0, long i1, double* K) {
+  if (K) kick_loop<true>(k, i0, i1, K); else kick_loop<false>(k, i0, i1, nullptr);
+}
+#endif
+}  // namespace
+
+void kick(const KickStage& k, long i0, long i1, double* K) {
+#if defined(FL_MULTI_TARGET)
+  switch (simd_target()) {
+    case SimdTarget::Avx512: kick_avx512(k, i0, i1, K); return;
+    case SimdTarget::Avx2: kick_avx2(k, i0, i1, K); return;
+    default: break;
+  }
+#endif
+  kick_baseline(k, i0, i1, K);
+}
+
+}  // namespace fl::granular

@@ -1,0 +1,24 @@
+#pragma once
+// The grain stages of the velocity-Verlet step (engine.hpp gives the equations), as loops over a
+// range of grains so that one thread or several run the same code. Compiled for AVX-512, AVX2+FMA
+// and the baseline, picked at run time (simd_target.hpp).
+#include "vec3.hpp"
+
+namespace fl::granular {
+
+// u += dt/2 a;  u_pred = u + dt/2 a;  s += dt h_mid^{-1} u;  disp += dt u.  Returns max |disp|^2.
+// With rows, also packs {s, 0, u_pred, 0} per grain for the vectorised force loop (pair_forces.hpp).
+struct DriftStage {
+  Vec3* u; Vec3* s; const Vec3* a; Vec3* upred; Vec3* disp; double* rows;
+  double dt, iL1, iL2, iL3, tilt_mid;  // h_mid^{-1} of the cell at mid-step
+};
+double kick_drift(const DriftStage& d, long i0, long i1);
+
+// u += dt/2 (f - G u_pred);  a = f - G u;  K += u (x) u (xx yy zz xy xz yz) when K.
+struct KickStage {
+  const Vec3* upred; const Vec3* f; Vec3* u; Vec3* a;
+  double dt, e1, e2, e3, gd;
+};
+void kick(const KickStage& k, long i0, long i1, double* K);
+
+}  // namespace fl::granular

@@ -1,0 +1,223 @@
+#include "pair_forces.hpp"
+
+#include "simd_target.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace fl::granular {
+
+PairKernel parse_pair_kernel(const std::string& s) {
+  if (s == "scalar") return PairKernel::Scalar;
+  if (s == "simd") return PairKernel::Simd;
+  if (s == "auto") return default_pair_kernel();
+  throw std::invalid_argument("kernel must be 'auto', 'scalar' or 'simd', got '" + s + "'");
+}
+PairKernel default_pair_kernel() {
+  return simd_target() == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar;
+}
+const char* to_string(PairKernel k) { return k == PairKernel::Simd ? "simd" : "scalar"; }
+
+namespace {
+
+inline void add_force(const PairLoop& L, int j, double fx, double fy, double fz) {
+  if (j < L.jsplit) {
+    Vec3& fj = L.f[j];
+    fj.x += fx; fj.y += fy; fj.z += fz;
+  } else {
+    L.foreign->push_back({j, fx, fy, fz});
+  }
+}
+
+// ---------------------------------------------------------------- scalar reference
+template <bool Damping, bool Clamp>
+void scalar_loop(const PairLoop& L, double* S) {
+  double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, ncont = 0;
+  for (int i = L.i0; i < L.i1; ++i) {
+    const Vec3 si = L.s[i], ui = L.u[i];
+    double fix = 0, fiy = 0, fiz = 0;
+    for (std::size_t k = L.start[i]; k < L.start[i + 1]; ++k) {
+      const int j = L.nb[k];
+      PairContact c;
+      if (!pair_contact<Damping, Clamp>(si, L.s[j], ui, L.u[j], L.frame, L.coeffs, c)) continue;
+      ncont += 1;
+      const double fx = c.F * c.nx, fy = c.F * c.ny, fz = c.F * c.nz;
+      fix -= fx; fiy -= fy; fiz -= fz;
+      add_force(L, j, fx, fy, fz);
+      const double Fd = c.F * c.d;
+      sxx += Fd * c.nx * c.nx; syy += Fd * c.ny * c.ny; szz += Fd * c.nz * c.nz;
+      sxy += Fd * c.nx * c.ny; sxz += Fd * c.nx * c.nz; syz += Fd * c.ny * c.nz;
+    }
+    L.f[i].x += fix; L.f[i].y += fiy; L.f[i].z += fiz;
+  }
+  S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz; S[6] += ncont;
+}
+
+// ---------------------------------------------------------------- vectorised
+// Over the flattened list (a grain has only ~4-5 neighbours in the half list: too few to fill vector
+// lanes grain by grain), in blocks of B entries:
+//   1. gather: each entry's row differences r_j - r_i of the packed rows {s, 0, u, 0} (two 4-wide
+//      loads per grain instead of six scalar ones), transposed 4 x 4 into the block's SoA arrays;
+//   2. force: branch-free over the block (omp simd on contiguous arrays: a lane out of contact is
+//      evaluated at a harmless distance and its force masked to 0), forces into fbx/fby/fbz and
+//      the stress sums as lane reductions;
+//   3. scatter, grain by grain (f_i -= F n, f_j += F n).
+// Compiled for AVX-512, AVX2+FMA and the baseline, picked at run time (simd_target.hpp).
+typedef double v4d __attribute__((vector_size(32)));
+
+[[gnu::always_inline]] inline v4d load4(const double* p) { v4d v; __builtin_memcpy(&v, p, sizeof v); return v; }
+[[gnu::always_inline]] inline void store4(double* p, v4d v) { __builtin_memcpy(p, &v, sizeof v); }
+
+// rows a[0..3] = (x, y, z, -): x, y, z of the four into X, Y, Z
+[[gnu::always_inline]] inline void transpose3(const v4d* a, double* X, double* Y, double* Z) {
+  const v4d t0 = __builtin_shufflevector(a[0], a[1], 0, 4, 2, 6), t1 = __builtin_shufflevector(a[0], a[1], 1, 5, 3, 7);
+  const v4d t2 = __builtin_shufflevector(a[2], a[3], 0, 4, 2, 6), t3 = __builtin_shufflevector(a[2], a[3], 1, 5, 3, 7);
+  store4(X, __builtin_shufflevector(t0, t2, 0, 1, 4, 5));
+  store4(Y, __builtin_shufflevector(t1, t3, 0, 1, 4, 5));
+  store4(Z, __builtin_shufflevector(t0, t2, 2, 3, 6, 7));
+}
+
+template <bool Damping, bool Clamp>
+[[gnu::always_inline]] inline void simd_loop(const PairLoop& L, double* S) {
+  constexpr int B = 64;
+  alignas(64) double DX[B], DY[B], DZ[B], WX[B], WY[B], WZ[B];
+  const CellFrame P = L.frame;
+  const double ke = L.coeffs.ke, cv = L.coeffs.cv;
+  const double* __restrict rows = L.rows;
+  const int* __restrict nb = L.nb;
+  const int* __restrict pi = L.pi;
+  double* __restrict fbx = L.fbx;
+  double* __restrict fby = L.fby;
+  double* __restrict fbz = L.fbz;
+  double* __restrict brx = L.fbz + L.stride;
+  double* __restrict bry = L.fbz + 2 * L.stride;
+  double* __restrict brz = L.fbz + 3 * L.stride;
+  const std::size_t k0 = L.start[L.i0], k1 = L.start[L.i1];
+  double ncont = 0;
+  for (std::size_t kb = k0; kb < k1; kb += B) {
+    const int m = static_cast<int>(std::min<std::size_t>(B, k1 - kb));
+    int q = 0;
+    for (; q + 4 <= m; q += 4) {
+      v4d a[4], w[4];
+      for (int l = 0; l < 4; ++l) {
+        const double* rj = rows + 8 * std::size_t(nb[kb + q + l]);
+        const double* ri = rows + 8 * std::size_t(pi[kb + q + l]);
+        a[l] = load4(rj) - load4(ri);
+        if constexpr (Damping) w[l] = load4(rj + 4) - load4(ri + 4);
+      }
+      transpose3(a, DX + q, DY + q, DZ + q);
+      if constexpr (Damping) transpose3(w, WX + q, WY + q, WZ + q);
+    }
+    for (; q < m; ++q) {
+      const double* rj = rows + 8 * std::size_t(nb[kb + q]);
+      const double* ri = rows + 8 * std::size_t(pi[kb + q]);
+      DX[q] = rj[0] - ri[0]; DY[q] = rj[1] - ri[1]; DZ[q] = rj[2] - ri[2];
+      WX[q] = rj[4] - ri[4]; WY[q] = rj[5] - ri[5]; WZ[q] = rj[6] - ri[6];
+    }
+#pragma omp simd reduction(+ : ncont)
+    for (int l = 0; l < m; ++l) {
+      double dx = DX[l], dy = DY[l], dz = DZ[l];
+      // minimum image: |ds| < 1.5 (positions wrapped)
+      dx -= (dx > 0.5 ? 1.0 : 0.0) - (dx < -0.5 ? 1.0 : 0.0);
+      dy -= (dy > 0.5 ? 1.0 : 0.0) - (dy < -0.5 ? 1.0 : 0.0);
+      dz -= (dz > 0.5 ? 1.0 : 0.0) - (dz < -0.5 ? 1.0 : 0.0);
+      const double rx = P.L1 * dx + P.tilt * dy, ry = P.L2 * dy, rz = P.L3 * dz;
+      const double d2 = rx * rx + ry * ry + rz * rz;
+      const bool in = d2 < 1.0;
+      const double d = std::sqrt(in ? d2 : 0.25), inv = 1.0 / d;  // 0.25: a lane out of contact
+      const double h = 1.0 - d, sh = std::sqrt(h);
+      const double nx = rx * inv, ny = ry * inv, nz = rz * inv;
+      double F = ke * h * sh;
+      if constexpr (Damping) {
+        const double wx = WX[l] + P.e1 * rx + P.gd * ry, wy = WY[l] + P.e2 * ry, wz = WZ[l] + P.e3 * rz;
+        F -= cv * std::sqrt(sh) * (wx * nx + wy * ny + wz * nz);
+      }
+      if constexpr (Clamp) F = F > 0 ? F : 0.0;
+      F = in ? F : 0.0;
+      fbx[kb + l] = F * nx; fby[kb + l] = F * ny; fbz[kb + l] = F * nz;
+      brx[kb + l] = rx; bry[kb + l] = ry; brz[kb + l] = rz;
+      ncont += in ? 1.0 : 0.0;  // an integer count: exact in any lane order
+    }
+  }
+  S[6] += ncont;
+}
+
+
+template <bool Damping>
+[[gnu::always_inline]] inline void simd_pass(const PairLoop& L, double* S) {
+  if (L.clamp) simd_loop<Damping, true>(L, S); else simd_loop<Damping, false>(L, S);
+}
+void simd_pass_baseline(const PairLoop& L, double* S) {
+  if (L.damping) simd_pass<true>(L, S); else simd_pass<false>(L, S);
+}
+#if defined(FL_MULTI_TARGET)
+FL_TARGET_AVX2 void simd_pass_avx2(const PairLoop& L, double* S) {
+  if (L.damping) simd_pass<true>(L, S); else simd_pass<false>(L, S);
+}
+FL_TARGET_AVX512 void simd_pass_avx512(const PairLoop& L, double* S) {
+  if (L.damping) simd_pass<true>(L, S); else simd_pass<false>(L, S);
+}
+#endif
+
+void simd_kernel(const PairLoop& L, double* S, SimdTarget target) {
+#if defined(FL_MULTI_TARGET)
+  switch (target) {
+    case SimdTarget::Avx512: simd_pass_avx512(L, S); break;
+    case SimdTarget::Avx2: simd_pass_avx2(L, S); break;
+    default: simd_pass_baseline(L, S);
+  }
+#else
+  (void)target;
+  simd_pass_baseline(L, S);
+#endif
+  // Scatter and the stress sum F d n (x) n = f (x) r, entry by entry in list order: the sums do not
+  // depend on where the vector lanes fell (an entry out of contact adds exact zeros), so a run
+  // resumed with a freshly built list continues bit for bit.
+  const double* __restrict bx = L.fbx;
+  const double* __restrict by = L.fby;
+  const double* __restrict bz = L.fbz;
+  const double* __restrict rx = L.fbz + L.stride;
+  const double* __restrict ry = L.fbz + 2 * L.stride;
+  const double* __restrict rz = L.fbz + 3 * L.stride;
+  const int* __restrict nb = L.nb;
+  const std::size_t* __restrict start = L.start;
+  Vec3* __restrict f = L.f;
+  const int jsplit = L.jsplit;
+  // per-grain partial sums first: the grains' short chains overlap, the total adds one per grain
+  double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
+  for (int i = L.i0; i < L.i1; ++i) {
+    double fix = 0, fiy = 0, fiz = 0, txx = 0, tyy = 0, tzz = 0, txy = 0, txz = 0, tyz = 0;
+    for (std::size_t k = start[i]; k < start[i + 1]; ++k) {
+      const double cx = bx[k], cy = by[k], cz = bz[k];
+      fix -= cx; fiy -= cy; fiz -= cz;
+      txx += cx * rx[k]; tyy += cy * ry[k]; tzz += cz * rz[k];
+      txy += cx * ry[k]; txz += cx * rz[k]; tyz += cy * rz[k];
+      const int j = nb[k];
+      if (j < jsplit) {
+        f[j].x += cx; f[j].y += cy; f[j].z += cz;
+      } else if (cx != 0 || cy != 0 || cz != 0) {
+        L.foreign->push_back({j, cx, cy, cz});
+      }
+    }
+    f[i].x += fix; f[i].y += fiy; f[i].z += fiz;
+    sxx += txx; syy += tyy; szz += tzz; sxy += txy; sxz += txz; syz += tyz;
+  }
+  S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz;
+}
+
+}  // namespace
+
+void pair_forces(PairKernel kernel, const PairLoop& L, double* S) { pair_forces(kernel, L, S, simd_target()); }
+
+void pair_forces(PairKernel kernel, const PairLoop& L, double* S, SimdTarget target) {
+  if (kernel == PairKernel::Simd) { simd_kernel(L, S, target); return; }
+  if (L.damping) {
+    if (L.clamp) scalar_loop<true, true>(L, S); else scalar_loop<true, false>(L, S);
+  } else {
+    if (L.clamp) scalar_loop<false, true>(L, S); else scalar_loop<false, false>(L, S);
+  }
+}
+
+
+}  // namespace fl::granular

@@ -1,0 +1,55 @@
+#pragma once
+// The force loop over the half neighbour list (paper Eqs. 1-2, contact_kernel.hpp):
+//   f_i -= F n,  f_j += F n,  S += F d n (x) n   for every pair (i < j) with d = |r_ij| < a,
+// for grains [i0, i1). Two implementations of the same sums:
+//   Scalar - the reference: pair by pair, skipping pairs out of contact (contact_kernel.hpp);
+//   Simd   - branch-free over the flattened list (row gathers, masked force, lane
+//            reductions), compiled for AVX-512, AVX2+FMA and the baseline and picked at run
+//            time (simd_target.hpp); the forces then scattered grain by grain.
+// They differ only in the order of the floating-point sums and in fused multiply-adds (the test
+// bounds the difference at 1e-12 of the largest contact force); a run is bit-reproducible for a
+// given kernel and instruction set (simd_target.hpp).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "contact_kernel.hpp"
+#include "simd_target.hpp"
+
+namespace fl::granular {
+
+struct ForeignForce { int j; double fx, fy, fz; };  // a force on another thread's grain
+
+enum class PairKernel { Scalar, Simd };
+// "scalar" | "simd" | "auto": Simd where it is the faster (AVX-512: measured 2.3x the scalar loop),
+// else Scalar (AVX2 ties with it, the SSE2 baseline is 2x slower; docs/performance.md).
+PairKernel parse_pair_kernel(const std::string& s);
+PairKernel default_pair_kernel();
+const char* to_string(PairKernel k);
+
+struct PairLoop {
+  const Vec3* s;          // scaled positions (wrapped: |s_j - s_i| < 1.5 per axis)
+  const Vec3* u;          // peculiar velocities for the dashpots
+  Vec3* f;                // forces, accumulated
+  const std::size_t* start;  // CSR half list: neighbours of i are nb[start[i] .. start[i+1])
+  const int* nb;
+  const int* pi;          // the i of every pair (Simd)
+  const double* rows;     // packed rows {s, 0, u, 0} per grain, 64-byte aligned (Simd)
+  double *fbx, *fby, *fbz;  // per-entry buffers (Simd): force, and at fbz + stride, + 2 stride,
+  std::size_t stride;       // + 3 stride the separation r_ij (each >= list size + 64)
+  int i0, i1;             // grains of this call
+  int jsplit;             // forces on grains j >= jsplit go to *foreign (another thread's range)
+  std::vector<ForeignForce>* foreign;
+  CellFrame frame;
+  ContactCoeffs coeffs;
+  bool damping, clamp;
+};
+
+// Accumulates forces into loop.f and sum F d n (x) n into S[0..5] (xx yy zz xy xz yz), the number of
+// overlapping pairs into S[6].
+void pair_forces(PairKernel kernel, const PairLoop& loop, double* S);
+// The same on a given instruction set (tests: every path this CPU can run).
+void pair_forces(PairKernel kernel, const PairLoop& loop, double* S, SimdTarget target);
+
+
+}  // namespace fl::granular

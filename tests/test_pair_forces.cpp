@@ -1,0 +1,207 @@
+// The vectorised force loop against the scalar reference (pair_forces.hpp), on every instruction set
+// this CPU can run, and the engine's use of it.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "fixture_packs.hpp"
+#include "granular/engine.hpp"
+#include "granular/neighbor_list.hpp"
+#include "granular/pair_forces.hpp"
+
+using namespace fl::granular;
+
+namespace {
+
+std::vector<SimdTarget> targets_here() {
+  std::vector<SimdTarget> t{SimdTarget::Baseline};
+#if defined(FL_MULTI_TARGET)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("x86-64-v3")) t.push_back(SimdTarget::Avx2);
+  if (__builtin_cpu_supports("x86-64-v4")) t.push_back(SimdTarget::Avx512);
+#endif
+  return t;
+}
+
+struct Evaluation {
+  std::vector<Vec3> f;
+  double S[7] = {0, 0, 0, 0, 0, 0, 0};
+};
+
+// Forces in a pack sheared to gamma = 0.3 at I = 0.03 (sigma_22 = P), so the cell is tilted and the
+// contact network is a sheared one, with random peculiar velocities added (the dashpots matter),
+// over the half list of cutoff 1.2.
+struct PairScene {
+  std::vector<Vec3> s, u;
+  LeesEdwardsCell cell;
+  NeighborList nl;
+  CellFrame frame{};
+  ContactCoeffs k;
+  PairScene() {
+    const Configuration& c = fl::granular::testing::fixture_pack(256, 1);
+    CellControl ctl;
+    ctl.shear_rate = 0.03;
+    ctl.stress_axis[1] = true;
+    EngineOptions o;
+    o.kernel = PairKernel::Scalar;
+    o.dt = default_dt(c.contact);
+    Engine e(c.contact, c.cell, c.s, c.u, ctl, o);
+    while (e.cell().gamma() < 0.3) e.run(100);
+    REQUIRE(e.blowup().empty());
+    cell = e.cell();
+    s = e.scaled();
+    for (auto& p : s) { p.x = wrap01(p.x); p.y = wrap01(p.y); p.z = wrap01(p.z); }
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> g(0.0, 0.05);
+    u = e.velocities();
+    for (auto& v : u) v = {v.x + g(rng), v.y + g(rng), v.z + g(rng)};
+    nl.build(s, cell, 1.2);
+    frame = {cell.L1, cell.L2, cell.L3, cell.tilt, 1e-3, -2e-3, 5e-4, 0.03};
+    k = c.contact.coeffs();
+  }
+  Evaluation run(PairKernel kernel, SimdTarget target, bool damping, bool clamp, int i0 = 0, int i1 = -1) const {
+    const int n = static_cast<int>(s.size());
+    if (i1 < 0) i1 = n;
+    Evaluation e;
+    e.f.assign(s.size(), {0, 0, 0});
+    std::vector<double> buf(6 * (nl.pairs() + 64));
+    std::vector<double> rows(8 * s.size() + 8, 0.0);
+    double* r = rows.data();
+    r += (8 - (reinterpret_cast<std::uintptr_t>(r) / sizeof(double)) % 8) % 8;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      r[8 * i] = s[i].x; r[8 * i + 1] = s[i].y; r[8 * i + 2] = s[i].z;
+      r[8 * i + 4] = u[i].x; r[8 * i + 5] = u[i].y; r[8 * i + 6] = u[i].z;
+    }
+    const std::size_t st = buf.size() / 6;
+    ContactCoeffs kk = k;
+    if (!damping) kk.cv = 0;
+    PairLoop L{s.data(), u.data(), e.f.data(), nl.start().data(), nl.neighbors().data(), nl.owners().data(), r,
+               buf.data(), buf.data() + st, buf.data() + 2 * st, st, i0, i1, n, nullptr, frame, kk, damping, clamp};
+    pair_forces(kernel, L, e.S, target);
+    return e;
+  }
+};
+
+}  // namespace
+
+// The two loops round differently (fused multiply-adds): a contact's force then differs by the
+// rounding of its overlap h = a - |r| (~eps a) times dF/dh, which for a stiff contact is ~1e-12 of
+// the largest force. The bound per grain: 16 eps sum over its contacts (|F| + a |dF/dh|); a wrong
+// lane, sign or term gives O(F).
+std::vector<double> rounding_scale(const PairScene& sc, bool damping) {
+  std::vector<double> w(sc.s.size(), 0.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  const auto& st = sc.nl.start();
+  const auto& nb = sc.nl.neighbors();
+  for (std::size_t i = 0; i < sc.s.size(); ++i)
+    for (std::size_t q = st[i]; q < st[i + 1]; ++q) {
+      const int j = nb[q];
+      PairContact c;
+      if (!pair_contact<true, false>(sc.s[i], sc.s[j], sc.u[i], sc.u[j], sc.frame, sc.k, c)) continue;
+      const double sh = std::sqrt(c.h), hdot = (c.F - sc.k.ke * c.h * sh) / (sc.k.cv * std::sqrt(sh));
+      double dFdh = 1.5 * sc.k.ke * sh;
+      if (damping) dFdh += 0.25 * sc.k.cv * std::abs(hdot) / (std::sqrt(sh) * c.h);
+      const double bound = 16 * eps * (std::abs(c.F) + dFdh);
+      w[i] += bound;
+      w[j] += bound;
+    }
+  return w;
+}
+
+TEST_CASE("the vectorised force loop gives the scalar reference's forces to the rounding of the overlaps, and its stress to 1e-12, on every instruction set here") {
+  const PairScene scene;
+  const auto targets = targets_here();
+  for (bool damping : {true, false})
+    for (bool clamp : {true, false}) {
+      const Evaluation ref = scene.run(PairKernel::Scalar, SimdTarget::Baseline, damping, clamp);
+      const std::vector<double> w = rounding_scale(scene, damping);
+      double fscale = 0;
+      for (const auto& f : ref.f) fscale = std::max({fscale, std::abs(f.x), std::abs(f.y), std::abs(f.z)});
+      REQUIRE(ref.S[6] > 2.0 * scene.s.size());  // a contact network: > 2 contacts per grain (z > 4)
+      REQUIRE(std::abs(scene.cell.tilt) > 0.05 * scene.cell.L1);
+      const double sscale = std::max({std::abs(ref.S[0]), std::abs(ref.S[1]), std::abs(ref.S[2])});
+      for (SimdTarget t : targets) {
+        const Evaluation v = scene.run(PairKernel::Simd, t, damping, clamp);
+        double worst = 0, worst_ratio = 0;
+        for (std::size_t i = 0; i < ref.f.size(); ++i) {
+          const double dfi = std::max({std::abs(v.f[i].x - ref.f[i].x), std::abs(v.f[i].y - ref.f[i].y),
+                                       std::abs(v.f[i].z - ref.f[i].z)});
+          worst = std::max(worst, dfi);
+          worst_ratio = std::max(worst_ratio, w[i] > 0 ? dfi / w[i] : (dfi > 0 ? 1e300 : 0.0));
+        }
+        INFO(to_string(t) << ", damping " << damping << ", clamp " << clamp << ": largest force difference " << worst
+                          << " (" << worst / fscale << " of the largest force component " << fscale
+                          << "; largest ratio to the rounding bound " << worst_ratio << ")");
+        CHECK(worst_ratio <= 1.0);
+        for (int q = 0; q < 6; ++q) CHECK(std::abs(v.S[q] - ref.S[q]) <= 1e-12 * sscale);
+        CHECK(v.S[6] == ref.S[6]);
+      }
+    }
+}
+
+TEST_CASE("the vectorised force loop over two grain ranges sends the forces on the other range to the foreign list") {
+  const PairScene scene;
+  const int n = static_cast<int>(scene.s.size()), half = n / 2;
+  const Evaluation ref = scene.run(PairKernel::Scalar, SimdTarget::Baseline, true, true);
+  for (SimdTarget t : targets_here()) {
+    // grains [0, half) with jsplit = half: forces on j >= half go to the foreign list
+    std::vector<Vec3> f(n, {0, 0, 0});
+    std::vector<ForeignForce> foreign;
+    std::vector<double> buf(6 * (scene.nl.pairs() + 64)), rows(8 * n + 8, 0.0);
+    double* r = rows.data();
+    r += (8 - (reinterpret_cast<std::uintptr_t>(r) / sizeof(double)) % 8) % 8;
+    for (int i = 0; i < n; ++i) {
+      r[8 * i] = scene.s[i].x; r[8 * i + 1] = scene.s[i].y; r[8 * i + 2] = scene.s[i].z;
+      r[8 * i + 4] = scene.u[i].x; r[8 * i + 5] = scene.u[i].y; r[8 * i + 6] = scene.u[i].z;
+    }
+    const std::size_t st = buf.size() / 6;
+    double S[7] = {0, 0, 0, 0, 0, 0, 0};
+    PairLoop A{scene.s.data(), scene.u.data(), f.data(), scene.nl.start().data(), scene.nl.neighbors().data(),
+               scene.nl.owners().data(), r, buf.data(), buf.data() + st, buf.data() + 2 * st, st, 0, half, half, &foreign,
+               scene.frame, scene.k, true, true};
+    pair_forces(PairKernel::Simd, A, S, t);
+    for (const Vec3& fj : std::vector<Vec3>(f.begin() + half, f.end())) CHECK((fj.x == 0 && fj.y == 0 && fj.z == 0));
+    REQUIRE(!foreign.empty());
+    PairLoop B = A;
+    B.i0 = half; B.i1 = n; B.jsplit = n; B.foreign = nullptr;
+    pair_forces(PairKernel::Simd, B, S, t);
+    for (const ForeignForce& ff : foreign) { f[ff.j].x += ff.fx; f[ff.j].y += ff.fy; f[ff.j].z += ff.fz; }
+    double worst = 0, scale = 0;
+    for (int i = 0; i < n; ++i) {
+      worst = std::max({worst, std::abs(f[i].x - ref.f[i].x), std::abs(f[i].y - ref.f[i].y), std::abs(f[i].z - ref.f[i].z)});
+      scale = std::max({scale, std::abs(ref.f[i].x), std::abs(ref.f[i].y), std::abs(ref.f[i].z)});
+    }
+    INFO(to_string(t) << ": largest force difference " << worst << " (largest force " << scale << ")");
+    CHECK(worst <= 1e-10 * scale);  // the split changes no rounding but the other loop's (test above)
+    CHECK(S[6] == ref.S[6]);
+  }
+}
+
+TEST_CASE("a sheared run with the vectorised kernel follows the scalar one (same contacts, stress within 1e-9 after 100 steps)") {
+  const Configuration& c = fl::granular::testing::fixture_pack(256, 1);
+  CellControl ctl;
+  ctl.shear_rate = 0.03;
+  ctl.stress_axis[1] = true;
+  EngineOptions a, b;
+  a.kernel = PairKernel::Scalar;
+  b.kernel = PairKernel::Simd;
+  Engine A(c.contact, c.cell, c.s, c.u, ctl, a), B(c.contact, c.cell, c.s, c.u, ctl, b);
+  A.run(100);
+  B.run(100);
+  INFO("sigma_12: scalar " << A.stress()(0, 1) << ", simd " << B.stress()(0, 1));
+  CHECK(B.overlapping_pairs() == A.overlapping_pairs());
+  CHECK(std::abs(B.stress()(0, 1) - A.stress()(0, 1)) < 1e-9);
+  CHECK(std::abs(B.stress()(1, 1) - A.stress()(1, 1)) < 1e-9);
+}
+
+TEST_CASE("FRICTIONLESS_SIMD names the instruction set; parse_pair_kernel refuses an unknown kernel") {
+  CHECK_THROWS_WITH(parse_pair_kernel("fast"), Catch::Contains("'auto', 'scalar' or 'simd'"));
+  CHECK(parse_pair_kernel("scalar") == PairKernel::Scalar);
+  CHECK(parse_pair_kernel("auto") == default_pair_kernel());
+  const std::string t = to_string(simd_target());
+  CHECK((t == "baseline" || t == "avx2" || t == "avx512"));
+}
