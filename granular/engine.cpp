@@ -12,6 +12,7 @@
 #endif
 
 #include "cell_law.hpp"
+#include "team_barrier.hpp"
 #include "grain_kernels.hpp"
 #include "common/velocity_verlet.hpp"
 
@@ -168,16 +169,25 @@ void Engine::rebuild() {
   ws_.nl.build(st_.s, st_.cell, 1.0 + model_.options.skin);
   std::fill(ws_.disp.begin(), ws_.disp.end(), Vec3{0, 0, 0});
   ws_.cell_at_build = st_.cell;
+  // one block (64 entries) of slack per buffer: the vectorised stage writes whole blocks
+  const std::size_t np = ws_.nl.pairs();
+  if (ws_.fbuf.size() < 6 * (np + 64)) ws_.fbuf.resize(6 * (np + np / 8 + 64));
+  if (model_.options.threads > 1) partition();
 }
 
 void Engine::maybe_rebuild(double dmax2) {
-  const LeesEdwardsCell& c0 = ws_.cell_at_build;
+  if (needs_rebuild(dmax2)) rebuild();
+}
+
+bool Engine::needs_rebuild(double dmax2) const { return needs_rebuild(dmax2, ws_.cell_at_build); }
+
+bool Engine::needs_rebuild(double dmax2, const LeesEdwardsCell& c0) const {
   const LeesEdwardsCell& c = st_.cell;
   const double e1 = c.L1 / c0.L1 - 1, e2 = c.L2 / c0.L2 - 1, e3 = c.L3 / c0.L3 - 1;
   const double dg = c.gamma() - c0.gamma();
   const double skin = model_.options.skin;
   const double affine = std::sqrt(e1 * e1 + e2 * e2 + e3 * e3 + dg * dg) * (1.0 + skin);
-  if (2 * std::sqrt(dmax2) + affine >= skin) rebuild();
+  return 2 * std::sqrt(dmax2) + affine >= skin;
 }
 
 void Engine::advance_cell(double dt) {
@@ -205,19 +215,8 @@ void Engine::advance_cell(double dt) {
 
 void Engine::compute_forces(const std::vector<Vec3>& uu) {
   const int n = static_cast<int>(st_.s.size());
-  const auto& start = ws_.nl.start();
-  const auto& nb = ws_.nl.neighbors();
-  const CellFrame P = frame();
-  const bool clamp = model_.contact.clamp;
-  const bool damping = k_.cv != 0.0;
-  const PairKernel kernel = model_.options.kernel;
-  const int* pi = ws_.nl.owners().data();
-  // one block (64 entries) of slack per buffer: the vectorised stage writes whole blocks
-  if (ws_.fbuf.size() < 6 * (nb.size() + 64)) ws_.fbuf.resize(6 * (nb.size() + nb.size() / 8 + 64));
-  const std::size_t stride = ws_.fbuf.size() / 6;
-  double* fbx = ws_.fbuf.data();
   const double* rows = nullptr;
-  if (kernel == PairKernel::Simd) {
+  if (model_.options.kernel == PairKernel::Simd) {
     if (&uu != &ws_.upred || !ws_.rows_fresh) pack_rows(uu);  // else kick_drift packed them
     rows = ws_.rows;
   }
@@ -227,16 +226,11 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
   const int nt = model_.options.threads;
 #ifdef _OPENMP
   if (nt > 1) {
-    // Thread t owns grains [b_t, b_{t+1}) (equal pair counts) and writes their forces directly.
-    // With a half list (j > i) its contributions to other threads' grains (j >= b_{t+1}: with the
+    // Thread t owns grains [part_t, part_t+1) (equal pair counts) and writes their forces directly.
+    // With a half list (j > i) its contributions to other threads' grains (j >= part_t+1: with the
     // spatial order, the slabs at its boundaries) are appended to a short list, applied after the
     // barrier by the owners in thread order (deterministic for a given thread count).
-    std::vector<int> b(nt + 1);
-    const std::size_t total = start[n];
-    for (int t = 0; t <= nt; ++t) {
-      const std::size_t target = total * static_cast<std::size_t>(t) / nt;
-      b[t] = t == nt ? n : static_cast<int>(std::lower_bound(start.begin(), start.begin() + n, target) - start.begin());
-    }
+    const std::vector<int>& b = ws_.part;
     std::vector<std::array<double, 7>> Sl(nt, std::array<double, 7>{0, 0, 0, 0, 0, 0, 0});
 #pragma omp parallel num_threads(nt)
     {
@@ -244,9 +238,7 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
       std::vector<ForeignForce>& mine = ws_.foreign[t];
       mine.clear();
       std::fill(f.begin() + b[t], f.begin() + b[t + 1], Vec3{0, 0, 0});
-#pragma omp barrier
-      pair_forces(kernel, {st_.s.data(), uu.data(), f.data(), start.data(), nb.data(), pi, rows, fbx, fbx + stride, fbx + 2 * stride, stride, b[t], b[t + 1], b[t + 1], &mine,
-                           P, k_, damping, clamp}, Sl[t].data());
+      pair_loop(b[t], b[t + 1], b[t + 1], &mine, uu.data(), rows, Sl[t].data());
 #pragma omp barrier
       for (int q = 0; q < t; ++q)
         for (const ForeignForce& ff : ws_.foreign[q])
@@ -258,11 +250,22 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
 #endif
   {
     std::fill(f.begin(), f.end(), Vec3{0, 0, 0});
-    pair_forces(kernel, {st_.s.data(), uu.data(), f.data(), start.data(), nb.data(), pi, rows, fbx, fbx + stride, fbx + 2 * stride, stride, 0, n, n, nullptr, P, k_, damping, clamp},
-                S);
+    pair_loop(0, n, n, nullptr, uu.data(), rows, S);
   }
   ws_.contact_stress_sum << S[0], S[3], S[4], S[3], S[1], S[5], S[4], S[5], S[2];
   ws_.overlapping_pairs = static_cast<long>(S[6]);
+}
+
+// The force loop (pair_forces.hpp) over grains [i0, i1) with the predicted velocities (packed in
+// rows for the vectorised kernel); forces on grains >= jsplit go to *foreign.
+void Engine::pair_loop(int i0, int i1, int jsplit, std::vector<ForeignForce>* foreign, const Vec3* u, const double* rows,
+                       double* S) {
+  const std::size_t stride = ws_.fbuf.size() / 6;
+  double* fb = ws_.fbuf.data();
+  const PairLoop L{st_.s.data(), u, st_.f.data(), ws_.nl.start().data(), ws_.nl.neighbors().data(),
+                   ws_.nl.owners().data(), rows, fb, fb + stride, fb + 2 * stride, stride, i0, i1, jsplit, foreign,
+                   frame(), k_, k_.cv != 0.0, model_.contact.clamp};
+  pair_forces(model_.options.kernel, L, S);
 }
 
 // packed rows {s, 0, u, 0}: one aligned 64-byte line per grain for the vectorised gather
@@ -337,23 +340,7 @@ void Engine::canonical_bookkeeping() {
 // then the grains: half kick (u -> u_half), velocity predictor for the dashpots, drift with h^{-1}
 // at mid-step, displacement since the list build.
 void Engine::kick_drift(double dt) {
-  const CellControl& ctl = st_.control;
-  if (ctl.law == CellLaw::Inertial) {
-    // first half kick of the cell's controlled degrees of freedom: the drift uses the half-step rate
-    for (int a = 0; a < 3; ++a)
-      if (ctl.stress_axis[a]) st_.erate[a] = cell_first_kick(st_.erate[a], st_.cell_acc[a], dt, ctl.max_rate);
-    if (ctl.shear_inertial()) st_.gdot = cell_first_kick(st_.gdot, st_.cell_acc[3], dt, ctl.max_rate);
-  }
-  const LeesEdwardsCell c0 = st_.cell;
-  advance_cell(dt);
-  const LeesEdwardsCell& c = st_.cell;
-  ws_.flipped = c.flips != c0.flips;
-  const double L1m = 0.5 * (c0.L1 + c.L1), L2m = 0.5 * (c0.L2 + c.L2), L3m = 0.5 * (c0.L3 + c.L3);
-  // mid-step tilt in the (possibly flipped) current scaled frame: the old tilt seen in the new frame
-  const double tilt_mid = 0.5 * (c0.tilt - (c.flips - c0.flips) * c0.L1 + c.tilt);
-  const DriftStage stage{st_.u.data(), st_.s.data(), st_.a.data(), ws_.upred.data(), ws_.disp.data(),
-                         model_.options.kernel == PairKernel::Simd ? ws_.rows : nullptr,
-                         dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid};
+  const DriftStage stage = begin_drift(dt);
   const long nn = static_cast<long>(st_.s.size());
   double dmax2 = 0;
   const int nt = model_.options.threads;
@@ -370,6 +357,27 @@ void Engine::kick_drift(double dt) {
   ws_.rows_fresh = stage.rows != nullptr;
 }
 
+// The cell's part of stage 1 (first half kick of an inertial cell, the strain over the step) and
+// the grains' drift at the mid-step cell.
+DriftStage Engine::begin_drift(double dt) {
+  const CellControl& ctl = st_.control;
+  if (ctl.law == CellLaw::Inertial) {
+    // first half kick of the cell's controlled degrees of freedom: the drift uses the half-step rate
+    for (int a = 0; a < 3; ++a)
+      if (ctl.stress_axis[a]) st_.erate[a] = cell_first_kick(st_.erate[a], st_.cell_acc[a], dt, ctl.max_rate);
+    if (ctl.shear_inertial()) st_.gdot = cell_first_kick(st_.gdot, st_.cell_acc[3], dt, ctl.max_rate);
+  }
+  const LeesEdwardsCell c0 = st_.cell;
+  advance_cell(dt);
+  const LeesEdwardsCell& c = st_.cell;
+  ws_.flipped = c.flips != c0.flips;
+  const double L1m = 0.5 * (c0.L1 + c.L1), L2m = 0.5 * (c0.L2 + c.L2), L3m = 0.5 * (c0.L3 + c.L3);
+  // mid-step tilt in the (possibly flipped) current scaled frame: the old tilt seen in the new frame
+  const double tilt_mid = 0.5 * (c0.tilt - (c.flips - c0.flips) * c0.L1 + c.tilt);
+  return {st_.u.data(), st_.s.data(), st_.a.data(), ws_.upred.data(), ws_.disp.data(),
+          model_.options.kernel == PairKernel::Simd ? ws_.rows : nullptr, dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid};
+}
+
 // Stage 2: neighbours (rebuilt when the skin may be crossed, or after a flip), contact forces
 // with the predicted velocities.
 void Engine::contact_forces() {
@@ -380,9 +388,8 @@ void Engine::contact_forces() {
 // Stage 3: second half kick, m u' = F - m G u (with the predicted velocity), accelerations for the
 // next step, and the stress of the step when a control needs it.
 void Engine::kick_and_measure(double dt) {
-  const double e1 = st_.erate[0], e2 = st_.erate[1], e3 = st_.erate[2], gd = st_.gdot;
   const bool stress_now = need_stress();
-  const KickStage stage{ws_.upred.data(), st_.f.data(), st_.u.data(), st_.a.data(), dt, e1, e2, e3, gd};
+  const KickStage stage = kick_stage(dt);
   const long nn = static_cast<long>(st_.s.size());
   double k6[6] = {0, 0, 0, 0, 0, 0};
   const int nt = model_.options.threads;
@@ -398,12 +405,115 @@ void Engine::kick_and_measure(double dt) {
     for (int t = 0; t < nt; ++t)
       for (int q = 0; q < 6; ++q) k6[q] += kt[t][q];
   }
-  const double kxx = k6[0], kyy = k6[1], kzz = k6[2], kxy = k6[3], kxz = k6[4], kyz = k6[5];
-  if (stress_now) {
-    Mat3 K;
-    K << kxx, kxy, kxz, kxy, kyy, kyz, kxz, kyz, kzz;
-    st_.stress = (ws_.contact_stress_sum + K) / st_.cell.volume();
+  if (stress_now) set_stress(k6);
+}
+
+KickStage Engine::kick_stage(double dt) {
+  return {ws_.upred.data(), st_.f.data(), st_.u.data(), st_.a.data(), dt, st_.erate[0], st_.erate[1], st_.erate[2], st_.gdot};
+}
+
+// sigma = (sum F d n n + sum m u u) / V from the force loop's sums and the kick's k6 (xx yy zz xy xz yz)
+void Engine::set_stress(const double* k6) {
+  Mat3 K;
+  K << k6[0], k6[3], k6[4], k6[3], k6[1], k6[5], k6[4], k6[5], k6[2];
+  st_.stress = (ws_.contact_stress_sum + K) / st_.cell.volume();
+}
+
+// ---------------------------------------------------------------- the step on a thread team
+// threads > 1: one parallel region for the whole run, the same stages as step(), each thread on
+// its grain range [part_t, part_t+1) (equal pair counts, fixed between list builds), the serial
+// parts on thread 0, four barriers per step (TeamBarrier: brief spin, then sleep). Forces on
+// another thread's grains go through its foreign list, applied by the owner in thread order, so a
+// run is deterministic for a given thread count.
+void Engine::run(long nsteps) {
+  const int nt = model_.options.threads;
+#ifdef _OPENMP
+  if (nt > 1 && nsteps > 1) { run_team(nsteps); return; }
+#endif
+  (void)nt;
+  for (long k = 0; k < nsteps; ++k) step();
+}
+
+void Engine::partition() {
+  const int nt = model_.options.threads, n = static_cast<int>(st_.s.size());
+  const auto& start = ws_.nl.start();
+  ws_.part.assign(nt + 1, n);
+  const std::size_t total = start[n];
+  ws_.part[0] = 0;
+  for (int t = 1; t < nt; ++t) {
+    const std::size_t target = total * static_cast<std::size_t>(t) / nt;
+    ws_.part[t] = static_cast<int>(std::lower_bound(start.begin(), start.begin() + n, target) - start.begin());
   }
+}
+
+void Engine::run_team(long nsteps) {
+#ifdef _OPENMP
+  const int nt = model_.options.threads;
+  const double dt = model_.options.dt;
+  TeamBarrier barrier(nt);
+  std::vector<double> dmax(nt, 0.0);
+  std::vector<std::array<double, 7>> Sl(nt);
+  std::vector<std::array<double, 6>> Kl(nt);
+  DriftStage drift{};
+  bool stress_now = need_stress();
+  LeesEdwardsCell built{};  // the cell of the last list build as of this step's start (thread 0 may rebuild)
+  if (ws_.part.size() != std::size_t(nt) + 1) partition();
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num();
+    for (long k = 0; k < nsteps; ++k) {
+      if (t == 0) {
+        canonical_bookkeeping();
+        drift = begin_drift(dt);
+        stress_now = need_stress();
+        built = ws_.cell_at_build;
+      }
+      barrier.wait();  // A: the cell and the partition of this step
+      const int i0 = ws_.part[t], i1 = ws_.part[t + 1];
+      dmax[t] = granular::kick_drift(drift, i0, i1);
+      barrier.wait();  // B: every grain drifted (rows packed)
+      double dmax2 = 0;
+      for (double d : dmax) dmax2 = std::max(dmax2, d);
+      if (ws_.flipped || needs_rebuild(dmax2, built)) {  // the same decision on every thread: data fixed until E
+        if (t == 0) {
+          if (ws_.flipped) wrap_positions();
+          rebuild();
+          if (drift.rows) pack_rows(ws_.upred);
+        }
+        barrier.wait();  // C (rare): the new list and partition
+      }
+      const int j0 = ws_.part[t], j1 = ws_.part[t + 1];
+      std::vector<ForeignForce>& mine = ws_.foreign[t];
+      mine.clear();
+      std::fill(st_.f.begin() + j0, st_.f.begin() + j1, Vec3{0, 0, 0});
+      Sl[t].fill(0.0);
+      pair_loop(j0, j1, j1, &mine, ws_.upred.data(), drift.rows, Sl[t].data());
+      barrier.wait();  // D: every thread's foreign forces listed
+      for (int q = 0; q < t; ++q)
+        for (const ForeignForce& ff : ws_.foreign[q])
+          if (ff.j >= j0 && ff.j < j1) { st_.f[ff.j].x += ff.fx; st_.f[ff.j].y += ff.fy; st_.f[ff.j].z += ff.fz; }
+      Kl[t].fill(0.0);
+      granular::kick(kick_stage(dt), j0, j1, stress_now ? Kl[t].data() : nullptr);
+      barrier.wait();  // E: every grain kicked
+      if (t == 0) {
+        double S[7] = {0, 0, 0, 0, 0, 0, 0}, k6[6] = {0, 0, 0, 0, 0, 0};
+        for (int q = 0; q < nt; ++q) {
+          for (int c = 0; c < 7; ++c) S[c] += Sl[q][c];
+          for (int c = 0; c < 6; ++c) k6[c] += Kl[q][c];
+        }
+        ws_.contact_stress_sum << S[0], S[3], S[4], S[3], S[1], S[5], S[4], S[5], S[2];
+        ws_.overlapping_pairs = static_cast<long>(S[6]);
+        if (stress_now) set_stress(k6);
+        ws_.rows_fresh = false;
+        st_.time += dt;
+        ++st_.steps;
+        control_cell();
+      }
+    }
+  }
+#else
+  (void)nsteps;
+#endif
 }
 
 // Stage 4: the cell law. First-order: the rates of the next step from this step's stress.

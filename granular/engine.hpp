@@ -28,6 +28,7 @@
 
 #include "contact_kernel.hpp"
 #include "neighbor_list.hpp"
+#include "grain_kernels.hpp"
 #include "pair_forces.hpp"
 #include "state.hpp"
 
@@ -45,7 +46,8 @@ public:
 
   // One time step, as named stages (engine.cpp).
   void step();
-  void run(long nsteps) { for (long k = 0; k < nsteps; ++k) step(); }
+  // nsteps steps: step() after step() on one thread, or one thread team for all of them (threads > 1)
+  void run(long nsteps);
   // Whether velocities, forces and the stress are all finite (checked by the step driver).
   bool finite() const;
   // Empty while the run is physical; else what blew up, with the advice (checked by the step
@@ -114,6 +116,7 @@ private:
     double* rows = nullptr;                        // ... 64-byte aligned in rows_store
     bool rows_fresh = false;                       // kick_drift packed them with this step's s, u_pred
     std::vector<std::vector<ForeignForce>> foreign;  // per thread
+    std::vector<int> part;                         // threads > 1: thread t's grains [part[t], part[t+1]), equal pair counts
     Mat3 contact_stress_sum = Mat3::Zero();        // sum F d n n of the last force evaluation
     long overlapping_pairs = 0;
     double dmax2 = 0;                              // largest squared displacement since the build
@@ -127,6 +130,15 @@ private:
     void kick(double h) { e.kick_and_measure(h); }
   };
   void canonical_bookkeeping();
+  void run_team(long nsteps);
+  void partition();
+  DriftStage begin_drift(double dt);
+  KickStage kick_stage(double dt);
+  void set_stress(const double* k6);
+  bool needs_rebuild(double max_disp2) const;
+  bool needs_rebuild(double max_disp2, const LeesEdwardsCell& built) const;
+  void pair_loop(int i0, int i1, int jsplit, std::vector<ForeignForce>* foreign, const Vec3* u, const double* rows,
+                 double* S);
   void kick_drift(double h);
   void contact_forces();
   void kick_and_measure(double h);
