@@ -7,6 +7,7 @@ namespace fl {
 namespace {
 std::string& command() { static std::string c; return c; }
 std::string& started() { static std::string s; return s; }
+nlohmann::json& extra() { static nlohmann::json e = nlohmann::json::object(); return e; }
 }  // namespace
 
 void set_command_line(int argc, char** argv) {
@@ -24,7 +25,11 @@ void set_command_line(int argc, char** argv) {
 }
 
 nlohmann::json provenance() {
-  return {{"version", build_version()}, {"command", command()}, {"started_utc", started()}};
+  nlohmann::json p = {{"version", build_version()}, {"command", command()}, {"started_utc", started()}};
+  for (const auto& [k, v] : extra().items()) p[k] = v;
+  return p;
 }
+
+void set_provenance_field(const std::string& key, const nlohmann::json& value) { extra()[key] = value; }
 
 }  // namespace fl

@@ -9,6 +9,7 @@ namespace fl {
 
 const char* build_version();                    // generated at build time (cmake/version.cmake)
 void set_command_line(int argc, char** argv);   // called once by each program's main
-nlohmann::json provenance();                    // {version, command, started_utc}
+nlohmann::json provenance();                    // {version, command, started_utc, and the fields set below}
+void set_provenance_field(const std::string& key, const nlohmann::json& value);  // e.g. the engine's instruction set
 
 }  // namespace fl

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/subcommand.hpp"
+#include "granular/pair_forces.hpp"
 
 int main(int argc, char** argv) {
   fl::set_command_line(argc, argv);
@@ -25,6 +26,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    // the force loop and instruction set of this run: the bits of a trajectory depend on them
+    fl::set_provenance_field("engine", {{"kernel", fl::granular::to_string(fl::granular::default_pair_kernel())},
+                                        {"simd_target", fl::granular::to_string(fl::granular::simd_target())}});
     for (auto& [sub, action] : actions)
       if (*sub) return action();
   } catch (const std::exception& e) {

@@ -11,11 +11,20 @@ namespace fl::granular {
 PairKernel parse_pair_kernel(const std::string& s) {
   if (s == "scalar") return PairKernel::Scalar;
   if (s == "simd") return PairKernel::Simd;
-  if (s == "auto") return default_pair_kernel();
+  if (s == "auto") return simd_target() == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar;
   throw std::invalid_argument("kernel must be 'auto', 'scalar' or 'simd', got '" + s + "'");
 }
 PairKernel default_pair_kernel() {
-  return simd_target() == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar;
+  static const PairKernel k = [] {
+    const char* env = std::getenv("FRICTIONLESS_KERNEL");
+    const std::string want = env ? env : "auto";
+    if (want == "scalar") return PairKernel::Scalar;
+    if (want == "simd") return PairKernel::Simd;
+    if (want != "auto")
+      throw std::invalid_argument("FRICTIONLESS_KERNEL must be auto, scalar or simd, got '" + want + "'");
+    return simd_target() == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar;
+  }();
+  return k;
 }
 const char* to_string(PairKernel k) { return k == PairKernel::Simd ? "simd" : "scalar"; }
 

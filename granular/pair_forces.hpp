@@ -24,6 +24,7 @@ enum class PairKernel { Scalar, Simd };
 // "scalar" | "simd" | "auto": Simd where it is the faster (AVX-512: measured 2.3x the scalar loop),
 // else Scalar (AVX2 ties with it, the SSE2 baseline is 2x slower; docs/performance.md).
 PairKernel parse_pair_kernel(const std::string& s);
+// The engine's default: FRICTIONLESS_KERNEL (auto | scalar | simd; unset: auto).
 PairKernel default_pair_kernel();
 const char* to_string(PairKernel k);
 

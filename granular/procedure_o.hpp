@@ -34,7 +34,7 @@ struct PrepareOptions {
   double phi0 = 0.3;
   HertzContact contact;
   double dt = 0;  // 0: default_dt
-  double skin = 0.2;
+  double skin = 0.1;
   int threads = 1;
   double relax_time = 0.1, max_rate = 1e-3;
   // the inertial law (issue 11): at N = 4000 the same Phi_iso as the first-order law within the

@@ -27,7 +27,7 @@ struct Scene {
   double cell_mass = 0.01, cell_damping = 0.05;
   // [integration]
   double dt = 0;  // 0: 1/40 of the contact period at 10 P a^2
-  double skin = 0.2;
+  double skin = 0.1;
   long threads = 1;
   // [stop]
   long max_steps = 20000000, check_interval = 100;

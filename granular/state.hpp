@@ -65,7 +65,7 @@ void check_control(const CellControl& c);
 
 struct EngineOptions {
   double dt = 1e-3;
-  double skin = 0.2;   // Verlet skin, in units of a
+  double skin = 0.1;   // Verlet skin, in units of a (changes no result bit; 0.1 measured 3-5 % faster than 0.2)
   int threads = 1;
   long sort_interval = 1000;   // reorder grains along the bins every this many steps (cache locality); 0: never
   PairKernel kernel = default_pair_kernel();  // force loop (pair_forces.hpp): vectorised, or the scalar reference

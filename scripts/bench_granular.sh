@@ -1,45 +1,65 @@
 #!/usr/bin/env bash
-# granular engine benchmark (not a test): particle-steps per second of the shear step (I = 0.03,
-# sigma_22 controlled, dt = 1e-3) for N = 500 ... 32000 on 1 and 2 threads, and the side-by-side
-# comparison with LAMMPS (Debian's lammps, peer deck shared/peers/lammps) on the sheared N = 4000
-# state, interleaved A B A B. Writes docs/data/granular_bench.txt. About 3 minutes.
+# granular engine benchmark (not a test; run it on an otherwise idle machine). Writes
+# docs/data/granular_bench.txt: particle-steps per second of the shear step (I = 0.03, sigma_22
+# controlled, dt = 1e-3, kappa2, the peer deck's state and contact law):
+#   1. the force loops: scalar reference vs vectorised (every instruction set this CPU has), N = 4000;
+#   2. O(N): N = 500 ... 256000 (the sheared N = 4000 state replicated), 1 and 2 threads, with the
+#      peak memory of the process;
+#   3. side by side with LAMMPS (Debian lammps, peer deck shared/peers/lammps), interleaved
+#      ours / LAMMPS x REPEAT, 1 thread / 1 rank and 2 threads / 2 ranks;
+#   4. under load: 1 and 2 threads while one other CPU-bound process runs.
+# Every line is one run; repeated runs show the VM's spread. About 5 minutes.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 peers="$(cd "$here/../shared/peers/lammps" && pwd)"
 "$here/scripts/setup.sh" "$here/build" >/dev/null
 g="$here/build/granular/granular"
-out="$here/docs/data/granular_bench.txt"
+py="$("$here/scripts/find_python.sh")"
+out="${OUT:-$here/docs/data/granular_bench.txt}"
+repeat="${REPEAT:-3}"
 tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"; [ -n "${hog:-}" ] && kill "$hog" 2>/dev/null || true' EXIT
 sheared="$peers/shear/sheared_N4000_I0.03_A.data"
 "$g" prepare --N 500 --seed 1 --out "$tmp/p500.cfg" >/dev/null 2>&1
+row() {  # label, then bench arguments: one line "label N threads kernel simd ns rss_kB builds"
+  local label="$1"; shift
+  "$g" bench "$@" --json | "$py" -c "import json,sys; d=json.load(sys.stdin); print(sys.argv[1], d['N'], d['threads'], d['kernel'], d['simd_target'], round(d['ns_per_particle_step'],1), d['max_rss_kB'], d['neighbor_builds'])" "$label"
+}
 {
-  echo "# granular bench, $(date -u +%F), $(nproc) cores: $(lscpu | grep 'Model name' | sed 's/.*: *//')"
-  echo "# N threads steps ns_per_particle_step particle_steps_per_s"
-  for spec in "$tmp/p500.cfg:1:5000" "$peers/iso/packing_N1372.data:1:5000" "$sheared:1:5000" "$sheared:2:1000"; do
-    IFS=: read -r f rep steps <<< "$spec"
-    for t in 1 2; do
-      j=$("$g" bench --from "$f" --replicate "$rep" --I 0.03 --dt 1e-3 --steps "$steps" --threads "$t" --json)
-      python3 -c "import json,sys; d=json.loads(sys.argv[1]); print(d['N'], d['threads'], d['steps'], round(d['ns_per_particle_step'],1), '%.3g' % d['particle_steps_per_s'])" "$j"
+  echo "# granular bench, $(date -u +%F), $(git -C "$here" describe --always --dirty), $(nproc) cores: $(lscpu | grep 'Model name' | sed 's/.*: *//')"
+  echo "# columns: what N threads kernel simd_target ns_per_particle_step max_rss_kB list_builds"
+  echo "## 1. force loops (N = 4000 sheared, 5000 steps, 1 thread)"
+  for r in $(seq "$repeat"); do
+    row kernel --from "$sheared" --I 0.03 --steps 5000 --kernel scalar
+    for t in baseline avx2 avx512; do
+      FRICTIONLESS_SIMD=$t row kernel --from "$sheared" --I 0.03 --steps 5000 --kernel simd 2>/dev/null || true
     done
   done
+  echo "## 2. O(N), default kernel"
+  for spec in "$tmp/p500.cfg:1:5000" "$peers/iso/packing_N1372.data:1:5000" "$sheared:1:5000" "$sheared:2:1000" "$sheared:4:200"; do
+    IFS=: read -r f rep steps <<< "$spec"
+    for t in 1 2; do row size --from "$f" --replicate "$rep" --I 0.03 --steps "$steps" --threads "$t"; done
+  done
   if command -v lmp >/dev/null; then
-    echo "# interleaved with LAMMPS ($(lmp -h | grep -m1 'Large-scale' || true)): N = 4000 sheared state, 5000 steps, sigma_yy controller (pctl 1)"
-    echo "# code threads/ranks ns_per_particle_step"
-    cd "$tmp"
-    cp -r "$peers"/* .
-    cd perf
-    for rep in 1 2; do
+    echo "## 3. interleaved with LAMMPS ($(lmp -h | grep -m1 'Large-scale' || true)): N = 4000 sheared state, 5000 steps, sigma_yy controller (pctl 1)"
+    cp -r "$peers"/* "$tmp/"
+    for r in $(seq "$repeat"); do
       for t in 1 2; do
-        j=$("$g" bench --from "$sheared" --I 0.03 --dt 1e-3 --steps 5000 --threads "$t" --json)
-        python3 -c "import json,sys; d=json.loads(sys.argv[1]); print('granular', d['threads'], round(d['ns_per_particle_step'],1))" "$j"
-        mpirun --allow-run-as-root --oversubscribe -np "$t" lmp -in ../shear/in.shear -var N 4000 -var I 0.03 \
-          -var data "$sheared" -var vinit 0 -var sample 0 -var nsteps 5000 -var tag b$t -var pctl 1 -log log.b$t -screen none
-        loop=$(grep "Loop time" log.b$t | awk '{print $4}')
-        python3 -c "import sys; print('lammps', sys.argv[1], round(float(sys.argv[2])/(5000*4000)*1e9,1))" "$t" "$loop"
+        row granular --from "$sheared" --I 0.03 --steps 5000 --threads "$t"
+        (cd "$tmp/perf" && mpirun --allow-run-as-root --oversubscribe -np "$t" lmp -in ../shear/in.shear -var N 4000 -var I 0.03 \
+          -var data "$sheared" -var vinit 0 -var sample 0 -var nsteps 5000 -var tag b$t -var pctl 1 -log log.b$t -screen none)
+        loop=$(grep "Loop time" "$tmp/perf/log.b$t" | awk '{print $4}')
+        "$py" -c "import sys; print('lammps 4000', sys.argv[1], '- -', round(float(sys.argv[2])/(5000*4000)*1e9,1))" "$t" "$loop"
       done
     done
   else
-    echo "# lmp not installed (apt-get install -y lammps): no LAMMPS comparison"
+    echo "## 3. lmp not installed (apt-get install -y lammps): no LAMMPS comparison"
   fi
+  echo "## 4. under load: one other CPU-bound process on the machine"
+  "$py" -c "while True: pass" & hog=$!
+  sleep 1
+  for r in $(seq "$repeat"); do
+    for t in 1 2; do row loaded --from "$sheared" --I 0.03 --steps 3000 --threads "$t"; done
+  done
+  kill "$hog"; hog=
 } | tee "$out"
-rm -rf "$tmp"

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <vector>
@@ -201,7 +202,32 @@ TEST_CASE("a sheared run with the vectorised kernel follows the scalar one (same
 TEST_CASE("FRICTIONLESS_SIMD names the instruction set; parse_pair_kernel refuses an unknown kernel") {
   CHECK_THROWS_WITH(parse_pair_kernel("fast"), Catch::Contains("'auto', 'scalar' or 'simd'"));
   CHECK(parse_pair_kernel("scalar") == PairKernel::Scalar);
-  CHECK(parse_pair_kernel("auto") == default_pair_kernel());
+  if (!std::getenv("FRICTIONLESS_KERNEL")) CHECK(parse_pair_kernel("auto") == default_pair_kernel());
   const std::string t = to_string(simd_target());
   CHECK((t == "baseline" || t == "avx2" || t == "avx512"));
+}
+
+TEST_CASE("the Verlet skin changes no bit of a sheared trajectory (out-of-contact entries add exact zeros)") {
+  const Configuration& c = fl::granular::testing::fixture_pack(256, 1);
+  CellControl ctl;
+  ctl.shear_rate = 0.05;
+  ctl.stress_axis[1] = true;
+  for (PairKernel k : {PairKernel::Scalar, PairKernel::Simd}) {
+    EngineOptions a, b;
+    a.kernel = b.kernel = k;
+    a.skin = 0.1;
+    b.skin = 0.3;
+    Engine A(c.contact, c.cell, c.s, c.u, ctl, a), B(c.contact, c.cell, c.s, c.u, ctl, b);
+    A.run(3000);
+    B.run(3000);
+    INFO(to_string(k) << ": list builds " << A.neighbor_builds() << " (skin 0.1) and " << B.neighbor_builds() << " (0.3)");
+    REQUIRE(A.neighbor_builds() > B.neighbor_builds());  // the two lists really differ
+    CHECK(A.stress()(0, 1) == B.stress()(0, 1));
+    CHECK(A.stress()(1, 1) == B.stress()(1, 1));
+    CHECK(A.cell().L2 == B.cell().L2);
+    bool same = true;
+    for (std::size_t i = 0; i < A.size(); ++i)
+      same = same && A.scaled()[i].x == B.scaled()[i].x && A.velocities()[i].y == B.velocities()[i].y;
+    CHECK(same);
+  }
 }

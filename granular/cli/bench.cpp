@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <sys/resource.h>
 
 #include "common/io.hpp"
 #include "common/statistics.hpp"
@@ -14,9 +15,15 @@
 namespace fl::granular::cli {
 
 namespace {
+long max_rss_kB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;  // kB on Linux
+}
+
 struct BenchArgs {
   std::string file;
-  double I = 0.03, dt = 1e-3, skin = 0.2;
+  double I = 0.03, dt = 1e-3, skin = 0.1;
   long steps = 5000, threads = 1, replicate = 1;
   std::string kernel = "auto";
   bool fixed_volume = false, averages = false, json_out = false;
@@ -31,7 +38,7 @@ int run_bench(const BenchArgs& a) {
   ctl.shear_rate = a.I;
   ctl.stress_axis[1] = !a.fixed_volume;
   EngineOptions eo;
-  eo.dt = a.dt;
+  eo.dt = a.dt > 0 ? a.dt : default_dt(c.contact);
   eo.threads = static_cast<int>(a.threads);
   eo.skin = a.skin;
   eo.kernel = parse_pair_kernel(a.kernel);
@@ -54,15 +61,16 @@ int run_bench(const BenchArgs& a) {
   }
   const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double pps = double(e.size()) * a.steps / w;
-  json j{{"N", e.size()}, {"steps", a.steps}, {"threads", a.threads}, {"kernel", to_string(eo.kernel)}, {"simd_target", to_string(simd_target())}, {"dt", a.dt}, {"I", a.I},
+  json j{{"N", e.size()}, {"steps", a.steps}, {"threads", a.threads}, {"kernel", to_string(eo.kernel)}, {"simd_target", to_string(simd_target())}, {"dt", eo.dt}, {"I", a.I},
          {"sigma22_control", !a.fixed_volume}, {"wall_s", w}, {"particle_steps_per_s", pps},
          {"ns_per_particle_step", 1e9 / pps}, {"neighbor_builds", e.neighbor_builds() - b0},
          {"pairs_in_list", e.neighbor_pairs()}, {"mu", std::abs(e.stress()(0, 1)) / e.stress()(1, 1)},
-         {"phi", e.solid_fraction()}, {"gamma", e.cell().gamma()}};
+         {"phi", e.solid_fraction()}, {"gamma", e.cell().gamma()}, {"kappa", c.contact.kappa},
+         {"max_rss_kB", max_rss_kB()}};
   if (a.averages && mus.size() >= 2) {
     const auto bm = blocking_error(mus), bp = blocking_error(phis);
     j["mu_mean"] = bm.mean; j["mu_err"] = bm.error; j["phi_mean"] = bp.mean; j["phi_err"] = bp.error;
-    j["strain"] = a.I * a.dt * a.steps;
+    j["strain"] = a.I * eo.dt * a.steps;
   }
   if (a.json_out) std::cout << json_text(j);
   else
@@ -77,7 +85,8 @@ Subcommand bench_command() {
             auto a = std::make_shared<BenchArgs>();
             app.add_option("--from", a->file, "configuration (ours or LAMMPS data)")->required();
             app.add_option("--I", a->I, "inertial number = shear rate")->capture_default_str();
-            app.add_option("--dt", a->dt, "time step")->capture_default_str();
+            app.add_option("--dt", a->dt, "time step (0: the material's default, 1/40 of the contact period)")
+                ->capture_default_str();
             app.add_option("--steps", a->steps, "steps to time")->capture_default_str();
             app.add_option("--threads", a->threads, "OpenMP threads")->capture_default_str();
             app.add_option("--skin", a->skin, "Verlet skin")->capture_default_str();

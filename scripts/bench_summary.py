@@ -1,0 +1,129 @@
+#!/usr/bin/env python3
+"""The performance numbers of docs/performance.md, computed from the benchmark data.
+
+Usage: scripts/bench_summary.py [--update | --check]
+Reads docs/data/granular_bench.txt (scripts/bench_granular.sh) and docs/data/cost_table.csv
+(scripts/cost_table.sh); prints the tables and verdicts (medians over the repeated runs, with the
+range); --update writes them between the markers of docs/performance.md, --check (ctest label docs)
+fails when that block is not what the committed data give.
+Verdicts against issue 13's targets: >= 5x LAMMPS per particle-step on one thread, >= 1.8x on two
+threads at N >= 4000, a 2-thread run under load at most 1.2x the 1-thread time under the same load.
+"""
+import csv
+import os
+import statistics
+import sys
+
+here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+bench = os.path.join(here, "docs", "data", "granular_bench.txt")
+cost = os.path.join(here, "docs", "data", "cost_table.csv")
+rows, header = [], []
+for line in open(bench):
+    line = line.strip()
+    if not line:
+        continue
+    if line.startswith("#"):
+        header.append(line.lstrip("# "))
+        continue
+    f = line.split()
+    rows.append({"what": f[0], "N": int(f[1]), "threads": int(f[2]), "kernel": f[3], "simd": f[4], "ns": float(f[5]),
+                 "rss": None if f[6] == "-" else float(f[6]) if len(f) > 6 else None})
+
+
+def sel(**kw):
+    return [r["ns"] for r in rows if all(r[k] == v for k, v in kw.items())]
+
+
+def med(xs):
+    return statistics.median(xs) if xs else float("nan")
+
+
+def rng(xs):
+    return f"{min(xs):.1f}-{max(xs):.1f}" if len(xs) > 1 else (f"{xs[0]:.1f}" if xs else "-")
+
+
+out = []
+p = out.append
+p(f"Data: `docs/data/granular_bench.txt` ({header[0] if header else ''}); medians of the repeated runs, range in brackets.")
+p("")
+p("**Force loops** (N = 4000 sheared state, 1 thread, ns per particle-step):")
+p("")
+p("| kernel | instruction set | ns/particle-step | runs |")
+p("|---|---|---|---|")
+for kernel, simd in [("scalar", None), ("simd", "baseline"), ("simd", "avx2"), ("simd", "avx512")]:
+    xs = [r["ns"] for r in rows if r["what"] == "kernel" and r["kernel"] == kernel and (simd is None or r["simd"] == simd)]
+    if xs:
+        p(f"| {kernel} | {simd or 'baseline (the reference)'} | {med(xs):.1f} [{rng(xs)}] | {len(xs)} |")
+p("")
+p("**Size and threads** (default kernel; peak memory of the process):")
+p("")
+p("| N | 1 thread | 2 threads | speed-up | peak memory [MB] |")
+p("|---|---|---|---|---|")
+sizes = sorted({r["N"] for r in rows if r["what"] == "size"})
+mem = {}
+for N in sizes:
+    one, two = sel(what="size", N=N, threads=1), sel(what="size", N=N, threads=2)
+    rss = max(r["rss"] for r in rows if r["what"] == "size" and r["N"] == N and r["rss"])
+    mem[N] = rss
+    p(f"| {N} | {med(one):.1f} | {med(two):.1f} | {med(one) / med(two):.2f} | {rss / 1024:.0f} |")
+if len(sizes) >= 2:
+    a, b = sizes[-2], sizes[-1]
+    p("")
+    p(f"Memory per grain (from N = {a} to {b}): {(mem[b] - mem[a]) * 1024 / (b - a):.0f} bytes.")
+g1, l1 = sel(what="granular", threads=1), sel(what="lammps", threads=1)
+g2, l2 = sel(what="granular", threads=2), sel(what="lammps", threads=2)
+verdicts = []
+if g1 and l1:
+    r1 = med(l1) / med(g1)
+    p("")
+    p(f"**LAMMPS side by side** (N = 4000, interleaved, {len(g1)} pairs): 1 thread {med(g1):.1f} [{rng(g1)}] ns against "
+      f"LAMMPS {med(l1):.1f} [{rng(l1)}] ns: **{r1:.2f}x**; 2 threads {med(g2):.1f} [{rng(g2)}] against 2 ranks "
+      f"{med(l2):.1f} [{rng(l2)}]: {med(l2) / med(g2):.2f}x.")
+    verdicts.append(f"one thread >= 5x LAMMPS: {'met' if r1 >= 5 else 'not met'} ({r1:.2f}x; "
+                    f"per-pair ratios {min(l / g for l, g in zip(l1, g1)):.2f}-{max(l / g for l, g in zip(l1, g1)):.2f})")
+big = [N for N in sizes if N >= 4000]
+if big:
+    sp = {N: med(sel(what="size", N=N, threads=1)) / med(sel(what="size", N=N, threads=2)) for N in big}
+    ok = all(s >= 1.8 for s in sp.values())
+    verdicts.append("two threads >= 1.8x at N >= 4000: " + ("met" if ok else "not met") + " (" +
+                    ", ".join(f"N = {N}: {s:.2f}x" for N, s in sp.items()) + ")")
+lo1, lo2 = sel(what="loaded", threads=1), sel(what="loaded", threads=2)
+if lo1 and lo2:
+    ratio = med(lo2) / med(lo1)
+    p("")
+    p(f"**Under load** (one other CPU-bound process, N = 4000): 1 thread {med(lo1):.1f} [{rng(lo1)}], 2 threads "
+      f"{med(lo2):.1f} [{rng(lo2)}] ns per particle-step.")
+    verdicts.append(f"2 threads under load at most 1.2x the 1-thread time: {'met' if ratio <= 1.2 else 'not met'} "
+                    f"({ratio:.2f}x)")
+p("")
+p("Verdicts (issue 13's targets): " + "; ".join(verdicts) + ".")
+if os.path.exists(cost):
+    p("")
+    p("**Cost table** (`docs/data/cost_table.csv`, `scripts/cost_table.sh`): wall time per unit strain, hours, "
+      "at each material's default dt (kappa1 = 3.9e4, kappa2 = 8.4e3):")
+    p("")
+    data = [r for r in csv.DictReader(line for line in open(cost) if not line.startswith("#"))]
+    Is = sorted({float(r["I"]) for r in data})
+    p("| N | kappa | threads | " + " | ".join(f"I = {I:g}" for I in Is) + " |")
+    p("|---|---|---|" + "---|" * len(Is))
+    keys = sorted({(int(r["N"]), float(r["kappa"]), int(r["threads"])) for r in data}, key=lambda k: (k[0], -k[1], k[2]))
+    for N, kappa, t in keys:
+        cells = []
+        for I in Is:
+            m = [r for r in data if int(r["N"]) == N and float(r["kappa"]) == kappa and int(r["threads"]) == t and float(r["I"]) == I]
+            cells.append(f"{float(m[0]['wall_h_per_unit_strain']):.3g}" if m else "-")
+        p(f"| {N} | {kappa:g} | {t} | " + " | ".join(cells) + " |")
+text = "\n".join(out)
+doc = os.path.join(here, "docs", "performance.md")
+a, b = "<!-- bench_summary.py begin -->", "<!-- bench_summary.py end -->"
+body = open(doc).read()
+new_body = body[: body.index(a) + len(a)] + "\n" + text + "\n" + body[body.index(b):]
+if "--check" in sys.argv:
+    if new_body != body:
+        sys.exit("docs/performance.md: the bench_summary.py block is out of date with docs/data/granular_bench.txt "
+                 "and cost_table.csv (run scripts/bench_summary.py --update)")
+    print("docs/performance.md: the bench_summary.py block matches the data")
+    sys.exit(0)
+if "--update" in sys.argv:
+    open(doc, "w").write(new_body)
+print(text)
