@@ -7,7 +7,7 @@
 #      peak memory of the process;
 #   3. side by side with LAMMPS (Debian lammps, peer deck shared/peers/lammps), interleaved
 #      ours / LAMMPS x REPEAT, 1 thread / 1 rank and 2 threads / 2 ranks;
-#   4. under load: 1 and 2 threads while one other CPU-bound process runs.
+#   4. under load: 1 and 2 threads while one other CPU-bound process runs (N = 4000 and 32000).
 # Every line is one run; repeated runs show the VM's spread. About 5 minutes.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -60,6 +60,7 @@ row() {  # label, then bench arguments: one line "label N threads kernel simd ns
   sleep 1
   for r in $(seq "$repeat"); do
     for t in 1 2; do row loaded --from "$sheared" --I 0.03 --steps 3000 --threads "$t"; done
+    for t in 1 2; do row loaded --from "$sheared" --replicate 2 --I 0.03 --steps 500 --threads "$t"; done
   done
   kill "$hog"; hog=
 } | tee "$out"

@@ -87,14 +87,16 @@ if big:
     ok = all(s >= 1.8 for s in sp.values())
     verdicts.append("two threads >= 1.8x at N >= 4000: " + ("met" if ok else "not met") + " (" +
                     ", ".join(f"N = {N}: {s:.2f}x" for N, s in sp.items()) + ")")
-lo1, lo2 = sel(what="loaded", threads=1), sel(what="loaded", threads=2)
-if lo1 and lo2:
-    ratio = med(lo2) / med(lo1)
-    p("")
-    p(f"**Under load** (one other CPU-bound process, N = 4000): 1 thread {med(lo1):.1f} [{rng(lo1)}], 2 threads "
-      f"{med(lo2):.1f} [{rng(lo2)}] ns per particle-step.")
-    verdicts.append(f"2 threads under load at most 1.2x the 1-thread time: {'met' if ratio <= 1.2 else 'not met'} "
-                    f"({ratio:.2f}x)")
+for N in sorted({r["N"] for r in rows if r["what"] == "loaded"}):
+    lo1, lo2 = sel(what="loaded", N=N, threads=1), sel(what="loaded", N=N, threads=2)
+    if lo1 and lo2:
+        ratio = med(lo2) / med(lo1)
+        idle = sel(what="size", N=N, threads=1), sel(what="size", N=N, threads=2)
+        p("")
+        p(f"**Under load** (one other CPU-bound process, N = {N}): 1 thread {med(lo1):.1f} [{rng(lo1)}], 2 threads "
+          f"{med(lo2):.1f} [{rng(lo2)}] ns per particle-step (idle: {med(idle[0]):.1f} and {med(idle[1]):.1f}).")
+        verdicts.append(f"N = {N}, 2 threads under load at most 1.2x the 1-thread time: "
+                        f"{'met' if ratio <= 1.2 else 'not met'} ({ratio:.2f}x)")
 p("")
 p("Verdicts (issue 13's targets): " + "; ".join(verdicts) + ".")
 if os.path.exists(cost):
@@ -113,6 +115,19 @@ if os.path.exists(cost):
             m = [r for r in data if int(r["N"]) == N and float(r["kappa"]) == kappa and int(r["threads"]) == t and float(r["I"]) == I]
             cells.append(f"{float(m[0]['wall_h_per_unit_strain']):.3g}" if m else "-")
         p(f"| {N} | {kappa:g} | {t} | " + " | ".join(cells) + " |")
+dts = os.path.join(here, "docs", "data", "granular_dt_study.txt")
+if os.path.exists(dts):
+    p("")
+    p("**Work against precision** (`docs/data/granular_dt_study.txt`, `scripts/bench_dt.sh`; strain 0.6 at I = 0.03, "
+      "N = 4000; figure `docs/granular_work_precision.png`):")
+    p("")
+    p("| kernel | dt | mu (blocking error) | Phi | wall [s] |")
+    p("|---|---|---|---|---|")
+    for line in open(dts):
+        if line.startswith("#") or not line.strip():
+            continue
+        k, dt, steps, mu, mue, phi, phie, w = line.split()
+        p(f"| {k} | {float(dt):g} | {float(mu):.4f} +- {float(mue):.4f} | {float(phi):.5f} +- {float(phie):.5f} | {float(w):.1f} |")
 text = "\n".join(out)
 doc = os.path.join(here, "docs", "performance.md")
 a, b = "<!-- bench_summary.py begin -->", "<!-- bench_summary.py end -->"
