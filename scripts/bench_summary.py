@@ -27,7 +27,7 @@ for line in open(bench):
         continue
     f = line.split()
     rows.append({"what": f[0], "N": int(f[1]), "threads": int(f[2]), "kernel": f[3], "simd": f[4], "ns": float(f[5]),
-                 "rss": None if f[6] == "-" else float(f[6]) if len(f) > 6 else None})
+                 "rss": float(f[6]) if len(f) > 6 and f[6] != "-" else None})
 
 
 def sel(**kw):

@@ -114,6 +114,10 @@ granular_cli_fails("an inertial number beyond 1 is refused" "--I must be in"
 granular_cli_fails("a huge zeta is refused, not integrated for ever" "zeta must be in" collide --zeta 1e9)
 granular_cli_fails("more threads than the machine can run are refused" "hardware threads"
                    shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 0.01 --threads 100000)
+find_program(MPIRUN mpirun)
+add_test(NAME "granular campaign: a tiny plan finishes, resumes exactly after --stop-after, and gives the same results on 2 MPI ranks"
+         COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DSRC=${CMAKE_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_test "-DMPIRUN=${MPIRUN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign.cmake)
 add_test(NAME "granular cli: a CRLF configuration reads as the original"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DIN=${FIXTURE_DIR}/pack_N64_s4.cfg
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/pack_crlf.cfg -P ${CMAKE_CURRENT_SOURCE_DIR}/check_crlf.cmake)
@@ -149,6 +153,9 @@ add_test(NAME "docs: the sigma_22-law verdicts in validation.md are up to date w
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/cell_summary.py ${CMAKE_SOURCE_DIR}/docs/data/cell --check)
 add_test(NAME "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/static_calibration.py ${CMAKE_SOURCE_DIR}/docs/data/static_creep --check)
+add_test(NAME "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/bench_summary.py --check)
 set_tests_properties("docs: the sigma_22-law verdicts in validation.md are up to date with docs/data/cell"
                      "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
+                     "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
                      PROPERTIES LABELS docs)

@@ -26,6 +26,7 @@ Subcommand bench_command();
 Subcommand shear_command();
 Subcommand sweep_command();
 Subcommand static_command();
+Subcommand campaign_command();
 
 // The material of a LAMMPS data file (ours carry theirs): --kappa, --zeta, --damping-convention.
 struct MaterialFlags {

@@ -1,0 +1,57 @@
+#pragma once
+// A campaign: a list of runs of procedures O, D and S read from a TOML plan, each run an ordinary
+// `granular prepare | shear | static` invocation with its checkpoint, so a campaign stopped at any
+// moment (a batch job's wall time, a crash) resumes on the next invocation where every run stopped.
+// The plan (docs/campaign.md):
+//   [campaign]  out = "DIR"  jobs = 2  threads = 1
+//   [[run]]     procedure = "D"  N = 4000  kappa = 3.9e4  zeta = 0.98  seeds = [1, 2]
+//               I = [3.2e-5, 3.2e-4]  strain = 4  checkpoint_every = 0.05  options = ["--cell-mass", "0.01"]
+//   [[run]]     procedure = "S"  N = 1372  kappa = 8.4e3  seeds = [1, 2, 3]  fail_strain = 0.5
+//   [[run]]     procedure = "O"  N = 4000  kappa = 3.9e4  seeds = [1]
+// Every D and S run shears its seed's procedure-O pack, prepared once (DIR/O_<pack>.cfg).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace fl::granular {
+
+struct CampaignRun {
+  char procedure = 'D';  // 'O', 'D' or 'S'
+  std::size_t N = 0;
+  double kappa = 8.4e3, zeta = 0.98;
+  unsigned long long seed = 1;
+  double I = 0;                  // D
+  double strain = 0;             // D: total strain
+  double checkpoint_every = 0.05;  // D: strain between checkpoints
+  double fail_strain = 0.5;      // S
+  std::vector<std::string> options;  // passed on as they are
+  std::string pack() const;  // "O_N4000_k3.9e4_s1" (zeta when not 0.98)
+  std::string name() const;  // "D_N4000_k3.9e4_s1_I3.2e-05", "S_N1372_k8.4e3_s2", or pack()
+};
+
+struct Campaign {
+  std::string out = "campaign";
+  long jobs = 1;
+  int threads = 1;
+  std::vector<CampaignRun> runs;  // expanded over seeds and I, in plan order, each name once
+};
+
+// Throws std::invalid_argument naming the file and the bad key (unknown keys are errors too).
+Campaign read_campaign(const std::string& path);
+
+// Measured wall time per unit strain (docs/data/cost_table.csv, scripts/cost_table.sh).
+struct CostTable {
+  struct Row { double I; std::size_t N; double kappa; int threads; double ns_per_particle_step, dt, wall_per_strain; };
+  std::vector<Row> rows;
+  // Estimated wall seconds of a run: D from the row of the nearest N, kappa and threads, the
+  // particle-step cost at the nearest I, scaled to N; O as ~1.5e6 steps at that cost (the measured
+  // procedure-O budget at N = 4000), S as ~1e7 steps (the calibration's typical); NaN without data.
+  double seconds(const CampaignRun& r, int threads) const;
+};
+CostTable read_cost_table(const std::string& path);  // empty when the file is missing
+
+// The runs of MPI-style rank `rank` of `size` (runs grouped by pack, groups dealt round-robin, so a
+// pack is prepared by one rank only).
+std::vector<std::size_t> runs_of_rank(const Campaign& c, int rank, int size);
+
+}  // namespace fl::granular

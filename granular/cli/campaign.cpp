@@ -1,0 +1,316 @@
+// granular campaign: the runs of a TOML plan (granular/campaign.hpp, docs/campaign.md), each an
+// ordinary `granular prepare | shear | static` child process with its checkpoint, --jobs at a
+// time; started again, it skips finished runs and resumes the others from their checkpoints. Under
+// `mpirun -np K` (Open MPI's OMPI_COMM_WORLD_RANK / _SIZE, or PMI_RANK / PMI_SIZE) each rank takes
+// its share of the packs and their runs; ranks share nothing but the output folder.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <thread>
+
+#include "common/io.hpp"
+#include "granular/campaign.hpp"
+#include "subcommand.hpp"
+
+extern char** environ;
+
+namespace fl::granular::cli {
+
+namespace {
+namespace fs = std::filesystem;
+
+struct CampaignArgs {
+  std::string plan, cost_table;
+  long jobs = 0;
+  double stop_after = 0;
+  bool dry_run = false, summary_only = false;
+};
+
+bool nonempty(const std::string& p) {
+  std::error_code ec;
+  return fs::exists(p, ec) && fs::file_size(p, ec) > 0;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const auto p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find this program's path (/proc/self/exe): " + ec.message());
+  return p.string();
+}
+
+int env_int(const char* a, const char* b, int fallback) {
+  for (const char* k : {a, b})
+    if (const char* v = std::getenv(k)) return std::atoi(v);
+  return fallback;
+}
+
+std::string clock_in(double seconds) {
+  const std::time_t t = std::time(nullptr) + static_cast<std::time_t>(seconds);
+  char b[32];
+  std::strftime(b, sizeof b, "%H:%M UTC", std::gmtime(&t));
+  return b;
+}
+
+std::string duration(double s) {
+  char b[32];
+  if (!std::isfinite(s)) return "?";
+  if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 7200) std::snprintf(b, sizeof b, "%.0f min", s / 60);
+  else std::snprintf(b, sizeof b, "%.1f h", s / 3600);
+  return b;
+}
+
+// One child: argv, stdout to `out` (a .tmp, renamed on success), stderr appended to `log`.
+struct Task {
+  std::string name;             // run or pack name
+  std::vector<std::string> argv;
+  std::string out, log, json;   // json: the finished result (out renamed)
+  std::vector<std::string> remove_on_success;
+  std::string needs;            // a pack file that must exist first ("" none)
+  double estimate = NAN;
+  pid_t pid = 0;
+  std::chrono::steady_clock::time_point t0;
+  bool done = false, failed = false;
+};
+
+pid_t spawn(const Task& t) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, t.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, t.log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  std::vector<char*> av;
+  for (const auto& s : t.argv) av.push_back(const_cast<char*>(s.c_str()));
+  av.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, av[0], &fa, nullptr, av.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error("cannot start " + t.argv[0] + " for " + t.name + ": " + std::strerror(rc));
+  return pid;
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+// DIR/summary.csv: one row per run of the plan, with its status and the main results.
+void write_summary(const Campaign& c, const std::string& path) {
+  std::string text = "name,procedure,N,kappa,zeta,seed,I,strain,status,mu,mu_err,phi,phi_err,mu_stat,wall_s\n";
+  for (const auto& r : c.runs) {
+    const std::string j = c.out + "/" + r.name() + ".json";
+    std::string status = "pending", mu, mue, phi, phie, mus, wall;
+    if (nonempty(j)) {
+      try {
+        std::ifstream in(j);
+        const json d = json::parse(in);
+        status = "done";
+        auto get = [&](const char* k) { return d.contains(k) && d[k].is_number() ? fmt(d[k].get<double>()) : std::string(); };
+        mu = get("mu"); mue = get("mu_err"); phi = get("phi"); phie = get("phi_err"); mus = get("mu_stat"); wall = get("wall_s");
+      } catch (const std::exception&) {
+        status = "unreadable";
+      }
+    } else if (nonempty(c.out + "/ck_" + r.name() + ".cfg")) {
+      status = "checkpointed";
+    }
+    text += r.name() + "," + r.procedure + "," + std::to_string(r.N) + "," + fmt(r.kappa) + "," + fmt(r.zeta) + "," +
+            std::to_string(r.seed) + "," + (r.procedure == 'D' ? fmt(r.I) : "") + "," +
+            (r.procedure == 'D' ? fmt(r.strain) : "") + "," + status + "," + mu + "," + mue + "," + phi + "," + phie + "," +
+            mus + "," + wall + "\n";
+  }
+  write_file_atomic(path, text);
+}
+
+int run_campaign(const CampaignArgs& a) {
+  Campaign c = read_campaign(a.plan);
+  if (a.jobs > 0) c.jobs = a.jobs;
+  const CostTable cost = read_cost_table(a.cost_table);
+  const int rank = env_int("OMPI_COMM_WORLD_RANK", "PMI_RANK", 0), size = env_int("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 1);
+  if (size < 1 || rank < 0 || rank >= size) throw std::invalid_argument("bad MPI rank " + std::to_string(rank) + " of " + std::to_string(size));
+  fs::create_directories(c.out);
+  const std::string summary = c.out + "/summary.csv";
+  if (a.summary_only) {
+    write_summary(c, summary);
+    std::fprintf(stderr, "[campaign] %s written\n", summary.c_str());
+    return 0;
+  }
+  const std::string exe = self_exe(), T = std::to_string(c.threads);
+  // the tasks of this rank: packs first (each once), then the runs on them
+  std::vector<Task> tasks;
+  std::set<std::string> packs;
+  for (std::size_t i : runs_of_rank(c, rank, size)) {
+    const CampaignRun& r = c.runs[i];
+    const std::string pcfg = c.out + "/" + r.pack() + ".cfg", pjson = c.out + "/" + r.pack() + ".json";
+    if (packs.insert(r.pack()).second && !(nonempty(pcfg) && nonempty(pjson))) {
+      Task p;
+      p.name = r.pack();
+      p.argv = {exe, "prepare", "--N", std::to_string(r.N), "--kappa", fmt(r.kappa), "--zeta", fmt(r.zeta), "--seed",
+                std::to_string(r.seed), "--threads", T, "--out", pcfg, "--json"};
+      if (r.procedure == 'O') p.argv.insert(p.argv.end(), r.options.begin(), r.options.end());
+      p.out = pjson + ".tmp"; p.log = c.out + "/" + r.pack() + ".log"; p.json = pjson;
+      CampaignRun o = r;
+      o.procedure = 'O';
+      p.estimate = cost.seconds(o, c.threads);
+      tasks.push_back(p);
+    }
+    if (r.procedure == 'O') continue;
+    const std::string name = r.name(), json_path = c.out + "/" + name + ".json", ck = c.out + "/ck_" + name + ".cfg";
+    if (nonempty(json_path)) continue;
+    Task t;
+    t.name = name;
+    t.needs = pcfg;
+    t.out = json_path + ".tmp"; t.log = c.out + "/" + name + ".log"; t.json = json_path;
+    const bool resume = nonempty(ck);
+    if (r.procedure == 'D') {
+      t.argv = {exe, "shear"};
+      if (resume) t.argv.insert(t.argv.end(), {"--resume", ck});
+      else t.argv.insert(t.argv.end(), {"--from", pcfg, "--checkpoint", ck});
+      t.argv.insert(t.argv.end(), {"--I", fmt(r.I), "--strain", fmt(r.strain), "--checkpoint-every", fmt(r.checkpoint_every),
+                                   "--threads", T, "--json"});
+      t.remove_on_success = {ck, ck + ".samples"};
+    } else {
+      t.argv = {exe, "static"};
+      if (resume) t.argv.insert(t.argv.end(), {"--resume", ck});
+      else t.argv.insert(t.argv.end(), {"--from", pcfg, "--checkpoint", ck});
+      t.argv.insert(t.argv.end(), {"--fail-strain", fmt(r.fail_strain), "--threads", T, "--table", c.out + "/" + name + ".csv", "--json"});
+      t.remove_on_success = {ck, ck + ".static"};
+    }
+    t.argv.insert(t.argv.end(), r.options.begin(), r.options.end());
+    t.estimate = cost.seconds(r, c.threads);
+    tasks.push_back(t);
+  }
+  double total = 0;
+  bool unknown = false;
+  for (const auto& t : tasks) (std::isfinite(t.estimate) ? total += t.estimate : unknown = true, 0);
+  std::fprintf(stderr, "[campaign] %s: rank %d of %d, %zu run(s) in the plan, %zu task(s) to do here, %ld at a time, "
+               "estimated %s%s of work (cost table %s)\n", a.plan.c_str(), rank, size, c.runs.size(), tasks.size(), c.jobs,
+               duration(total).c_str(), unknown ? " + unknown" : "", cost.rows.empty() ? "missing" : a.cost_table.c_str());
+  if (a.dry_run) {
+    for (const auto& t : tasks) {
+      std::printf("%-32s est. %-8s %s", t.name.c_str(), duration(t.estimate).c_str(), t.argv[1].c_str());
+      for (std::size_t k = 2; k < t.argv.size(); ++k) std::printf(" %s", t.argv[k].c_str());
+      std::printf("\n");
+    }
+    return 0;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  long running = 0;
+  std::size_t finished = 0;
+  double left = total;
+  bool stopping = false;
+  std::map<pid_t, std::size_t> by_pid;
+  while (true) {
+    if (!stopping)
+      for (std::size_t i = 0; i < tasks.size() && running < c.jobs; ++i) {
+        Task& t = tasks[i];
+        if (t.done || t.pid || (!t.needs.empty() && !nonempty(t.needs))) continue;
+        bool pack_failed = false;  // a run whose pack failed cannot start
+        for (const auto& p : tasks)
+          if (p.failed && !t.needs.empty() && t.needs == c.out + "/" + p.name + ".cfg") pack_failed = true;
+        if (pack_failed) { t.done = t.failed = true; ++finished; continue; }
+        t.pid = spawn(t);
+        t.t0 = std::chrono::steady_clock::now();
+        by_pid[t.pid] = i;
+        ++running;
+        std::fprintf(stderr, "[campaign] start %s (estimated %s; log %s)\n", t.name.c_str(), duration(t.estimate).c_str(), t.log.c_str());
+      }
+    if (running == 0) {
+      bool waiting = false;  // runs whose pack another rank... (never: packs are per rank) or a failed pack
+      for (const auto& t : tasks) waiting = waiting || (!t.done && !t.pid);
+      if (!waiting || stopping) break;
+      throw std::runtime_error("campaign: runs wait for packs that no task makes (internal error)");
+    }
+    int st = 0;
+    const pid_t pid = waitpid(-1, &st, stopping ? 0 : WNOHANG);
+    if (pid == 0) {
+      if (a.stop_after > 0 && elapsed() > a.stop_after && !stopping) {
+        stopping = true;
+        std::fprintf(stderr, "[campaign] time limit %.0f s reached: stopping the %ld running task(s); they resume from "
+                     "their checkpoints when the campaign is started again\n", a.stop_after, running);
+        for (const auto& t : tasks)
+          if (t.pid && !t.done) kill(t.pid, SIGTERM);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      continue;
+    }
+    if (pid < 0) break;
+    const auto it = by_pid.find(pid);
+    if (it == by_pid.end()) continue;
+    Task& t = tasks[it->second];
+    --running;
+    t.done = true;
+    t.pid = 0;
+    const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t.t0).count();
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 0) {
+      std::error_code ec;
+      fs::rename(t.out, t.json, ec);
+      if (ec) throw std::runtime_error("cannot rename " + t.out + " to " + t.json + ": " + ec.message());
+      for (const auto& f : t.remove_on_success) { std::error_code ec; fs::remove(f, ec); }
+      ++finished;
+      if (std::isfinite(t.estimate)) left -= t.estimate;
+      std::fprintf(stderr, "[campaign] done %s in %s (estimated %s); %zu/%zu done, about %s left (ETA %s)\n", t.name.c_str(),
+                   duration(w).c_str(), duration(t.estimate).c_str(), finished, tasks.size(),
+                   duration(std::max(0.0, left) / double(c.jobs)).c_str(), clock_in(std::max(0.0, left) / double(c.jobs)).c_str());
+    } else if (stopping) {
+      t.done = false;  // stopped, not failed: resumes next time
+      std::fprintf(stderr, "[campaign] stopped %s after %s\n", t.name.c_str(), duration(w).c_str());
+    } else {
+      t.failed = true;
+      ++finished;
+      std::fprintf(stderr, "[campaign] FAILED %s after %s (%s %d): see %s\n", t.name.c_str(), duration(w).c_str(),
+                   WIFEXITED(st) ? "exit status" : "signal", WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), t.log.c_str());
+    }
+  }
+  if (rank == 0) write_summary(c, summary);
+  std::vector<std::string> failed;
+  for (const auto& t : tasks)
+    if (t.failed) failed.push_back(t.name);
+  if (!failed.empty()) {
+    std::string list;
+    for (const auto& f : failed) list += " " + f;
+    throw std::runtime_error(std::to_string(failed.size()) + " task(s) failed:" + list + " (their logs are in " + c.out + ")");
+  }
+  if (stopping) {
+    std::fprintf(stderr, "[campaign] stopped at the time limit; start it again to continue\n");
+    return 3;
+  }
+  std::fprintf(stderr, "[campaign] rank %d finished its %zu task(s) in %s%s\n", rank, tasks.size(), duration(elapsed()).c_str(),
+               rank == 0 ? ("; summary " + summary).c_str() : "");
+  return 0;
+}
+}  // namespace
+
+Subcommand campaign_command() {
+  return {"campaign", "the runs of a TOML plan (procedures O, D, S), checkpointed and resumable, --jobs at a time; MPI-aware",
+          [](CLI::App& app) -> Action {
+            auto a = std::make_shared<CampaignArgs>();
+            app.add_option("plan", a->plan, "campaign plan (TOML; docs/campaign.md)")->required();
+            app.add_option("--jobs", a->jobs, "runs at a time (0: the plan's campaign.jobs)")->capture_default_str();
+            app.add_option("--cost-table", a->cost_table, "measured costs for the estimates (scripts/cost_table.sh)")
+                ->default_str("docs/data/cost_table.csv");
+            app.add_option("--stop-after", a->stop_after,
+                           "stop the running tasks after this many seconds (exit status 3; they resume next time)")
+                ->capture_default_str();
+            app.add_flag("--dry-run", a->dry_run, "print the tasks with their estimated costs and commands; run nothing");
+            app.add_flag("--summary", a->summary_only, "only (re)write OUT/summary.csv from the results present");
+            a->cost_table = "docs/data/cost_table.csv";
+            return [a] { return run_campaign(*a); };
+          }};
+}
+
+}  // namespace fl::granular::cli

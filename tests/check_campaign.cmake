@@ -1,0 +1,65 @@
+# granular campaign on a tiny plan (tests/data/campaign_tiny.toml): (1) the serial campaign finishes
+# every run; (2) stopped by --stop-after (exit status 3) and started again, it ends with the same
+# results as the uninterrupted one (the runs resume from their checkpoints exactly); (3) on 2 MPI
+# ranks (when mpirun is there) it gives the same results too. Results compared: summary.csv without
+# its wall-time column.
+set(plan ${SRC}/tests/data/campaign_tiny.toml)
+function(campaign dir)  # runs in ${WORK}/${dir}; extra arguments: a launcher prefix
+  file(REMOVE_RECURSE ${WORK}/${dir})
+  file(MAKE_DIRECTORY ${WORK}/${dir})
+  execute_process(COMMAND ${ARGN} ${GRANULAR} campaign ${plan} --cost-table ${SRC}/docs/data/cost_table.csv
+                  WORKING_DIRECTORY ${WORK}/${dir} RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "campaign in ${dir} failed (${rc}): ${err}")
+  endif()
+endfunction()
+function(results dir var)  # summary.csv rows without the last column (wall_s)
+  execute_process(COMMAND ${GRANULAR} campaign ${plan} --summary WORKING_DIRECTORY ${WORK}/${dir} OUTPUT_QUIET ERROR_QUIET)
+  file(STRINGS ${WORK}/${dir}/campaign_tiny/summary.csv rows)
+  set(out "")
+  foreach(r IN LISTS rows)
+    string(REGEX REPLACE ",[^,]*$" "" r "${r}")
+    string(APPEND out "${r}\n")
+  endforeach()
+  set(${var} "${out}" PARENT_SCOPE)
+endfunction()
+
+campaign(serial)
+results(serial ref)
+string(REGEX MATCHALL ",done," done "${ref}")
+list(LENGTH done ndone)
+if(NOT ndone EQUAL 3)
+  message(FATAL_ERROR "the serial campaign finished ${ndone} of 3 runs:\n${ref}")
+endif()
+
+# interrupted: the S run (~4 s) is stopped after 1 s, then the campaign is started again
+file(REMOVE_RECURSE ${WORK}/stopped)
+file(MAKE_DIRECTORY ${WORK}/stopped)
+execute_process(COMMAND ${GRANULAR} campaign ${plan} --jobs 1 --stop-after 1 --cost-table ${SRC}/docs/data/cost_table.csv
+                WORKING_DIRECTORY ${WORK}/stopped RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 3)
+  message(FATAL_ERROR "--stop-after 1 should stop the campaign with exit status 3, got ${rc}: ${err}")
+endif()
+results(stopped partial)
+if(partial STREQUAL ref)
+  message(FATAL_ERROR "the stopped campaign had already finished everything: the test does not interrupt it")
+endif()
+execute_process(COMMAND ${GRANULAR} campaign ${plan} --cost-table ${SRC}/docs/data/cost_table.csv
+                WORKING_DIRECTORY ${WORK}/stopped RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the resumed campaign failed (${rc}): ${err}")
+endif()
+results(stopped resumed)
+if(NOT resumed STREQUAL ref)
+  message(FATAL_ERROR "stopped and resumed:\n${resumed}\nuninterrupted:\n${ref}")
+endif()
+
+if(MPIRUN)
+  campaign(mpi ${MPIRUN} --allow-run-as-root --oversubscribe -np 2)
+  results(mpi par)
+  if(NOT par STREQUAL ref)
+    message(FATAL_ERROR "2 MPI ranks:\n${par}\nserial:\n${ref}")
+  endif()
+else()
+  message(STATUS "mpirun not found: the 2-rank part is skipped")
+endif()
