@@ -14,6 +14,8 @@ import os
 import statistics
 import sys
 
+from generated_block import check_or_update
+
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 bench = os.path.join(here, "docs", "data", "granular_bench.txt")
 cost = os.path.join(here, "docs", "data", "cost_table.csv")
@@ -130,15 +132,6 @@ if os.path.exists(dts):
         p(f"| {k} | {float(dt):g} | {float(mu):.4f} +- {float(mue):.4f} | {float(phi):.5f} +- {float(phie):.5f} | {float(w):.1f} |")
 text = "\n".join(out)
 doc = os.path.join(here, "docs", "performance.md")
-a, b = "<!-- bench_summary.py begin -->", "<!-- bench_summary.py end -->"
-body = open(doc).read()
-new_body = body[: body.index(a) + len(a)] + "\n" + text + "\n" + body[body.index(b):]
-if "--check" in sys.argv:
-    if new_body != body:
-        sys.exit("docs/performance.md: the bench_summary.py block is out of date with docs/data/granular_bench.txt "
-                 "and cost_table.csv (run scripts/bench_summary.py --update)")
-    print("docs/performance.md: the bench_summary.py block matches the data")
-    sys.exit(0)
-if "--update" in sys.argv:
-    open(doc, "w").write(new_body)
-print(text)
+if not check_or_update(doc, "bench_summary.py", text + "\n", sys.argv, "docs/data/granular_bench.txt and cost_table.csv",
+                       "scripts/bench_summary.py"):
+    print(text)

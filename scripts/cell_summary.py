@@ -21,6 +21,8 @@ import os
 import re
 import sys
 
+from generated_block import check_or_update
+
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 d = args[0] if args else os.path.join(here, "docs", "data", "cell")
@@ -197,18 +199,9 @@ p("")
 p("Cost of each run (wall s, one core): " + ", ".join(f"{r['_kappa']}/s{r['_seed']}/I{r['_I']:g}{('/' + r['_tag']) if r['_tag'] else ''}: {r['wall_s']:.0f}" for r in runs))
 text = "\n".join(out)
 doc = os.path.join(here, "docs", "validation.md")
-body = open(doc).read()
-a, b = "<!-- cell_summary.py begin -->", "<!-- cell_summary.py end -->"
-new_body = body[: body.index(a) + len(a)] + "\n" + text.split("\n", 1)[1].strip() + "\n" + body[body.index(b):]
-if "--check" in sys.argv:
-    # the docs check (ctest label docs): the generated block must be what the committed data give
-    if new_body != body:
-        sys.exit("docs/validation.md: the cell_summary.py block is out of date with docs/data/cell "
-                 "(run scripts/cell_summary.py --update)")
-    print("docs/validation.md: the cell_summary.py block matches the data")
+if check_or_update(doc, "cell_summary.py", text.split("\n", 1)[1].strip() + "\n", sys.argv, "docs/data/cell",
+                   "scripts/cell_summary.py"):
     sys.exit(0)
 if "--update" in sys.argv:
-    # docs/data/cell/summary.md, and the block between the markers of docs/validation.md
     open(os.path.join(d, "summary.md"), "w").write(text + "\n")
-    open(doc, "w").write(new_body)
 print(text)

@@ -17,6 +17,8 @@ import os
 import re
 import sys
 
+from generated_block import check_or_update
+
 
 def stats(xs):
     n = len(xs)
@@ -114,18 +116,11 @@ def main():
         out += table(runs, fails, table4, label)
     text = "\n".join(out) + "\n"
     doc = os.path.join(here, "docs", "validation.md")
-    body = open(doc).read()
-    a, b = "<!-- static_calibration.py begin -->", "<!-- static_calibration.py end -->"
-    new_body = body[: body.index(a) + len(a)] + "\n```\n" + text + "```\n" + body[body.index(b):]
-    if "--check" in sys.argv:  # the docs check (ctest label docs)
-        if new_body != body:
-            sys.exit("docs/validation.md: the static_calibration.py block is out of date with " + os.path.relpath(d, here) +
-                     " (run scripts/static_calibration.py " + os.path.relpath(d, here) + " --update)")
-        print("docs/validation.md: the static_calibration.py block matches the data")
+    rel = os.path.relpath(d, here)
+    if check_or_update(doc, "static_calibration.py", "```\n" + text + "```\n", sys.argv, rel,
+                       "scripts/static_calibration.py " + rel):
         return
     open(os.path.join(d, "calibration.txt"), "w").write(text)
-    if "--update" in sys.argv:
-        open(doc, "w").write(new_body)
     print(text, end="")
 
 

@@ -1,0 +1,28 @@
+"""The generated blocks of the docs: the text between `<!-- NAME begin -->` and `<!-- NAME end -->`
+of a Markdown file is what a summary script computes from the committed data.
+
+    replaced(doc, name, text) -> (old body, new body)
+    check_or_update(doc, name, text, argv, data, command) -> True when --check handled it (exits 1 if stale)
+"""
+import os
+import sys
+
+
+def replaced(doc, name, text):
+    body = open(doc).read()
+    a, b = f"<!-- {name} begin -->", f"<!-- {name} end -->"
+    return body, body[: body.index(a) + len(a)] + "\n" + text + body[body.index(b):]
+
+
+def check_or_update(doc, name, text, argv, data, command):
+    """--check: exit with the reason when the block differs (ctest label docs); --update: write it."""
+    body, new = replaced(doc, name, text)
+    rel = os.path.relpath(doc, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+    if "--check" in argv:
+        if new != body:
+            sys.exit(f"{rel}: the {name} block is out of date with {data} (run {command} --update)")
+        print(f"{rel}: the {name} block matches the data")
+        return True
+    if "--update" in argv:
+        open(doc, "w").write(new)
+    return False
