@@ -58,12 +58,12 @@ void NeighborList::build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell
     const Vec3 si = s[i];
     const int b = bin_of_[i];
     const int bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int cz = (bz + dz + nb[2]) % nb[2];
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int cy = (by + dy + nb[1]) % nb[1];
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int cx = (bx + dx + nb[0]) % nb[0];
+    for (int oz = -1; oz <= 1; ++oz) {
+      const int cz = (bz + oz + nb[2]) % nb[2];
+      for (int oy = -1; oy <= 1; ++oy) {
+        const int cy = (by + oy + nb[1]) % nb[1];
+        for (int ox = -1; ox <= 1; ++ox) {
+          const int cx = (bx + ox + nb[0]) % nb[0];
           for (int j = bin_head_[(cz * nb[1] + cy) * nb[0] + cx]; j >= 0; j = bin_next_[j]) {
             if (j <= i) continue;
             // minimum image without a rounding call, as the force loop: |ds| < 1.5 (positions
