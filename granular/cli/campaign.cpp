@@ -260,7 +260,7 @@ int run_campaign(const CampaignArgs& a) {
       std::error_code ec;
       fs::rename(t.out, t.json, ec);
       if (ec) throw std::runtime_error("cannot rename " + t.out + " to " + t.json + ": " + ec.message());
-      for (const auto& f : t.remove_on_success) { std::error_code ec; fs::remove(f, ec); }
+      for (const auto& f : t.remove_on_success) fs::remove(f, ec);  // a leftover checkpoint is harmless
       ++finished;
       if (std::isfinite(t.estimate)) left -= t.estimate;
       std::fprintf(stderr, "[campaign] done %s in %s (estimated %s); %zu/%zu done, about %s left (ETA %s)\n", t.name.c_str(),
