@@ -1,0 +1,104 @@
+#!/usr/bin/env python3
+"""Table III (the paper's size study, kappa1, zeta = 0.98) against the N = 4000 campaign.
+
+Usage: scripts/table3_summary.py [DIR] [--update | --check]
+Reads the paper's Table III from ../shared/paper/peyneau-roux-2008.tex (the tabular labelled
+tab:Nonmu: I, N, mu*, dmu/mu*, mu*100, Phi, dPhi/Phi, Phi100) and the procedure-D results of the
+campaign in DIR (default docs/data/campaign_table3: D_N<N>_k<kappa>_s<seed>_I<I>.json, from
+`granular campaign docs/data/campaign_table3/plan.toml`). A point averages its packs; the error of a
+mean is the larger of the mean blocking error and the between-pack standard error (fluctuation
+columns: the between-pack standard error only); z = (ours - paper) / our error (the paper gives no
+error bars in Table III); |z| <= 2 agrees. --update writes the block between the table3_summary.py
+markers of docs/validation.md; --check (ctest label docs) fails when it is stale.
+"""
+import glob
+import json
+import math
+import os
+import re
+import sys
+
+from generated_block import check_or_update
+
+here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+args = [a for a in sys.argv[1:] if not a.startswith("--")]
+d = args[0] if args else os.path.join(here, "docs", "data", "campaign_table3")
+tex = os.path.join(here, "..", "shared", "paper", "peyneau-roux-2008.tex")
+
+# ---- the paper's Table III, parsed from the tex
+paper = {}  # (I, N) -> (mu*, dmu/mu*, mu*100, Phi, dPhi/Phi, Phi100)
+body = open(tex).read()
+block = body[: body.index("\\label{tab:Nonmu}")]
+block = block[block.rindex("\\begin{tabular}"):]
+I = None
+for line in block.split("\n"):
+    m = re.search(r"\\multirow\{\d+\}\{\*\}\{\$([0-9.]+) \\times 10\^\{(-?\d+)\}\$\}", line)
+    if m:
+        I = float(m.group(1)) * 10 ** int(m.group(2))
+    cells = [c.strip() for c in line.replace("\\\\", "").split("&")]
+    if I is None or len(cells) != 8:
+        continue
+    n = re.match(r"(\d+)", cells[1])
+    if not n:
+        continue
+    paper[(I, int(n.group(1)))] = tuple(float(c) for c in cells[2:])
+
+# ---- our runs
+runs = []
+for f in sorted(glob.glob(os.path.join(d, "D_*.json"))):
+    m = re.match(r"D_N(\d+)_k([0-9.e+]+)_s(\d+)(?:_z[0-9.e]+)?_I([0-9.e-]+)\.json", os.path.basename(f))
+    if m:
+        j = json.load(open(f))
+        j["_N"], j["_seed"], j["_I"] = int(m.group(1)), int(m.group(3)), float(m.group(4))
+        runs.append(j)
+
+
+def point(rs, key, err_key=None):
+    xs = [r[key] for r in rs]
+    n = len(xs)
+    mean = sum(xs) / n
+    between = math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
+    if err_key:
+        within = math.sqrt(sum(r[err_key] ** 2 for r in rs)) / n
+        return mean, (max(within, between) if n > 1 else within), n
+    return mean, between, n
+
+
+cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", None, 4), ("mu*,100", "mu_top1", None, 4),
+        ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", None, 5), ("Phi,100", "phi_top1", None, 5)]
+out = [f"Table III (paper: `../shared/paper/peyneau-roux-2008.tex`, tab:Nonmu) against `{os.path.relpath(d, here)}` "
+       f"(kappa1 = 3.9e4; mean of the packs, error = larger of blocking and between-pack; |z| <= 2 agrees):", ""]
+out.append("| I | N | packs | " + " | ".join(c[0] for c in cols) + " | <sigma22>/P - 1 |")
+out.append("|---|---|---|" + "---|" * (len(cols) + 1))
+verdicts = []
+for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
+    rs = [r for r in runs if r["_I"] == I and r["_N"] == N and abs(r["kappa"] - 3.9e4) < 1]
+    key = min(paper, key=lambda k: abs(math.log(k[0] / I)) + abs(k[1] - N)) if paper else None
+    ref = paper.get(key) if key and abs(math.log(key[0] / I)) < 1e-6 and key[1] == N else None
+    cells = []
+    for q, (lab, k, ek, dig) in enumerate(cols):
+        m, e, n = point(rs, k, ek)
+        if ref is None or not (e > 0):
+            cells.append(f"{m:.{dig}f} ± {e:.{dig}f}" if e == e else f"{m:.{dig}f}")
+            continue
+        z = (m - ref[q]) / e
+        cells.append(f"{m:.{dig}f} ± {e:.{dig}f} vs {ref[q]:.{dig}f} (z = {z:+.1f})")
+        verdicts.append((I, N, lab, z))
+    s22, s22e, _ = point(rs, "sigma22_mean", "sigma22_mean_err")
+    out.append(f"| {I:g} | {N} | {len(rs)} | " + " | ".join(cells) + f" | {s22 - 1:+.5f} ± {s22e:.5f} |")
+out.append("")
+if verdicts:
+    agree = [v for v in verdicts if abs(v[3]) <= 2]
+    out.append(f"Verdicts: {len(agree)} of {len(verdicts)} entries agree (|z| <= 2); disagreeing: " +
+               (", ".join(f"I = {I:g} {lab} (z = {z:+.1f})" for I, N, lab, z in verdicts if abs(z) > 2) or "none") +
+               ". A point with one pack has no between-pack error (its fluctuation columns have no z); with two "
+               "packs that error is a one-degree-of-freedom estimate (itself uncertain by ~70 %): read the "
+               "fluctuation columns' z as indicative.")
+else:
+    out.append("Verdicts: no run of the campaign has finished yet.")
+out.append("")
+out.append("Cost (wall s, one core): " + ", ".join(f"I {r['_I']:g}/s{r['_seed']}: {r['wall_s']:.0f}" for r in runs))
+text = "\n".join(out) + "\n"
+doc = os.path.join(here, "docs", "validation.md")
+if not check_or_update(doc, "table3_summary.py", text, sys.argv, os.path.relpath(d, here), "scripts/table3_summary.py"):
+    print(text, end="")
