@@ -2,8 +2,9 @@
 """Table III (the paper's size study, kappa1, zeta = 0.98) against the N = 4000 campaign.
 
 Usage: scripts/table3_summary.py [DIR] [--update | --check]
-Reads the paper's Table III from ../shared/paper/peyneau-roux-2008.tex (the tabular labelled
-tab:Nonmu: I, N, mu*, dmu/mu*, mu*100, Phi, dPhi/Phi, Phi100) and the procedure-D results of the
+Reads the paper's Table III from docs/data/paper_values.json (checked against the tabular tab:Nonmu
+of ../shared/paper/peyneau-roux-2008.tex when the paper is there: I, N, mu*, dmu/mu*, mu*100, Phi,
+dPhi/Phi, Phi100) and the procedure-D results of the
 campaign in DIR (default docs/data/campaign_table3: D_N<N>_k<kappa>_s<seed>_I<I>.json, from
 `granular campaign docs/data/campaign_table3/plan.toml`). A point averages its packs; the error of a
 mean is the larger of the mean blocking error and the between-pack standard error (fluctuation
@@ -25,23 +26,32 @@ args = [a for a in sys.argv[1:] if not a.startswith("--")]
 d = args[0] if args else os.path.join(here, "docs", "data", "campaign_table3")
 tex = os.path.join(here, "..", "shared", "paper", "peyneau-roux-2008.tex")
 
-# ---- the paper's Table III, parsed from the tex
-paper = {}  # (I, N) -> (mu*, dmu/mu*, mu*100, Phi, dPhi/Phi, Phi100)
-body = open(tex).read()
-block = body[: body.index("\\label{tab:Nonmu}")]
-block = block[block.rindex("\\begin{tabular}"):]
-I = None
-for line in block.split("\n"):
-    m = re.search(r"\\multirow\{\d+\}\{\*\}\{\$([0-9.]+) \\times 10\^\{(-?\d+)\}\$\}", line)
-    if m:
-        I = float(m.group(1)) * 10 ** int(m.group(2))
-    cells = [c.strip() for c in line.replace("\\\\", "").split("&")]
-    if I is None or len(cells) != 8:
-        continue
-    n = re.match(r"(\d+)", cells[1])
-    if not n:
-        continue
-    paper[(I, int(n.group(1)))] = tuple(float(c) for c in cells[2:])
+# ---- the paper's Table III: docs/data/paper_values.json (table_III), checked against the tex when the
+# paper is there (../shared/paper), so the transcription cannot drift
+def parse_tex(path):
+    rows = {}
+    body = open(path).read()
+    block = body[: body.index("\\label{tab:Nonmu}")]
+    block = block[block.rindex("\\begin{tabular}"):]
+    I = None
+    for line in block.split("\n"):
+        m = re.search(r"\\multirow\{\d+\}\{\*\}\{\$([0-9.]+) \\times 10\^\{(-?\d+)\}\$\}", line)
+        if m:
+            I = float(m.group(1)) * 10 ** int(m.group(2))
+        cells = [c.strip() for c in line.replace("\\\\", "").split("&")]
+        if I is None or len(cells) != 8:
+            continue
+        n = re.match(r"(\d+)", cells[1])
+        if n:
+            rows[(I, int(n.group(1)))] = tuple(float(c) for c in cells[2:])
+    return rows
+
+
+pv = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))
+paper = {(r["I"], r["N"]): tuple(r[k] for k in ("mu", "dmu_rel", "mu_top1", "phi", "dphi_rel", "phi_top1"))
+         for r in pv["table_III"]["rows"]}
+if os.path.exists(tex) and parse_tex(tex) != paper:
+    sys.exit("docs/data/paper_values.json table_III differs from the paper's Table III in " + tex)
 
 # ---- our runs
 runs = []
@@ -66,7 +76,7 @@ def point(rs, key, err_key=None):
 
 cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", None, 4), ("mu*,100", "mu_top1", None, 4),
         ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", None, 5), ("Phi,100", "phi_top1", None, 5)]
-out = [f"Table III (paper: `../shared/paper/peyneau-roux-2008.tex`, tab:Nonmu) against `{os.path.relpath(d, here)}` "
+out = [f"Table III (`docs/data/paper_values.json`, as in the paper's tex) against `{os.path.relpath(d, here)}` "
        f"(kappa1 = 3.9e4; mean of the packs, error = larger of blocking and between-pack; |z| <= 2 agrees):", ""]
 out.append("| I | N | packs | " + " | ".join(c[0] for c in cols) + " | <sigma22>/P - 1 |")
 out.append("|---|---|---|" + "---|" * (len(cols) + 1))
