@@ -25,10 +25,11 @@ for line in open(bench):
     if not line:
         continue
     if line.startswith("#"):
-        header.append(line.lstrip("# "))
+        if line.startswith("# granular bench"):
+            header.append(line.lstrip("# "))  # one full run of scripts/bench_granular.sh each
         continue
     f = line.split()
-    rows.append({"what": f[0], "N": int(f[1]), "threads": int(f[2]), "kernel": f[3], "simd": f[4], "ns": float(f[5]),
+    rows.append({"run": len(header), "what": f[0], "N": int(f[1]), "threads": int(f[2]), "kernel": f[3], "simd": f[4], "ns": float(f[5]),
                  "rss": float(f[6]) if len(f) > 6 and f[6] != "-" else None})
 
 
@@ -46,7 +47,8 @@ def rng(xs):
 
 out = []
 p = out.append
-p(f"Data: `docs/data/granular_bench.txt` ({header[0] if header else ''}); medians of the repeated runs, range in brackets.")
+p(f"Data: `docs/data/granular_bench.txt`, {len(header)} full run(s) of the script (" + "; ".join(header) +
+  "), pooled: medians of all repetitions, range in brackets.")
 p("")
 p("**Force loops** (N = 4000 sheared state, 1 thread, ns per particle-step):")
 p("")
@@ -76,13 +78,17 @@ g1, l1 = sel(what="granular", threads=1), sel(what="lammps", threads=1)
 g2, l2 = sel(what="granular", threads=2), sel(what="lammps", threads=2)
 verdicts = []
 if g1 and l1:
-    r1 = med(l1) / med(g1)
+    pairs = [l / g for l, g in zip(l1, g1)]  # each LAMMPS run against the granular run just before it
+    r1 = med(pairs)
+    per_run = [med(sel(what="lammps", threads=1, run=k)) / med(sel(what="granular", threads=1, run=k))
+               for k in sorted({r["run"] for r in rows if r["what"] == "lammps"})]
     p("")
     p(f"**LAMMPS side by side** (N = 4000, interleaved, {len(g1)} pairs): 1 thread {med(g1):.1f} [{rng(g1)}] ns against "
-      f"LAMMPS {med(l1):.1f} [{rng(l1)}] ns: **{r1:.2f}x**; 2 threads {med(g2):.1f} [{rng(g2)}] against 2 ranks "
+      f"LAMMPS {med(l1):.1f} [{rng(l1)}] ns; the median of the {len(pairs)} interleaved pairs' ratios: **{r1:.2f}x**; 2 threads {med(g2):.1f} [{rng(g2)}] against 2 ranks "
       f"{med(l2):.1f} [{rng(l2)}]: {med(l2) / med(g2):.2f}x.")
-    verdicts.append(f"one thread >= 5x LAMMPS: {'met' if r1 >= 5 else 'not met'} ({r1:.2f}x; "
-                    f"per-pair ratios {min(l / g for l, g in zip(l1, g1)):.2f}-{max(l / g for l, g in zip(l1, g1)):.2f})")
+    verdicts.append(f"one thread >= 5x LAMMPS: {'met' if r1 >= 5 else 'not met'} (median of the interleaved pairs {r1:.2f}x; per run "
+                    + ", ".join(f"{x:.2f}x" for x in per_run) +
+                    f"; pairs {min(pairs):.2f}-{max(pairs):.2f}, {sum(x >= 5 for x in pairs)} of {len(pairs)} at 5x or more)")
 big = [N for N in sizes if N >= 4000]
 if big:
     sp = {N: med(sel(what="size", N=N, threads=1)) / med(sel(what="size", N=N, threads=2)) for N in big}
