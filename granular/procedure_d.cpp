@@ -196,12 +196,14 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   StepRules rules;
   rules.origin = step0;
   rules.max_steps = total - (e.steps() - step0);
+  const long entry_steps = e.steps();  // a resumed run: the ETA from this invocation's own pace
   if (progress)
     rules.progress = [&] {
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double frac = double(e.steps() - step0) / total;
+      const double here = double(std::max(1L, e.steps() - entry_steps)), left = double(total - (e.steps() - step0));
       const Sample& q = samples.back();
-      progress({frac * o.strain, o.strain, std::abs(q.s12) / q.s22, q.phi, q.z, el / std::max(frac, 1e-9) * (1 - frac)});
+      progress({frac * o.strain, o.strain, std::abs(q.s12) / q.s22, q.phi, q.z, el / here * left});
     };
   if (rules.max_steps > 0) {
     const DriveResult dr = drive(e, rules, obs);
