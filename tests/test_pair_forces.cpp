@@ -64,19 +64,24 @@ struct PairScene {
     frame = {cell.L1, cell.L2, cell.L3, cell.tilt, 1e-3, -2e-3, 5e-4, 0.03};
     k = c.contact.coeffs();
   }
-  Evaluation run(PairKernel kernel, SimdTarget target, bool damping, bool clamp, int i0 = 0, int i1 = -1) const {
-    const int n = static_cast<int>(s.size());
-    if (i1 < 0) i1 = n;
-    Evaluation e;
-    e.f.assign(s.size(), {0, 0, 0});
-    std::vector<double> buf(6 * (nl.pairs() + 64));
-    std::vector<double> rows(8 * s.size() + 8, 0.0);
-    double* r = rows.data();
+  // the packed rows {s, 0, u, 0} the vectorised loop reads, 64-byte aligned inside `store`
+  double* pack_rows(std::vector<double>& store) const {
+    store.assign(8 * s.size() + 8, 0.0);
+    double* r = store.data();
     r += (8 - (reinterpret_cast<std::uintptr_t>(r) / sizeof(double)) % 8) % 8;
     for (std::size_t i = 0; i < s.size(); ++i) {
       r[8 * i] = s[i].x; r[8 * i + 1] = s[i].y; r[8 * i + 2] = s[i].z;
       r[8 * i + 4] = u[i].x; r[8 * i + 5] = u[i].y; r[8 * i + 6] = u[i].z;
     }
+    return r;
+  }
+  Evaluation run(PairKernel kernel, SimdTarget target, bool damping, bool clamp, int i0 = 0, int i1 = -1) const {
+    const int n = static_cast<int>(s.size());
+    if (i1 < 0) i1 = n;
+    Evaluation e;
+    e.f.assign(s.size(), {0, 0, 0});
+    std::vector<double> buf(6 * (nl.pairs() + 64)), rows;
+    const double* r = pack_rows(rows);
     const std::size_t st = buf.size() / 6;
     ContactCoeffs kk = k;
     if (!damping) kk.cv = 0;
@@ -152,13 +157,8 @@ TEST_CASE("the vectorised force loop over two grain ranges sends the forces on t
     // grains [0, half) with jsplit = half: forces on j >= half go to the foreign list
     std::vector<Vec3> f(n, {0, 0, 0});
     std::vector<ForeignForce> foreign;
-    std::vector<double> buf(6 * (scene.nl.pairs() + 64)), rows(8 * n + 8, 0.0);
-    double* r = rows.data();
-    r += (8 - (reinterpret_cast<std::uintptr_t>(r) / sizeof(double)) % 8) % 8;
-    for (int i = 0; i < n; ++i) {
-      r[8 * i] = scene.s[i].x; r[8 * i + 1] = scene.s[i].y; r[8 * i + 2] = scene.s[i].z;
-      r[8 * i + 4] = scene.u[i].x; r[8 * i + 5] = scene.u[i].y; r[8 * i + 6] = scene.u[i].z;
-    }
+    std::vector<double> buf(6 * (scene.nl.pairs() + 64)), rows;
+    const double* r = scene.pack_rows(rows);
     const std::size_t st = buf.size() / 6;
     double S[7] = {0, 0, 0, 0, 0, 0, 0};
     PairLoop A{scene.s.data(), scene.u.data(), f.data(), scene.nl.start().data(), scene.nl.neighbors().data(),

@@ -34,7 +34,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct CampaignArgs {
-  std::string plan, cost_table;
+  std::string plan, cost_table = "docs/data/cost_table.csv";
   long jobs = 0;
   double stop_after = 0;
   bool dry_run = false, summary_only = false;
@@ -195,7 +195,10 @@ int run_campaign(const CampaignArgs& a) {
   }
   double total = 0;
   bool unknown = false;
-  for (const auto& t : tasks) (std::isfinite(t.estimate) ? total += t.estimate : unknown = true, 0);
+  for (const auto& t : tasks) {
+    if (std::isfinite(t.estimate)) total += t.estimate;
+    else unknown = true;
+  }
   std::fprintf(stderr, "[campaign] %s: rank %d of %d, %zu run(s) in the plan, %zu task(s) to do here, %ld at a time, "
                "estimated %s%s of work (cost table %s)\n", a.plan.c_str(), rank, size, c.runs.size(), tasks.size(), c.jobs,
                duration(total).c_str(), unknown ? " + unknown" : "", cost.rows.empty() ? "missing" : a.cost_table.c_str());
@@ -302,13 +305,12 @@ Subcommand campaign_command() {
             app.add_option("plan", a->plan, "campaign plan (TOML; docs/campaign.md)")->required();
             app.add_option("--jobs", a->jobs, "runs at a time (0: the plan's campaign.jobs)")->capture_default_str();
             app.add_option("--cost-table", a->cost_table, "measured costs for the estimates (scripts/cost_table.sh)")
-                ->default_str("docs/data/cost_table.csv");
+                ->capture_default_str();
             app.add_option("--stop-after", a->stop_after,
                            "stop the running tasks after this many seconds (exit status 3; they resume next time)")
                 ->capture_default_str();
             app.add_flag("--dry-run", a->dry_run, "print the tasks with their estimated costs and commands; run nothing");
             app.add_flag("--summary", a->summary_only, "only (re)write OUT/summary.csv from the results present");
-            a->cost_table = "docs/data/cost_table.csv";
             return [a] { return run_campaign(*a); };
           }};
 }
