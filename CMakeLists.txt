@@ -11,6 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FRICTIONLESS_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(FRICTIONLESS_TESTS "Build the Catch2 test suite" ON)
+option(FRICTIONLESS_FUZZ "Build the libFuzzer harnesses of the readers (clang; scripts/fuzz.sh) instead of the tests" OFF)
 option(FRICTIONLESS_WERROR "Warnings are errors, with -Wshadow (the CI sanitizer build uses it)" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -24,6 +25,12 @@ if(FRICTIONLESS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(FRICTIONLESS_FUZZ)
+  # coverage for libFuzzer plus the sanitizers that turn a bad read into a finding
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial)
 find_package(CLI11 REQUIRED)
@@ -34,7 +41,9 @@ add_subdirectory(common)
 add_subdirectory(slider)
 add_subdirectory(granular)
 
-if(FRICTIONLESS_TESTS)
+if(FRICTIONLESS_FUZZ)
+  add_subdirectory(tests/fuzz)
+elseif(FRICTIONLESS_TESTS)
   find_package(Catch2 2.13 REQUIRED)
   include(CTest)
   add_subdirectory(tests)

@@ -5,7 +5,7 @@ add_custom_target(frictionless_version
   BYPRODUCTS ${FL_VERSION_CPP} COMMENT "" VERBATIM)
 add_library(frictionless_common STATIC
   fixed_step.cpp sundials_integrator.cpp integrator.cpp run_loop.cpp statistics.cpp io.cpp
-  parallel_jobs.cpp number_list.cpp provenance.cpp ${FL_VERSION_CPP})
+  parallel_jobs.cpp number_list.cpp provenance.cpp interrupt.cpp ${FL_VERSION_CPP})
 add_dependencies(frictionless_common frictionless_version)
 target_include_directories(frictionless_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 find_package(Threads REQUIRED)

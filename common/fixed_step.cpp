@@ -12,7 +12,7 @@ namespace fl {
 
 FixedStepIntegrator::FixedStepIntegrator(const IntegratorOptions& opt)
     : dt_(opt.dt), event_tol_(opt.event_tol) {
-  if (!(dt_ > 0) || !std::isfinite(dt_)) throw std::invalid_argument("fixed-step integrator: dt must be > 0");
+  if (!(dt_ > 0) || !std::isfinite(dt_)) throw std::invalid_argument("fixed-step integrator: --dt must be > 0 and finite");
   if (!(event_tol_ > 0)) throw std::invalid_argument("fixed-step integrator: event_tol must be > 0");
 }
 

@@ -125,4 +125,37 @@ std::string json_text(const json& j) {
 
 json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
+std::string read_toml_text(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::invalid_argument("cannot read '" + path + "'");
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  long line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') ++line;
+    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = n > 0 && i + n <= text.size();
+    for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (ok && n == 2) ok = c >= 0xC2;                                             // no overlong form
+    if (ok && n == 3) {
+      const auto d = static_cast<unsigned char>(text[i + 1]);
+      ok = !(c == 0xE0 && d < 0xA0) && !(c == 0xED && d >= 0xA0);               // overlong, surrogates
+    }
+    if (ok && n == 4) {
+      const auto d = static_cast<unsigned char>(text[i + 1]);
+      ok = c <= 0xF4 && !(c == 0xF0 && d < 0x90) && !(c == 0xF4 && d >= 0x90);   // overlong, > U+10FFFF
+    }
+    if (!ok)
+      throw std::invalid_argument("cannot parse '" + path + "': line " + std::to_string(line) +
+                                  " is not UTF-8 text (TOML files must be)");
+    i += n;
+  }
+  return text;
+}
+
+std::string short_message(const std::string& what, std::size_t max_chars) {
+  if (what.size() <= max_chars) return what;
+  return what.substr(0, max_chars) + " ... (" + std::to_string(what.size() - max_chars) + " more characters)";
+}
+
 }  // namespace fl

@@ -41,6 +41,14 @@ private:
   int unwinding_ = 0;  // std::uncaught_exceptions() at construction
 };
 
+// The text of a TOML file (a scene, a campaign plan), checked to be UTF-8 as TOML requires: a
+// byte sequence that is not is an error naming the line, before the parser sees it (toml11 3.7
+// reads past its buffer on some invalid sequences: found by fuzzing, tests/fuzz).
+std::string read_toml_text(const std::string& path);
+// A parser's error message cut to its first `max_chars` (toml11 quotes the offending line with a
+// caret: a line of a megabyte would make a megabyte of message).
+std::string short_message(const std::string& what, std::size_t max_chars = 600);
+
 // Throws std::invalid_argument naming `what` (e.g. "--out") when `path` cannot be written: it is a
 // directory, or its directory is missing or not writable. Called before the work starts.
 void check_writable(const std::string& path, const std::string& what);

@@ -1,7 +1,8 @@
 #pragma once
 // Independent runs in parallel (a sweep over I, the samples of procedure S, the slider's sweep):
 // job(i) for i in [0, n) on `jobs` threads (0: all cores); every job runs even if another fails,
-// then the first failure is rethrown with the job's label.
+// then the first failure is rethrown with the job's label (after a SIGINT / SIGTERM: one
+// Interrupted naming what each stopped job kept).
 #include <cstddef>
 #include <functional>
 #include <string>

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "interrupt.hpp"
+
 namespace fl {
 
 const char* to_string(StopReason r) {
@@ -13,6 +15,7 @@ const char* to_string(StopReason r) {
     case StopReason::MaxEvents: return "event limit";
     case StopReason::EventStop: return "event";
     case StopReason::Predicate: return "stop condition";
+    case StopReason::Interrupted: return "interrupted";
     default: return "failure";
   }
 }
@@ -71,6 +74,7 @@ RunResult run(OdeSystem& sys, Integrator& integ, double& t, std::vector<double>&
       if (stop.until(t, y.data())) { res.reason = StopReason::Predicate; break; }
     }
     if (t >= stop.t_end - eps) { res.reason = StopReason::EndTime; break; }
+    if (interrupt_signal()) { res.reason = StopReason::Interrupted; break; }
     if (stop.max_steps > 0 && integ.stats().steps >= stop.max_steps) { res.reason = StopReason::MaxSteps; break; }
   }
   res.t = t;

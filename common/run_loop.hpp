@@ -25,7 +25,7 @@ struct StopRules {
   double until_interval = 0;                               // ... checked every until_interval (> 0)
 };
 
-enum class StopReason { EndTime, MaxSteps, MaxEvents, EventStop, Predicate, Failure };
+enum class StopReason { EndTime, MaxSteps, MaxEvents, EventStop, Predicate, Failure, Interrupted };  // Interrupted: SIGINT/SIGTERM (interrupt.hpp)
 const char* to_string(StopReason r);
 
 struct RunResult {

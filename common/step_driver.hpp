@@ -15,6 +15,7 @@
 #include <string>
 
 #include "finite.hpp"
+#include "interrupt.hpp"
 #include "progress.hpp"
 #include "run_loop.hpp"
 
@@ -101,6 +102,7 @@ DriveResult drive(S& s, const StepRules& r, std::span<StepObserver> observers = 
     }
     observe(kn);
     if (r.until && kn % r.until_every == 0 && r.until()) { res.reason = StopReason::Predicate; break; }
+    if (interrupt_signal()) { res.reason = StopReason::Interrupted; break; }  // the state is whole: the caller saves it
     if (r.progress && throttle.due()) r.progress();
   }
   res.steps = s.steps() - start;

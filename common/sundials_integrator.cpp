@@ -67,7 +67,7 @@ void check(int flag, const char* what) {
 SundialsIntegrator::SundialsIntegrator(Kind kind, const IntegratorOptions& opt)
     : kind_(kind), opt_(opt), impl_(std::make_unique<Impl>()) {
   if (!(opt.rtol > 0) || !(opt.atol > 0))
-    throw std::invalid_argument("adaptive integrator: rtol and atol must be > 0");
+    throw std::invalid_argument("adaptive integrator: --rtol and --atol must be > 0");
   check(SUNContext_Create(nullptr, &impl_->ctx), "SUNContext_Create");
 }
 

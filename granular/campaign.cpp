@@ -10,6 +10,8 @@
 
 #include <toml.hpp>
 
+#include "common/io.hpp"
+
 namespace fl::granular {
 
 namespace {
@@ -50,9 +52,10 @@ std::string CampaignRun::name() const {
 Campaign read_campaign(const std::string& path) {
   toml::value root;
   try {
-    root = toml::parse(path);
+    std::istringstream in(read_toml_text(path));
+    root = toml::parse(in, path);
   } catch (const std::exception& e) {
-    throw std::invalid_argument("cannot parse campaign plan " + path + ": " + e.what());
+    throw std::invalid_argument("cannot parse campaign plan " + path + ": " + short_message(e.what()));
   }
   Campaign c;
   if (!root.is_table()) throw std::invalid_argument(path + ": not a TOML table");

@@ -1,6 +1,8 @@
 #include "configuration.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -21,6 +23,20 @@ double parse_num(const std::string& tok, const std::string& path, int line) {
   if (!std::isfinite(v)) throw std::runtime_error(path + ":" + std::to_string(line) + ": non-finite value '" + tok + "'");
   return v;
 }
+
+// A whole number (counts, ids, steps, seeds) in [lo, hi]: digits only, no float cast (a count of
+// 1e300 is an error naming the line, not undefined behaviour).
+long long parse_whole(const std::string& tok, const std::string& path, int line, long long lo, long long hi) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(tok.c_str(), &end, 10);
+  if (end == tok.c_str() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+    throw std::runtime_error(path + ":" + std::to_string(line) + ": expected a whole number in [" + std::to_string(lo) + ", " +
+                             std::to_string(hi) + "], got '" + tok + "'");
+  return v;
+}
+constexpr long long kMaxGrains = 100000000;  // 1e8: ~80 GB of state; a header above is a corrupt file
+constexpr long long kMaxLong = std::numeric_limits<long>::max();
 }  // namespace
 
 Configuration snapshot(const Engine& e, unsigned long long seed) {
@@ -32,6 +48,8 @@ Configuration snapshot(const Engine& e, unsigned long long seed) {
 }
 
 std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int threads) {
+  if (!(dt >= 0) || !std::isfinite(dt)) throw std::invalid_argument("--dt must be >= 0 and finite (0: the material's default)");
+  check_material(c.contact);
   // a configuration must be a pack of unit spheres: not a dilute gas, not squeezed, no grain
   // inside another (the force law is meant for overlaps of a few 1e-3 a)
   const double phi = double(c.s.size()) * M_PI / 6.0 / (c.cell.L1 * c.cell.L2 * c.cell.L3);
@@ -167,18 +185,18 @@ Configuration read_configuration(const std::string& path) {
       if (t.size() != n + 1) throw std::runtime_error(path + ":" + std::to_string(ln) + ": '" + k + "' expects " + std::to_string(n) + " values");
     };
     seen[k] = true;
-    if (k == "N") { need(1); N = std::stol(t[1]); }
+    if (k == "N") { need(1); N = parse_whole(t[1], path, ln, 0, kMaxGrains); }
     else if (k == "kappa") { need(1); c.contact.kappa = parse_num(t[1], path, ln); }
     else if (k == "zeta") { need(1); c.contact.zeta = parse_num(t[1], path, ln); }
     else if (k == "damping_convention") { need(1); c.contact.convention = parse_convention(t[1]); }
     else if (k == "clamp") { need(1); c.contact.clamp = t[1] == "1"; }
-    else if (k == "seed") { need(1); c.seed = std::stoull(t[1]); }
+    else if (k == "seed") { need(1); c.seed = static_cast<unsigned long long>(parse_whole(t[1], path, ln, 0, std::numeric_limits<long long>::max())); }
     else if (k == "cell") {
       need(5);
       c.cell.L1 = parse_num(t[1], path, ln); c.cell.L2 = parse_num(t[2], path, ln); c.cell.L3 = parse_num(t[3], path, ln);
-      c.cell.tilt = parse_num(t[4], path, ln); c.cell.flips = std::stol(t[5]);
+      c.cell.tilt = parse_num(t[4], path, ln); c.cell.flips = parse_whole(t[5], path, ln, -kMaxLong, kMaxLong);
     } else if (k == "time") { need(1); c.time = parse_num(t[1], path, ln); }
-    else if (k == "steps") { need(1); c.steps = std::stol(t[1]); }
+    else if (k == "steps") { need(1); c.steps = parse_whole(t[1], path, ln, 0, kMaxLong); }
     else if (k == "strain_rates") {
       need(4);
       for (int a = 0; a < 3; ++a) c.erate[a] = parse_num(t[1 + a], path, ln);
@@ -276,7 +294,7 @@ Configuration read_lammps_data(const std::string& path) {
     if (t[0] == "Velocities") { section = "velocities"; continue; }
     if (std::isalpha(static_cast<unsigned char>(t[0][0]))) { section = "other"; continue; }
     if (section.empty()) {
-      if (t.size() >= 2 && t[1] == "atoms") natoms = static_cast<long>(parse_num(t[0], path, ln));
+      if (t.size() >= 2 && t[1] == "atoms") natoms = parse_whole(t[0], path, ln, 0, kMaxGrains);
       else if (t.size() >= 4 && t[2] == "xlo") { lo[0] = parse_num(t[0], path, ln); hi[0] = parse_num(t[1], path, ln); ++have_box; }
       else if (t.size() >= 4 && t[2] == "ylo") { lo[1] = parse_num(t[0], path, ln); hi[1] = parse_num(t[1], path, ln); ++have_box; }
       else if (t.size() >= 4 && t[2] == "zlo") { lo[2] = parse_num(t[0], path, ln); hi[2] = parse_num(t[1], path, ln); ++have_box; }
@@ -289,7 +307,7 @@ Configuration read_lammps_data(const std::string& path) {
     }
     if (section == "atoms") {
       if (t.size() < 7) throw std::runtime_error(path + ":" + std::to_string(ln) + ": atom line needs id type diameter density x y z");
-      const long id = static_cast<long>(parse_num(t[0], path, ln));
+      const long id = parse_whole(t[0], path, ln, 1, kMaxLong);
       if (pos.count(id)) throw std::runtime_error(path + ":" + std::to_string(ln) + ": atom id " + t[0] + " appears twice");
       const double d = parse_num(t[2], path, ln), rho = parse_num(t[3], path, ln);
       if (std::abs(d - 1.0) > 1e-9) throw std::runtime_error(path + ": grain diameters must be 1 (reduced units), got " + t[2]);
@@ -297,10 +315,12 @@ Configuration read_lammps_data(const std::string& path) {
       pos[id] = {parse_num(t[4], path, ln), parse_num(t[5], path, ln), parse_num(t[6], path, ln)};
     } else if (section == "velocities") {
       if (t.size() < 4) throw std::runtime_error(path + ":" + std::to_string(ln) + ": velocity line needs id vx vy vz");
-      vel[std::stol(t[0])] = {parse_num(t[1], path, ln), parse_num(t[2], path, ln), parse_num(t[3], path, ln)};
+      vel[parse_whole(t[0], path, ln, 1, kMaxLong)] = {parse_num(t[1], path, ln), parse_num(t[2], path, ln), parse_num(t[3], path, ln)};
     }
   }
-  if (have_box != 3) throw std::runtime_error(path + ": box bounds missing");
+  if (have_box != 3)
+    throw std::runtime_error(path + ": neither a frictionless configuration (its first line would be '# frictionless granular "
+                             "configuration v1') nor a LAMMPS data file (box bounds missing)");
   if (natoms < 2 || static_cast<long>(pos.size()) != natoms)
     throw std::runtime_error(path + ": header says " + std::to_string(natoms) + " atoms, found " + std::to_string(pos.size()) +
                              " distinct atom ids");

@@ -53,16 +53,16 @@ Engine::Engine(const Model& model, State state) : model_(model), st_(std::move(s
   const HertzContact& c = model_.contact;
   if (st_.s.size() < 2) throw std::invalid_argument("need at least 2 grains");
   if (st_.u.size() != st_.s.size()) throw std::invalid_argument("positions and velocities differ in number");
-  if (!(opt.dt > 0) || !std::isfinite(opt.dt)) throw std::invalid_argument("dt must be > 0");
-  if (!(opt.skin > 0)) throw std::invalid_argument("skin must be > 0");
-  if (opt.threads < 1) throw std::invalid_argument("threads must be >= 1");
+  check_material(c);  // first: a bad kappa also makes the default dt meaningless
+  if (!(opt.dt > 0) || !std::isfinite(opt.dt)) throw std::invalid_argument("--dt (the time step) must be > 0 and finite");
+  if (!(opt.skin > 0) || !(opt.skin <= 10)) throw std::invalid_argument("--skin (the Verlet skin) must be in (0, 10]");
+  if (opt.threads < 1) throw std::invalid_argument("--threads must be >= 1");
   if (const unsigned hw = std::max(1u, std::thread::hardware_concurrency()); opt.threads > 4 * static_cast<int>(hw))
     throw std::invalid_argument("threads = " + std::to_string(opt.threads) + " is more than 4x the " + std::to_string(hw) +
                                 " hardware threads of this machine (each thread needs a core of its own)");
 #ifndef _OPENMP
   if (opt.threads > 1) throw std::invalid_argument("threads > 1 needs a build with OpenMP (this one has none)");
 #endif
-  check_material(c);
   if (st_.cell.min_width() < 2 * (1.0 + opt.skin))
     throw std::invalid_argument("cell too small for the cutoff: every width must exceed 2 (a + skin)");
   check_control(st_.control);
@@ -103,12 +103,13 @@ void check_control(const CellControl& c) {
   auto pos = [](double v, const char* what) {
     if (!(v > 0) || !std::isfinite(v)) throw std::invalid_argument(std::string(what) + " must be > 0 and finite");
   };
-  pos(c.mass, "cell mass c_W");
-  if (!(c.damping >= 0) || !std::isfinite(c.damping)) throw std::invalid_argument("cell damping must be >= 0");
-  pos(c.max_rate, "cell max rate");
-  pos(c.relax_time, "cell relaxation time");
-  pos(c.creep_rate, "shear creep rate I_S");
-  pos(c.creep_stress, "shear creep stress dtau_S");
+  // named by their flags (the scene keys are the same words: [cell] cell_mass, ...)
+  pos(c.mass, "--cell-mass (c_W)");
+  if (!(c.damping >= 0) || !std::isfinite(c.damping)) throw std::invalid_argument("--cell-damping must be >= 0 and finite");
+  pos(c.max_rate, "--max-rate (the largest cell strain rate)");
+  pos(c.relax_time, "--relax-time (tau_c)");
+  pos(c.creep_rate, "--creep-rate (I_S)");
+  pos(c.creep_stress, "--creep-stress (dtau_S)");
 }
 
 void Engine::set_control(const CellControl& c) {

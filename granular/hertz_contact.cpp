@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "common/integrator.hpp"
+#include "common/interrupt.hpp"
 #include "common/run_loop.hpp"
 
 namespace fl::granular {
@@ -50,7 +51,7 @@ void check_material(const HertzContact& c) {
 
 CollisionResult collide(const HertzContact& c, double v0) {
   check_material(c);
-  if (!(v0 > 0)) throw std::invalid_argument("collide: impact velocity must be > 0");
+  if (!(v0 > 0) || !std::isfinite(v0)) throw std::invalid_argument("--v0 (the impact velocity) must be > 0 and finite");
   PairCollision sys(c);
   // time scale: Hertz collision time ~ (m^2 / (E~^2 a v0))^{1/5}
   const double tc = std::pow(1.0 / (c.E() * c.E() * v0), 0.2);
@@ -65,6 +66,7 @@ CollisionResult collide(const HertzContact& c, double v0) {
   StopRules stop;
   stop.t_end = 200 * tc;  // a sticking pair never separates: give up after 200 collision times
   RunResult r = run(sys, *integ, t, y, stop);
+  if (r.reason == StopReason::Interrupted) throw Interrupted(interrupt_signal(), "collide stopped mid-collision; nothing was written");
   CollisionResult res;
   res.peak_overlap = sys.hmax;
   res.peak_force = c.elastic_force(sys.hmax);

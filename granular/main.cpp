@@ -1,9 +1,11 @@
 // granular: the 3D frictionless bead-pack engine (Peyneau & Roux 2008, Sec. II). A registry of
 // subcommands (cli/registry.cpp), one file each under cli/; the science is in the library.
+#include "common/interrupt.hpp"
 #include "common/provenance.hpp"
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -20,17 +22,33 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(sc.name, sc.help);
     actions.emplace_back(sub, sc.setup(*sub));
   }
+  if (argc > 1 && argv[1][0] != '-') {  // CLI11 would only say "A subcommand is required"
+    bool known = false;
+    std::string names;
+    for (const auto& sc : fl::granular::cli::registry()) {
+      known = known || sc.name == argv[1];
+      names += (names.empty() ? "" : ", ") + sc.name;
+    }
+    if (!known) {
+      std::fprintf(stderr, "granular: error: unknown subcommand '%s' (choose one of: %s; granular --help)\n", argv[1], names.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  fl::install_interrupt_handlers();  // SIGINT / SIGTERM: save the checkpoint, then exit 128 + signal
   try {
     // the force loop and instruction set of this run: the bits of a trajectory depend on them
     fl::set_provenance_field("engine", {{"kernel", fl::granular::to_string(fl::granular::default_pair_kernel())},
                                         {"simd_target", fl::granular::to_string(fl::granular::simd_target())}});
     for (auto& [sub, action] : actions)
       if (*sub) return action();
+  } catch (const fl::Interrupted& e) {
+    std::fprintf(stderr, "granular: interrupted by %s: %s\n", fl::signal_name(e.signal).c_str(), e.what());
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granular: error: %s\n", e.what());
     return 1;

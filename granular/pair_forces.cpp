@@ -12,7 +12,7 @@ PairKernel parse_pair_kernel(const std::string& s) {
   if (s == "scalar") return PairKernel::Scalar;
   if (s == "simd") return PairKernel::Simd;
   if (s == "auto") return simd_target() == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar;
-  throw std::invalid_argument("kernel must be 'auto', 'scalar' or 'simd', got '" + s + "'");
+  throw std::invalid_argument("--kernel must be 'auto', 'scalar' or 'simd', got '" + s + "'");
 }
 PairKernel default_pair_kernel() {
   static const PairKernel k = [] {

@@ -144,6 +144,8 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   if (!(o.control_tol > 0)) throw std::invalid_argument("--control-tol must be > 0");
   if (!(o.checkpoint_strain >= 0) || !std::isfinite(o.checkpoint_strain))
     throw std::invalid_argument("--checkpoint-every must be >= 0");
+  if (o.profile_slices < 0 || o.profile_slices > 100000) throw std::invalid_argument("--profiles must be in [0, 1e5]");
+  if (o.force_bins < 0 || o.force_bins > 100000) throw std::invalid_argument("--force-distribution must be in [0, 1e5]");
   auto t0 = std::chrono::steady_clock::now();
   CellControl c = e.control();
   for (int a = 0; a < 3; ++a) { c.stress_axis[a] = false; c.rate_axis[a] = 0; c.target_axis[a] = 1.0; }
@@ -160,8 +162,18 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   const double dt = e.options().dt;
   const long step0 = start_step >= 0 ? start_step : e.steps();
   if (step0 > e.steps()) throw std::runtime_error("checkpoint: the shear's start_step lies after the configuration's step count");
-  const long total = std::max<long>(1, std::lround(o.strain / (o.I * dt)));
+  // a run must be countable and its samples must fit in memory (18 doubles each)
+  const double steps_wanted = o.strain / (o.I * dt);
+  if (!(steps_wanted <= 1e13)) {
+    char b[240];
+    std::snprintf(b, sizeof b, "--strain %.3g at --I %.3g needs %.3g steps of dt = %.3g: more than 1e13 (years of computing); "
+                  "check --I and --strain", o.strain, o.I, steps_wanted, dt);
+    throw std::invalid_argument(b);
+  }
+  const long total = std::max<long>(1, std::lround(steps_wanted));
   const double ss = o.sample_strain > 0 ? o.sample_strain : 1e-3;
+  if (o.strain / ss > 1e7)
+    throw std::invalid_argument("--strain / --sample-strain gives more than 1e7 samples (1.4 GB): raise --sample-strain");
   const long every = std::max<long>(10, std::lround(ss / (o.I * dt)));
   // averages with error bars need a steady state of many samples: refuse a run too short for any
   if (total / every < 20)
@@ -209,6 +221,15 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
     const DriveResult dr = drive(e, rules, obs);
     if (dr.reason == StopReason::Failure)
       throw std::runtime_error("procedure D: " + dr.message + ", strain " + std::to_string((e.steps() - step0) * o.I * dt));
+    if (dr.reason == StopReason::Interrupted) {
+      char b[120];
+      std::snprintf(b, sizeof b, "procedure D stopped at strain %.4g of %.4g; ", (e.steps() - step0) * o.I * dt, o.strain);
+      if (o.checkpoint.empty())
+        throw Interrupted(interrupt_signal(), b + std::string("no --checkpoint was given, so the run is lost (give one to keep it)"));
+      write_checkpoint(o.checkpoint, e, seed, samples, step0, o.I);  // the state between two steps: exact
+      throw Interrupted(interrupt_signal(), b + ("checkpoint '" + o.checkpoint + "' written: continue with --resume " +
+                                                 o.checkpoint + " and the same --I, --strain and --sample-strain"));
+    }
   } else if ((e.steps() - step0) % every == 0) {
     sample(e.steps());  // a checkpoint of a finished run: its last sample, if not taken yet
   }

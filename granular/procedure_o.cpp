@@ -111,6 +111,9 @@ PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(cons
   if (sample && sample_interval > 0) obs.push_back({sample_interval, true, [&](long) { sample(e); }});
   const DriveResult d = drive(e, rules, obs);
   if (d.reason == StopReason::Failure) throw std::runtime_error("procedure O: " + d.message);
+  if (d.reason == StopReason::Interrupted)
+    throw Interrupted(interrupt_signal(), "procedure O stopped at step " + std::to_string(e.steps()) +
+                                              " before equilibrium; no pack was written (start it again)");
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -267,6 +267,14 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
     const DriveResult dr = fire ? drive(e, rules, std::span<StepObserver>(&fire_step, 1)) : drive(e, rules);
     if (dr.reason == StopReason::Failure)
       throw std::runtime_error("procedure S: " + dr.message + " at tau/P = " + std::to_string(tau));
+    if (dr.reason == StopReason::Interrupted) {
+      // the last equilibrated tau is in the checkpoint (written after each); this one restarts
+      char b[160];
+      std::snprintf(b, sizeof b, "procedure S stopped at tau/P = %.4g after %zu equilibrated tau step(s); ", tau, res.records.size());
+      throw Interrupted(interrupt_signal(), b + (o.checkpoint.empty() || res.records.empty()
+                                                     ? std::string("no checkpoint was written: start it again")
+                                                     : "resume with --resume " + o.checkpoint + " and the same options, without --from"));
+    }
     const bool reached = dr.reason == StopReason::Predicate && !flowed;
     const auto cs = e.contacts();
     if (!reached) {

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <toml.hpp>
 
+#include "common/io.hpp"
+
 namespace fl::granular {
 
 std::vector<SceneKey> scene_keys(Scene& s) {
@@ -80,9 +82,10 @@ void validate_scene(Scene& s) {
 void load_scene(const std::string& path, Scene& s) {
   toml::value root;
   try {
-    root = toml::parse(path);
+    std::istringstream in(read_toml_text(path));
+    root = toml::parse(in, path);
   } catch (const std::exception& e) {
-    throw std::invalid_argument(std::string("cannot parse scene: ") + e.what());
+    throw std::invalid_argument(std::string("cannot parse scene: ") + short_message(e.what()));
   }
   auto keys = scene_keys(s);
   auto find_key = [&](const std::string& sec, const std::string& name) -> SceneKey* {

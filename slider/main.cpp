@@ -1,5 +1,6 @@
 // slider: the paper's toy model (Peyneau & Roux 2008, Sec. III.E; docs/slider.md). Options in
 // cli_options.cpp, the model in the slider library, reports in report.cpp.
+#include "common/interrupt.hpp"
 #include "common/provenance.hpp"
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -25,16 +26,26 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  fl::install_interrupt_handlers();  // SIGINT / SIGTERM: stop cleanly, exit 128 + signal
   try {
     resolve(a);
     if (!a.sweep.empty()) {
       const std::vector<double> Is = parse_number_list(a.sweep, "--sweep-I");
       const auto points = sweep_I(a.c, Is, a.threads, [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); });
-      return report_sweep(points, a.json_out, a.sweep_out) > 0 ? 1 : 0;
+      const int failed = report_sweep(points, a.json_out, a.sweep_out);
+      if (const int sig = fl::interrupt_signal()) {
+        std::fprintf(stderr, "slider: interrupted by %s: the points finished before it are reported above%s\n",
+                     fl::signal_name(sig).c_str(), a.sweep_out.empty() ? "" : " and in the table");
+        return 128 + sig;
+      }
+      return failed > 0 ? 1 : 0;
     }
     const RunSummary s = run_experiment(a.c);
     if (a.json_out) std::cout << json_text(to_json(s));
     else print_human(s);
+  } catch (const fl::Interrupted& e) {
+    std::fprintf(stderr, "slider: interrupted by %s: %s\n", fl::signal_name(e.signal).c_str(), e.what());
+    return e.exit_status();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slider: error: %s\n", e.what());
     return 1;

@@ -316,7 +316,7 @@ std::unique_ptr<Profile> make_profile(const ProfileSpec& s) {
       double a, b;
       if (!(ls >> a >> b)) {
         if (x.empty() && lineno == 1) continue;  // header line
-        throw std::invalid_argument("table '" + s.table_file + "' line " + std::to_string(lineno) + ": expected x,h");
+        throw std::invalid_argument("table '" + s.table_file + "' line " + std::to_string(lineno) + ": expected two numbers x,h, got '" + line + "'");
       }
       if (!std::isfinite(a) || !std::isfinite(b))
         throw std::invalid_argument("table '" + s.table_file + "' line " + std::to_string(lineno) + ": non-finite value");
@@ -330,8 +330,18 @@ std::unique_ptr<Profile> make_profile(const ProfileSpec& s) {
       throw std::invalid_argument("table '" + s.table_file + "' is not periodic: h at the last x (" + std::to_string(y.back()) +
                                   ") differs from h at the first x (" + std::to_string(y.front()) + ")");
     y.back() = y.front();
+    // a spline through points far closer than the period (or a period beyond 1e100) has slopes
+    // that overflow: refused, with the line (found by fuzzing, tests/fuzz)
+    const double period = x.back() - x.front();
+    if (!(period < 1e100)) throw std::invalid_argument("table '" + s.table_file + "': its period x_last - x_first is not below 1e100");
+    for (std::size_t i = 1; i < x.size(); ++i)
+      if (!(x[i] - x[i - 1] >= 1e-9 * period))
+        throw std::invalid_argument("table '" + s.table_file + "': point " + std::to_string(i + 1) +
+                                    " lies within 1e-9 of the period of the one before (the spline's slopes are meaningless)");
     auto t = std::make_unique<TableProfile>(x, y);
     if (s.rescale_table) t->rescale(s.H, s.lambda);
+    if (!std::isfinite(t->max_slope(nullptr)) || !std::isfinite(t->H()))
+      throw std::invalid_argument("table '" + s.table_file + "': the spline's heights or slopes are not finite (values too large?)");
     return t;
   }
   std::string list;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "common/interrupt.hpp"
 #include "common/io.hpp"
 #include "common/run_loop.hpp"
 #include "common/statistics.hpp"
@@ -218,6 +219,9 @@ RunSummary run_experiment(RunConfig c) {
   // a failed run leaves no time series in place (the writer discards it while the error unwinds)
   if (rigid && rigid->failed()) throw std::runtime_error(rigid->error());
   if (rr.reason == StopReason::Failure) throw std::runtime_error("integration failed: " + rr.message);
+  if (rr.reason == StopReason::Interrupted)
+    throw Interrupted(interrupt_signal(), "the run stopped at t = " + std::to_string(t) +
+                                              "; nothing was written (a slider run takes seconds: start it again)");
   for (double v : y)
     if (!std::isfinite(v)) throw std::runtime_error("the state became non-finite (try a smaller --dt or --rtol)");
   s.steps = rr.stats.steps;

@@ -162,3 +162,41 @@ set_tests_properties("docs: the sigma_22-law verdicts in validation.md are up to
                      "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
                      "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
                      PROPERTIES LABELS docs)
+
+# The fuzz harnesses replayed over their committed corpus (tests/fuzz; scripts/fuzz.sh fuzzes).
+add_subdirectory(fuzz)
+
+# The bad-input suite (bad_inputs.txt, docs/reliability.md): each line a hostile command of either
+# program; check_bad_input.cmake asserts a clean failure that names the cause and leaves nothing.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.txt)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.txt bad_lines)
+set(bad_index 0)
+foreach(line IN LISTS bad_lines)
+  if(line MATCHES "^#" OR NOT line MATCHES " ;; ")
+    continue()
+  endif()
+  math(EXPR bad_index "${bad_index} + 1")
+  string(REPLACE " ;; " "\n" fields "${line}")
+  string(REGEX MATCH "^[^\n]*" case_name "${fields}")
+  string(REGEX REPLACE "^[^\n]*\n([^\n]*)\n.*$" "\\1" case_regex "${fields}")
+  string(REGEX REPLACE "^[^\n]*\n[^\n]*\n" "" case_cmd "${fields}")
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/bad_input/${bad_index})
+  string(REPLACE "@WORK@" "${work}" case_cmd "${case_cmd}")
+  string(REPLACE "@WORK@" "${work}" case_regex "${case_regex}")
+  string(REPLACE "@PACK@" "${FIXTURE_DIR}/pack_N64_s4.cfg" case_cmd "${case_cmd}")
+  string(REPLACE "@BAD@" "${CMAKE_CURRENT_SOURCE_DIR}/data/bad" case_cmd "${case_cmd}")
+  string(REPLACE "@DATA@" "${CMAKE_CURRENT_SOURCE_DIR}/data" case_cmd "${case_cmd}")
+  separate_arguments(case_args UNIX_COMMAND "${case_cmd}")
+  list(POP_FRONT case_args program)
+  add_test(NAME "bad input: ${case_name}"
+           COMMAND ${CMAKE_COMMAND} "-DREGEX=${case_regex}" -DWORK=${work} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake
+                   -- $<TARGET_FILE:${program}> ${case_args})
+  set_tests_properties("bad input: ${case_name}" PROPERTIES LABELS bad_input FIXTURES_REQUIRED granular_packs)
+endforeach()
+
+# Signals mid-run: SIGINT / SIGTERM to shear, static, prepare, slider and a campaign (check_signals.sh)
+add_test(NAME "signals: an interrupted run exits 128 + signal, leaves no partial file, and resumes to the uninterrupted result"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_signals.sh $<TARGET_FILE:granular> $<TARGET_FILE:slider>
+                 ${FIXTURE_DIR}/pack_N64_s4.cfg ${CMAKE_CURRENT_BINARY_DIR}/signals)
+set_tests_properties("signals: an interrupted run exits 128 + signal, leaves no partial file, and resumes to the uninterrupted result"
+                     PROPERTIES LABELS slow FIXTURES_REQUIRED granular_packs)

@@ -22,6 +22,7 @@
 #include <set>
 #include <thread>
 
+#include "common/interrupt.hpp"
 #include "common/io.hpp"
 #include "granular/campaign.hpp"
 #include "subcommand.hpp"
@@ -137,6 +138,7 @@ void write_summary(const Campaign& c, const std::string& path) {
 
 int run_campaign(const CampaignArgs& a) {
   Campaign c = read_campaign(a.plan);
+  if (a.jobs < 0) throw std::invalid_argument("--jobs must be >= 0 (0: the plan's campaign.jobs)");
   if (a.jobs > 0) c.jobs = a.jobs;
   const CostTable cost = read_cost_table(a.cost_table);
   const int rank = env_int("OMPI_COMM_WORLD_RANK", "PMI_RANK", 0), size = env_int("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 1);
@@ -241,10 +243,12 @@ int run_campaign(const CampaignArgs& a) {
     int st = 0;
     const pid_t pid = waitpid(-1, &st, stopping ? 0 : WNOHANG);
     if (pid == 0) {
-      if (a.stop_after > 0 && elapsed() > a.stop_after && !stopping) {
+      const int sig = fl::interrupt_signal();
+      if (((a.stop_after > 0 && elapsed() > a.stop_after) || sig) && !stopping) {
         stopping = true;
-        std::fprintf(stderr, "[campaign] time limit %.0f s reached: stopping the %ld running task(s); they resume from "
-                     "their checkpoints when the campaign is started again\n", a.stop_after, running);
+        std::fprintf(stderr, "[campaign] %s: stopping the %ld running task(s); they save their checkpoints and resume "
+                     "from them when the campaign is started again\n",
+                     sig ? (fl::signal_name(sig) + " received").c_str() : "time limit reached", running);
         for (const auto& t : tasks)
           if (t.pid && !t.done) kill(t.pid, SIGTERM);
       }
@@ -269,12 +273,22 @@ int run_campaign(const CampaignArgs& a) {
       std::fprintf(stderr, "[campaign] done %s in %s (estimated %s); %zu/%zu done, about %s left (ETA %s)\n", t.name.c_str(),
                    duration(w).c_str(), duration(t.estimate).c_str(), finished, tasks.size(),
                    duration(std::max(0.0, left) / double(c.jobs)).c_str(), clock_in(std::max(0.0, left) / double(c.jobs)).c_str());
-    } else if (stopping) {
-      t.done = false;  // stopped, not failed: resumes next time
+    } else if (stopping || (WIFEXITED(st) && (WEXITSTATUS(st) == 128 + SIGINT || WEXITSTATUS(st) == 128 + SIGTERM))) {
+      // stopped by a signal (it saved its checkpoint), not failed: resumes next time; start no more
+      if (!stopping) {
+        stopping = true;
+        for (const auto& o : tasks)
+          if (o.pid && !o.done) kill(o.pid, SIGTERM);
+      }
+      t.done = false;
+      std::error_code ec;
+      fs::remove(t.out, ec);  // its partial stdout: the result comes from the resumed run
       std::fprintf(stderr, "[campaign] stopped %s after %s\n", t.name.c_str(), duration(w).c_str());
     } else {
       t.failed = true;
       ++finished;
+      std::error_code ec;
+      fs::remove(t.out, ec);  // no partial result in place; the log keeps the error
       std::fprintf(stderr, "[campaign] FAILED %s after %s (%s %d): see %s\n", t.name.c_str(), duration(w).c_str(),
                    WIFEXITED(st) ? "exit status" : "signal", WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), t.log.c_str());
     }
@@ -289,6 +303,8 @@ int run_campaign(const CampaignArgs& a) {
     throw std::runtime_error(std::to_string(failed.size()) + " task(s) failed:" + list + " (their logs are in " + c.out + ")");
   }
   if (stopping) {
+    if (const int sig = fl::interrupt_signal())
+      throw fl::Interrupted(sig, "the campaign stopped; the same command resumes it from the checkpoints");
     std::fprintf(stderr, "[campaign] stopped at the time limit; start it again to continue\n");
     return 3;
   }

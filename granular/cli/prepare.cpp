@@ -139,7 +139,10 @@ struct PrepareArgs {
 int run_prepare(PrepareArgs& a) {
   if (!a.scene_file.empty()) load_scene(a.scene_file, a.scene);
   validate_scene(a.scene);
-  if (!a.scene.out.empty()) check_writable(a.scene.out, "--out");
+  // every output is checked before the work: none is written if another would fail
+  for (const auto& [path, flag] : {std::pair{a.scene.out, "--out"}, {a.scene.lammps, "--lammps"}, {a.scene.xyz, "--xyz"},
+                                   {a.scene.summary, "--summary"}, {a.scene.series, "--series"}})
+    if (!path.empty()) check_writable(path, flag);
   if (a.print_scene) { std::cout << scene_toml(a.scene); return 0; }
   return do_prepare(a.scene, a.json_out);
 }

@@ -29,6 +29,10 @@ int run_shear(ShearArgs& a) {
   if (!a.out.empty()) check_writable(a.out, "--out");
   if (!a.series.empty()) check_writable(a.series, "--series");
   if (!a.so.checkpoint.empty()) check_writable(a.so.checkpoint, "--checkpoint");
+  if (!a.profile_series.empty()) {
+    if (a.so.profile_slices <= 0) throw std::invalid_argument("--profile-series needs --profiles N (the slices of each profile)");
+    check_writable(a.profile_series, "--profile-series");
+  }
   a.so.cell_law = parse_cell_law(a.cell_law);
   const std::string path = a.resume.empty() ? a.from : a.resume;
   Configuration c = a.resume.empty() ? load_configuration(path, a.material.contact(), a.lammps_gdot)
