@@ -200,3 +200,14 @@ add_test(NAME "signals: an interrupted run exits 128 + signal, leaves no partial
                  ${FIXTURE_DIR}/pack_N64_s4.cfg ${CMAKE_CURRENT_BINARY_DIR}/signals)
 set_tests_properties("signals: an interrupted run exits 128 + signal, leaves no partial file, and resumes to the uninterrupted result"
                      PROPERTIES LABELS slow FIXTURES_REQUIRED granular_packs)
+
+# The tutorials as a student runs them (tutorials/check_tutorials.py): every block of commands in a
+# fresh folder, the printed numbers against tutorials/answer_key.toml, nothing written into the
+# repository; and TEACHER.md's answer-key table generated from the same file.
+add_test(NAME "tutorials: every block runs as written from a student's folder and its numbers match the answer key"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tutorials/check_tutorials.py)
+set_tests_properties("tutorials: every block runs as written from a student's folder and its numbers match the answer key"
+                     PROPERTIES LABELS "tutorials;slow" ENVIRONMENT "FL_BUILD=${CMAKE_BINARY_DIR}" TIMEOUT 1200)
+add_test(NAME "docs: the answer key of TEACHER.md is generated from tutorials/answer_key.toml"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tutorials/check_tutorials.py --check)
+set_tests_properties("docs: the answer key of TEACHER.md is generated from tutorials/answer_key.toml" PROPERTIES LABELS "docs;tutorials")

@@ -30,6 +30,7 @@ def main():
     a = ap.parse_args()
     tr, sw = read(a.trajectory), read(a.sweep)
     muS = a.muS if a.muS is not None else 3.141592653589793 * a.H / a.lam
+    same = abs(muS - a.H / a.lam) < 1e-9 * max(1.0, muS)  # the sawtooth: mu_S = H/lambda, one line for both
 
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
     ax[0].plot(tr["t"], tr["x"], label="x (object)")
@@ -40,23 +41,31 @@ def main():
     ax[0].set_xlabel("t")
     ax[0].set_ylabel("horizontal position x")
     ax[0].legend(loc="upper left", fontsize=8)
-    ax[0].set_title("trajectory: pushed up, runs ahead downhill, waits in the valley", fontsize=9)
+    ax[0].set_title("trajectory: pushed up, then falls to the next valley" if same else
+                    "trajectory: pushed up, runs ahead downhill, waits in the valley", fontsize=9)
 
     ax[1].plot(tr["x_piston"], tr["F_piston"], label="piston force F_p")
-    ax[1].axhline(a.H / a.lam, color="k", ls=":", label="H/lambda (mean, slow limit)")
-    ax[1].axhline(muS, color="r", ls=":", label="mu_S = max slope")
+    if same:
+        ax[1].axhline(muS, color="r", ls=":", label="mu_S = H/lambda (constant slope)")
+    else:
+        ax[1].axhline(a.H / a.lam, color="k", ls=":", label="H/lambda (mean, slow limit)")
+        ax[1].axhline(muS, color="r", ls=":", label="mu_S = max slope")
     ax[1].set_xlabel("piston position (distance pushed)")
     ax[1].set_ylabel("F_p / W")
     ax[1].legend(fontsize=8)
-    ax[1].set_title("piston force: peaks near mu_S, zero while the object runs ahead", fontsize=9)
+    ax[1].set_title("piston force: H/lambda on the slope, zero during the drop" if same else
+                    "piston force: peaks near mu_S (plus viscous drag), zero while the object runs ahead", fontsize=9)
 
     ax[2].semilogx(sw["I_s"], sw["mu_D"], "o-", label="mu_D (this code)")
-    ax[2].axhline(a.H / a.lam, color="k", ls=":", label="H/lambda")
-    ax[2].axhline(muS, color="r", ls=":", label="mu_S")
+    if same:
+        ax[2].axhline(muS, color="r", ls=":", label="mu_S = H/lambda")
+    else:
+        ax[2].axhline(a.H / a.lam, color="k", ls=":", label="H/lambda")
+        ax[2].axhline(muS, color="r", ls=":", label="mu_S")
     ax[2].set_xlabel("I_s = (V/lambda) sqrt(M H / W)")
     ax[2].set_ylabel("dynamic friction mu_D")
     ax[2].legend(fontsize=8)
-    ax[2].set_title("mu_D -> H/lambda < mu_S as I_s -> 0", fontsize=9)
+    ax[2].set_title("mu_D -> H/lambda = mu_S as I_s -> 0" if same else "mu_D -> H/lambda < mu_S as I_s -> 0", fontsize=9)
     fig.suptitle(a.title)
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
