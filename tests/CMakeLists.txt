@@ -211,3 +211,10 @@ set_tests_properties("tutorials: every block runs as written from a student's fo
 add_test(NAME "docs: the answer key of TEACHER.md is generated from tutorials/answer_key.toml"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tutorials/check_tutorials.py --check)
 set_tests_properties("docs: the answer key of TEACHER.md is generated from tutorials/answer_key.toml" PROPERTIES LABELS "docs;tutorials")
+
+# Golden runs (tests/golden): one short run per procedure (O, D, S, slider) against its committed
+# result, identical on the same engine (Release only: the sanitizer build's -O2 may round otherwise).
+add_test(NAME "golden runs: procedures O, D, S and the slider reproduce their committed results bit for bit on the same engine"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_golden.py ${CMAKE_BINARY_DIR})
+set_tests_properties("golden runs: procedures O, D, S and the slider reproduce their committed results bit for bit on the same engine"
+                     PROPERTIES LABELS slow)

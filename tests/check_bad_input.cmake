@@ -2,16 +2,8 @@
 # must exit non-zero and not by a signal (nor by the 128 + signal of an interruption), within
 # 60 s; print a line matching REGEX; print no NaN on stdout; and leave WORK empty (no partial
 # output, no temporary file). Usage: cmake -DREGEX=... -DWORK=dir -P check_bad_input.cmake -- cmd args
-set(cmd)
-set(take FALSE)
-math(EXPR last "${CMAKE_ARGC} - 1")
-foreach(i RANGE 1 ${last})
-  if(take)
-    list(APPEND cmd "${CMAKE_ARGV${i}}")
-  elseif("${CMAKE_ARGV${i}}" STREQUAL "--")
-    set(take TRUE)
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/command_after_dashes.cmake)
+command_after_dashes(cmd)
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 execute_process(COMMAND ${cmd} WORKING_DIRECTORY "${WORK}" TIMEOUT 60

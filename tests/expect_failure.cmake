@@ -1,16 +1,8 @@
 # A command-line failure test: the command must exit non-zero (not by a signal) and print a line
 # matching REGEX. Usage: cmake -DREGEX=... -P expect_failure.cmake -- <command> <args...>
 # With -DEXPECT_SUCCESS=ON the command must instead exit 0 and print the match.
-set(cmd)
-set(take FALSE)
-math(EXPR last "${CMAKE_ARGC} - 1")
-foreach(i RANGE 1 ${last})
-  if(take)
-    list(APPEND cmd "${CMAKE_ARGV${i}}")
-  elseif("${CMAKE_ARGV${i}}" STREQUAL "--")
-    set(take TRUE)
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/command_after_dashes.cmake)
+command_after_dashes(cmd)
 execute_process(COMMAND ${cmd} RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(EXPECT_SUCCESS AND NOT r EQUAL 0)
   message(FATAL_ERROR "expected exit 0, got ${r}:\n${out}${err}")

@@ -1,0 +1,13 @@
+# Shared by the `cmake -P` test scripts: the command given after "--" on their command line, as a list.
+macro(command_after_dashes out)
+  set(${out})
+  set(_take FALSE)
+  math(EXPR _last "${CMAKE_ARGC} - 1")
+  foreach(_i RANGE 1 ${_last})
+    if(_take)
+      list(APPEND ${out} "${CMAKE_ARGV${_i}}")
+    elseif("${CMAKE_ARGV${_i}}" STREQUAL "--")
+      set(_take TRUE)
+    endif()
+  endforeach()
+endmacro()
