@@ -6,7 +6,8 @@
 Each run's command is run in a scratch folder (the runs in order: the pack of the first is the input
 of the next); its JSON on stdout is compared with tests/golden/<name>.json key by key. When the force
 loop and instruction set (provenance.engine) are the committed result's, every key must be identical
-(a run is reproducible bit for bit per seed); otherwise within the key's tolerance. --update writes
+(a run is reproducible bit for bit per seed); otherwise, and for the slider (whose libm may round
+otherwise on another CPU), within the key's tolerance. --update writes
 the results as the new golden ones (say why in the commit).
 """
 import json
@@ -44,7 +45,10 @@ def main(argv):
             print(f"[golden] {run['name']}: written")
             continue
         want = json.load(open(path))
-        exact = want.get("provenance", {}).get("engine") == got.get("provenance", {}).get("engine")
+        # identical only where the result names its engine (the slider's libm may round differently
+        # on another CPU, so it is always checked within tolerance)
+        engine = got.get("provenance", {}).get("engine")
+        exact = engine is not None and want.get("provenance", {}).get("engine") == engine
         for k, tol in run["keys"].items():
             a, b = got[k], want[k]
             ok = (a == b) if exact else abs(a - b) <= tol
