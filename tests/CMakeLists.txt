@@ -218,3 +218,10 @@ add_test(NAME "golden runs: procedures O, D, S and the slider reproduce their co
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_golden.py ${CMAKE_BINARY_DIR})
 set_tests_properties("golden runs: procedures O, D, S and the slider reproduce their committed results bit for bit on the same engine"
                      PROPERTIES LABELS slow)
+
+# Physics against the paper's numbers: Table III's N = 500 row (kappa1, I = 3.2e-2) from scratch
+add_test(NAME "physics: 500 grains of kappa1 sheared at I = 3.2e-2 give Table III's mu* and Phi within 3 combined errors (two packs)"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_table3_small.py $<TARGET_FILE:granular>
+                 ${CMAKE_CURRENT_BINARY_DIR}/table3_small)
+set_tests_properties("physics: 500 grains of kappa1 sheared at I = 3.2e-2 give Table III's mu* and Phi within 3 combined errors (two packs)"
+                     PROPERTIES LABELS slow)

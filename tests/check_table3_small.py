@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Physics test (issue 16): Table III's smallest row from scratch. Two procedure-O packs of 500
+grains at kappa1 = 3.9e4 (seeds 1, 2), each sheared at I = 3.2e-2 over a strain of 5 (procedure D,
+the inertial sigma_22 law), must give the paper's mu* and Phi (Table III, N = 500, read from
+docs/data/paper_values.json) within 3 combined errors: the error of our two-pack mean is the larger
+of the blocking error and the between-pack error, as in scripts/table3_summary.py (the paper gives
+no error bar for these entries).
+
+    check_table3_small.py GRANULAR WORKDIR
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+
+
+def run(args, out=None):
+    r = subprocess.run(args, capture_output=True, text=True, timeout=900)
+    if r.returncode != 0:
+        sys.exit(f"`{' '.join(args)}` exited {r.returncode}: {r.stderr[-800:]}")
+    return json.loads(r.stdout) if out else None
+
+
+def main(argv):
+    g, work = argv[0], argv[1]
+    os.makedirs(work, exist_ok=True)
+    paper = next(r for r in json.load(open(os.path.join(ROOT, "docs", "data", "paper_values.json")))["table_III"]["rows"]
+                 if r["N"] == 500 and abs(r["I"] - 0.032) < 1e-12)
+    res = []
+    for seed in (1, 2):
+        pack = os.path.join(work, f"k1_N500_s{seed}.cfg")
+        run([g, "prepare", "--N", "500", "--seed", str(seed), "--kappa", "3.9e4", "--out", pack])
+        res.append(run([g, "shear", "--from", pack, "--I", "0.032", "--strain", "5", "--json"], out=True))
+    failed = False
+    for key, pkey in (("mu", "mu"), ("phi", "phi")):
+        xs = [r[key] for r in res]
+        es = [r[key + "_err"] for r in res]
+        mean = sum(xs) / 2
+        err = max(math.sqrt(es[0] ** 2 + es[1] ** 2) / 2, abs(xs[0] - xs[1]) / 2)
+        z = (mean - paper[pkey]) / err
+        ok = abs(z) <= 3
+        failed |= not ok
+        print(f"{key}: ours {mean:.5f} +- {err:.5f} (packs {xs[0]:.5f}, {xs[1]:.5f}) vs Table III {paper[pkey]}: "
+              f"z = {z:+.2f} {'agrees' if ok else 'DISAGREES'}")
+    for r in res:
+        if not r["control_ok"]:
+            print(f"sigma_22 control failed in a run: <sigma22>/P = {r['sigma22_mean']}")
+            failed = True
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
