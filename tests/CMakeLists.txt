@@ -21,7 +21,7 @@ foreach(pack "256;3" "128;3" "256;5" "500;5" "256;1" "256;2" "64;4")
   set_tests_properties("${t}" PROPERTIES FIXTURES_SETUP granular_packs)
 endforeach()
 function(granular_test_properties name)
-  target_compile_definitions(${name} PRIVATE FRICTIONLESS_FIXTURE_DIR="${FIXTURE_DIR}")
+  target_compile_definitions(${name} PRIVATE FRICTIONLESS_FIXTURE_DIR="${FIXTURE_DIR}" FRICTIONLESS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 
 # Tests that take tens of seconds in Release: labelled "slow"; test.sh runs them in the Release

@@ -1,5 +1,6 @@
 // The 3D engine (docs/granular.md): contact law, cell, neighbour search, stress, procedure O, files.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -81,15 +82,18 @@ TEST_CASE("two-grain collision: e_N(zeta) in both conventions matches an indepen
 }
 
 TEST_CASE("the default (secant) convention reproduces the paper's four e_N within 2%") {
-  // Sec. III.B.3: zeta = 0.98 -> 3.3e-3, 0.55 -> 0.17, 0.25 -> 0.49, 0.05 -> 0.87
-  const double zeta[4] = {0.98, 0.55, 0.25, 0.05}, paper[4] = {3.3e-3, 0.17, 0.49, 0.87};
+  // Sec. III.B.3, from docs/data/paper_values.json (the paper's two digits: 2% covers their rounding)
+  std::ifstream f(FRICTIONLESS_SOURCE_DIR "/docs/data/paper_values.json");
+  REQUIRE(f);
+  const auto rows = nlohmann::json::parse(f).at("e_N").at("rows");
+  REQUIRE(rows.size() == 4);
   HertzContact c;
   REQUIRE(c.convention == DampingConvention::Secant);
-  for (int k = 0; k < 4; ++k) {
-    c.zeta = zeta[k];
-    const double e = collide(c).e_N;
-    INFO("zeta = " << zeta[k] << ": e_N = " << e << ", paper " << paper[k]);
-    CHECK(e == Approx(paper[k]).epsilon(0.02));
+  for (const auto& row : rows) {
+    c.zeta = row.at("zeta").get<double>();
+    const double e = collide(c).e_N, paper = row.at("e_N").get<double>();
+    INFO("zeta = " << c.zeta << ": e_N = " << e << ", paper " << paper);
+    CHECK(e == Approx(paper).epsilon(0.02));
   }
   // the tangent reading of Eq. 2 does not: at zeta = 0.98 the pair sticks
   c.convention = DampingConvention::Tangent;
