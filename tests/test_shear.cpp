@@ -32,7 +32,12 @@ TEST_CASE("procedure D at I = 0.1, N = 500: steady state, sigma_22 = P, physical
   CHECK(s.z.mean > 2.0);
   CHECK(s.z.mean < 6.0);  // below the isostatic value in flow (Sec. IV.A)
   CHECK(s.F12 < 0);  // contacts gather along the compression direction (Sec. IV.C)
-  CHECK(s.mu.top1 > s.mu.mean);
+  // mu fluctuates near-Gaussian: its top percentile lies ~2.7 standard deviations above the mean
+  // (a Gaussian: 2.67; every unordered row of Table III: 2.4-2.8), not at the mean nor in a far tail
+  const double top_sigmas = (s.mu.top1 - s.mu.mean) / (s.mu.rel_fluct * s.mu.mean);
+  INFO("mu top percentile " << s.mu.top1 << " = mean + " << top_sigmas << " sigma");
+  CHECK(top_sigmas > 2.3);
+  CHECK(top_sigmas < 3.3);
 }
 
 TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one") {
