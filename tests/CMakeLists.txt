@@ -225,3 +225,6 @@ add_test(NAME "physics: 500 grains of kappa1 sheared at I = 3.2e-2 give Table II
                  ${CMAKE_CURRENT_BINARY_DIR}/table3_small)
 set_tests_properties("physics: 500 grains of kappa1 sheared at I = 3.2e-2 give Table III's mu* and Phi within 3 combined errors (two packs)"
                      PROPERTIES LABELS slow)
+add_test(NAME "docs: every z-score README quotes is a verdict computed in a generated block of docs/"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/readme_claims.py)
+set_tests_properties("docs: every z-score README quotes is a verdict computed in a generated block of docs/" PROPERTIES LABELS docs)
