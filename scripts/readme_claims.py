@@ -2,7 +2,9 @@
 """README's verdicts are computed ones: every z-score README.md quotes ("z = -2.8", or a list
 "z = -2.8, -2.5, -4.2") must appear, to the digits quoted, in a generated block of docs/*.md
 (the text between `<!-- NAME begin -->` and `<!-- NAME end -->` that a summary script writes from
-the data). A z typed into README without a computed verdict behind it fails (ctest label docs).
+the data). Where README names the sizes just before ("N = 256, 500 and 1372 (z = ...") or
+"N = 256: to z = ..."), each z must be on a block line of its own N. A z typed into README without
+a computed verdict behind it fails (ctest label docs).
 
     readme_claims.py
 """
@@ -24,11 +26,24 @@ def main():
     for doc in glob.glob(os.path.join(ROOT, "docs", "*.md")):
         for _, body in re.findall(r"<!-- (\S+) begin -->(.*?)<!-- \1 end -->", open(doc).read(), re.S):
             computed.update(norm(m) for m in re.findall(r"z = (" + NUM + ")", norm(body)))
+    lines = []
+    for doc in glob.glob(os.path.join(ROOT, "docs", "*.md")):
+        for _, body in re.findall(r"<!-- (\S+) begin -->(.*?)<!-- \1 end -->", open(doc).read(), re.S):
+            lines += norm(body).splitlines()
     readme = norm(open(os.path.join(ROOT, "README.md")).read())
-    quoted = []
+    quoted, missing = [], []
     for m in re.finditer(r"z = (" + NUM + r"(?:, " + NUM + r")*)", readme):
-        quoted += [v.strip() for v in m.group(1).split(",")]
-    missing = [v for v in quoted if v not in computed]
+        zs = [v.strip() for v in m.group(1).split(",")]
+        quoted += zs
+        before = readme[max(0, m.start() - 60):m.start()]
+        sizes = re.findall(r"N = ([0-9]+(?:(?:, | and )[0-9]+)*)", before)
+        ns = re.split(r", | and ", sizes[-1]) if sizes else []
+        if len(ns) == len(zs):
+            for n, z in zip(ns, zs):
+                if not any(re.search(rf"\bN = {n}\b", ln) and f"z = {z}" in ln for ln in lines):
+                    missing.append(f"{z} (N = {n})")
+        else:
+            missing += [z for z in zs if z not in computed]
     if not quoted:
         print("README.md quotes no z-score")
         return 0
