@@ -228,3 +228,11 @@ set_tests_properties("physics: 500 grains of kappa1 sheared at I = 3.2e-2 give T
 add_test(NAME "docs: every z-score README quotes is a verdict computed in a generated block of docs/"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/readme_claims.py)
 set_tests_properties("docs: every z-score README quotes is a verdict computed in a generated block of docs/" PROPERTIES LABELS docs)
+
+# Side by side with LAMMPS (skipped without the Debian package lammps): the exported deck's virial
+# pressure equals our contact stress, for the Hertz law and for the damping mapped to tsuji
+add_test(NAME "lammps: the exported deck gives LAMMPS the same stress as ours to 1e-9 (Hertz at rest, and with tsuji damping)"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_lammps.py $<TARGET_FILE:granular>
+                 ${FIXTURE_DIR}/pack_N64_s4.cfg ${CMAKE_CURRENT_BINARY_DIR}/lammps_check)
+set_tests_properties("lammps: the exported deck gives LAMMPS the same stress as ours to 1e-9 (Hertz at rest, and with tsuji damping)"
+                     PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED granular_packs)

@@ -27,6 +27,7 @@ Subcommand shear_command();
 Subcommand sweep_command();
 Subcommand static_command();
 Subcommand campaign_command();
+Subcommand export_lammps_command();
 
 // The material of a LAMMPS data file (ours carry theirs): --kappa, --zeta, --damping-convention.
 struct MaterialFlags {

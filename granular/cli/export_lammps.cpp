@@ -1,0 +1,55 @@
+// granular export-lammps: a configuration as a LAMMPS data file and an input deck with the same
+// contact law and time step (granular/lammps_deck.hpp), to run the state in LAMMPS side by side.
+#include <filesystem>
+#include <iostream>
+
+#include "common/io.hpp"
+#include "granular/lammps_deck.hpp"
+#include "subcommand.hpp"
+
+namespace fl::granular::cli {
+
+namespace {
+struct ExportArgs {
+  std::string from, out_dir;
+  MaterialFlags material;
+  LammpsDeckOptions deck;
+  bool no_velocities = false;
+};
+
+int run_export(ExportArgs& a) {
+  if (a.deck.steps < 0) throw std::invalid_argument("--steps must be >= 0");
+  if (!(a.deck.dt >= 0) || !std::isfinite(a.deck.dt)) throw std::invalid_argument("--dt must be >= 0 and finite (0: the material's default)");
+  if (!(a.deck.skin > 0) || !(a.deck.skin <= 10)) throw std::invalid_argument("--skin must be in (0, 10]");
+  if (a.deck.thermo_every < 1) throw std::invalid_argument("--thermo-every must be >= 1");
+  const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";
+  check_writable(data, "--out-dir");
+  Configuration c = load_configuration(a.from, a.material.contact());
+  if (a.no_velocities)
+    for (auto& u : c.u) u = {0, 0, 0};
+  a.deck.data_file = "state.data";
+  const std::string text = lammps_input_deck(c, a.deck);  // checks the material before any file is written
+  write_lammps_data(data, c);
+  write_file_atomic(deck, text);
+  std::cerr << "wrote " << data << " and " << deck << " (run: cd " << a.out_dir << " && lmp -in in.granular)\n";
+  return 0;
+}
+}  // namespace
+
+Subcommand export_lammps_command() {
+  return {"export-lammps", "a configuration as a LAMMPS data file + input deck with the same contact law and dt",
+          [](CLI::App& app) -> Action {
+            auto a = std::make_shared<ExportArgs>();
+            app.add_option("--from", a->from, "configuration (ours, or a LAMMPS data file)")->required();
+            app.add_option("--out-dir", a->out_dir, "directory for state.data and in.granular")->required();
+            add_material_flags(app, a->material);
+            app.add_option("--dt", a->deck.dt, "time step of the deck (0: the material's default)")->capture_default_str();
+            app.add_option("--skin", a->deck.skin, "neighbor skin [a]")->capture_default_str();
+            app.add_option("--steps", a->deck.steps, "steps of fix nve (0: run 0, the state's forces and pressure)")->capture_default_str();
+            app.add_option("--thermo-every", a->deck.thermo_every, "steps between thermo lines")->capture_default_str();
+            app.add_flag("--no-velocities", a->no_velocities, "write the grains at rest (a state to compare forces and stress on)");
+            return [a] { return run_export(*a); };
+          }};
+}
+
+}  // namespace fl::granular::cli

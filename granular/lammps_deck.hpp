@@ -1,0 +1,37 @@
+#pragma once
+// A LAMMPS input deck for a configuration (`granular export-lammps`): the same state, force law and
+// time step in LAMMPS 29Sep2021's pair_style granular, so that the two codes can be run side by side
+// (shared/peers/lammps has the peer decks this follows).
+//   Hertz:  LAMMPS F = kn sqrt(R_eff) h^{3/2} with R_eff = a/4, so kn = 2 E~/3 gives Eq. 1's
+//           F_e = (E~/3) sqrt(a) h^{3/2}.
+//   Damping: LAMMPS tsuji F_v = alpha sqrt(m_eff kn sqrt(R_eff h)) hdot = alpha sqrt(E~/6) h^{1/4} hdot
+//           (m_eff = m/2); ours (Eq. 2) is zeta f sqrt(E~) h^{1/4} hdot with f = 1 (tangent reading)
+//           or sqrt(2/3) (secant), so alpha = sqrt(6) f zeta: sqrt(6) zeta or 2 zeta.
+//   LAMMPS takes alpha through a "coefficient of restitution" and a fixed 6th-order polynomial
+//   alpha(cor) (no range check); tsuji_cor() inverts it on its decreasing branch.
+#include <string>
+
+#include "configuration.hpp"
+
+namespace fl::granular {
+
+// The polynomial LAMMPS 29Sep2021 (pair_granular.cpp, tsuji) maps cor to alpha with.
+double tsuji_alpha(double cor);
+// The cor whose alpha(cor) is `alpha` (Newton on the decreasing branch; throws if none in (-1, 1)).
+double tsuji_cor(double alpha);
+
+struct LammpsDeckOptions {
+  std::string data_file = "state.data";  // the data file the deck reads (written next to it)
+  double dt = 0;                          // 0: the material's default
+  double skin = 0.1;
+  long steps = 0;                         // 0: forces and pressure of the state only (run 0)
+  int thermo_every = 100;
+};
+
+// The input deck (text): units lj (a = m = P = 1), atom_style sphere, the contact law above, no
+// tangential force, fix nve (velocity Verlet, as ours), the virial pressure tensor in the thermo
+// output. The box stays fixed: a deck for the state and its NVE continuation, not for procedure D
+// (the sheared deck with its sigma_yy controller is shared/peers/lammps/shear/in.shear).
+std::string lammps_input_deck(const Configuration& c, const LammpsDeckOptions& o);
+
+}  // namespace fl::granular
