@@ -236,3 +236,6 @@ add_test(NAME "lammps: the exported deck gives LAMMPS the same stress as ours to
                  ${FIXTURE_DIR}/pack_N64_s4.cfg ${CMAKE_CURRENT_BINARY_DIR}/lammps_check)
 set_tests_properties("lammps: the exported deck gives LAMMPS the same stress as ours to 1e-9 (Hertz at rest, and with tsuji damping)"
                      PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED granular_packs)
+add_test(NAME "docs: every result in docs/data names the command that made it (provenance or its folder's PROVENANCE.md)"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/data_provenance.py)
+set_tests_properties("docs: every result in docs/data names the command that made it (provenance or its folder's PROVENANCE.md)" PROPERTIES LABELS docs)
