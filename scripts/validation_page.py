@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""One command for every computed block of the docs: runs each summary script that turns committed
+data (docs/data/) and the paper's values (docs/data/paper_values.json) into the tables and verdicts
+of docs/validation.md, docs/performance.md and tutorials/TEACHER.md, then the README and provenance
+checks.
+
+    validation_page.py --check     # exit 1 if any block is out of date or a claim is not computed
+    validation_page.py --update    # rewrite every block from the data
+
+The figures of docs/figures come from scripts/plot_paper_figures.py (matplotlib; not run here).
+"""
+import os
+import subprocess
+import sys
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+GENERATORS = [  # (script, its arguments); each takes --check / --update
+    ("scripts/cell_summary.py", ["docs/data/cell"]),
+    ("scripts/static_calibration.py", ["docs/data/static_creep"]),
+    ("scripts/table3_summary.py", []),
+    ("scripts/bench_summary.py", []),
+    ("tutorials/check_tutorials.py", []),
+]
+CHECKS = ["scripts/readme_claims.py", "scripts/data_provenance.py"]  # no --update: they only check
+
+
+def main(argv):
+    mode = "--update" if "--update" in argv else "--check"
+    failed = []
+    for script, args in GENERATORS:
+        r = subprocess.run([sys.executable, os.path.join(ROOT, script)] + [os.path.join(ROOT, a) for a in args] + [mode],
+                           cwd=ROOT, capture_output=True, text=True)
+        print(f"[{script}] {(r.stdout + r.stderr).strip().splitlines()[-1] if (r.stdout + r.stderr).strip() else 'done'}")
+        if r.returncode != 0:
+            failed.append(script)
+    for script in CHECKS:
+        r = subprocess.run([sys.executable, os.path.join(ROOT, script)], cwd=ROOT, capture_output=True, text=True)
+        print(f"[{script}] {(r.stdout + r.stderr).strip().splitlines()[-1]}")
+        if r.returncode != 0:
+            failed.append(script)
+    if failed:
+        print("out of date or not computed: " + ", ".join(failed))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
