@@ -220,10 +220,10 @@ set_tests_properties("golden runs: procedures O, D, S and the slider reproduce t
                      PROPERTIES LABELS slow)
 
 # Physics against the paper's numbers: Table III's N = 500 row (kappa1, I = 3.2e-2) from scratch
-add_test(NAME "physics: 500 grains of kappa1 sheared at I = 3.2e-2 give Table III's mu* and Phi within 3 combined errors (two packs)"
+add_test(NAME "physics: two kappa1 packs of 500 grains follow the paper's Phi_iso(N) law and, sheared at I = 3.2e-2, give Table III's mu* and Phi, within 3 combined errors"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_table3_small.py $<TARGET_FILE:granular>
                  ${CMAKE_CURRENT_BINARY_DIR}/table3_small)
-set_tests_properties("physics: 500 grains of kappa1 sheared at I = 3.2e-2 give Table III's mu* and Phi within 3 combined errors (two packs)"
+set_tests_properties("physics: two kappa1 packs of 500 grains follow the paper's Phi_iso(N) law and, sheared at I = 3.2e-2, give Table III's mu* and Phi, within 3 combined errors"
                      PROPERTIES LABELS slow)
 add_test(NAME "docs: every z-score README quotes is a verdict computed in a generated block of docs/"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/readme_claims.py)

@@ -4,7 +4,9 @@ grains at kappa1 = 3.9e4 (seeds 1, 2), each sheared at I = 3.2e-2 over a strain 
 the inertial sigma_22 law), must give the paper's mu* and Phi (Table III, N = 500, read from
 docs/data/paper_values.json) within 3 combined errors: the error of our two-pack mean is the larger
 of the blocking error and the between-pack error, as in scripts/table3_summary.py (the paper gives
-no error bar for these entries).
+no error bar for these entries). The packs' isotropic solid fraction Phi_iso must also follow the
+paper's size law Phi_iso(N) = Phi_iso,inf - k_0 / sqrt(N) (eq:phiNiso, fitted on kappa1 packs with
+N >= 500) within 3 combined errors (ours: the between-pack error; the law's: its parameters' errors).
 
     check_table3_small.py GRANULAR WORKDIR
 """
@@ -29,12 +31,21 @@ def main(argv):
     os.makedirs(work, exist_ok=True)
     paper = next(r for r in json.load(open(os.path.join(ROOT, "docs", "data", "paper_values.json")))["table_III"]["rows"]
                  if r["N"] == 500 and abs(r["I"] - 0.032) < 1e-12)
-    res = []
+    law = json.load(open(os.path.join(ROOT, "docs", "data", "paper_values.json")))["eq_phiNiso"]
+    res, iso = [], []
     for seed in (1, 2):
         pack = os.path.join(work, f"k1_N500_s{seed}.cfg")
-        run([g, "prepare", "--N", "500", "--seed", str(seed), "--kappa", "3.9e4", "--out", pack])
+        iso.append(run([g, "prepare", "--N", "500", "--seed", str(seed), "--kappa", "3.9e4", "--out", pack, "--json"],
+                       out=True)["phi"])
         res.append(run([g, "shear", "--from", pack, "--I", "0.032", "--strain", "5", "--json"], out=True))
     failed = False
+    pred = law["phi_inf"] - law["k0"] / math.sqrt(500)
+    pred_err = math.hypot(law["phi_inf_err"], law["k0_err"] / math.sqrt(500))
+    ours_iso, ours_err = sum(iso) / 2, abs(iso[0] - iso[1]) / 2
+    z = (ours_iso - pred) / math.hypot(ours_err, pred_err)
+    failed |= abs(z) > 3
+    print(f"Phi_iso: ours {ours_iso:.5f} +- {ours_err:.5f} (packs {iso[0]:.5f}, {iso[1]:.5f}) vs the size law "
+          f"{pred:.5f} +- {pred_err:.5f}: z = {z:+.2f} {'agrees' if abs(z) <= 3 else 'DISAGREES'}")
     for key, pkey in (("mu", "mu"), ("phi", "phi")):
         xs = [r[key] for r in res]
         es = [r[key + "_err"] for r in res]
