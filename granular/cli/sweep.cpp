@@ -1,4 +1,5 @@
 // granular sweep: procedure D over a list of I (parallel runs), with the fits of Eqs. 8 and 11.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -38,6 +39,24 @@ int run_sweep(const SweepArgs& a) {
   if (strains.size() != Is.size()) throw std::invalid_argument("--strain: give one value or one per --I value");
   const Configuration c = load_configuration(a.from, a.material.contact());
   std::vector<json> res(Is.size());
+  std::vector<char> done(Is.size(), 0);
+  auto num = [](const json& j, const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
+  auto write_table = [&] {  // the finished points (all of them, unless a signal stopped the sweep)
+    const std::vector<std::string> keys{"N", "kappa", "zeta", "sigma22_mean", "sigma22_rel_fluct", "mu", "mu_err", "mu_rel_fluct", "mu_top1", "phi",
+                                        "phi_err", "phi_rel_fluct", "phi_top1", "z", "z_err", "delta_e_norm",
+                                        "delta_e_norm_err", "F12", "F11_F22", "F33", "rattler_fraction",
+                                        "strain_transient", "strain_total", "steps", "wall_s"};
+    std::vector<Column> cols{{"I", "1"}};
+    for (const auto& k : keys) cols.push_back({k, k == "wall_s" ? "s" : "1"});
+    CsvWriter w(a.out, cols);
+    for (std::size_t i = 0; i < Is.size(); ++i) {
+      if (!done[i]) continue;
+      std::vector<double> row{Is[i]};
+      for (const auto& k : keys) row.push_back(num(res[i], k.c_str()));
+      w.row(row);
+    }
+  };
+  try {
   parallel_jobs(
       Is.size(), a.jobs,
       [&](std::size_t i) {
@@ -60,28 +79,22 @@ int run_sweep(const SweepArgs& a) {
           }
         }
         res[i] = to_json(r);
+        done[i] = 1;
         progress_printer()("[sweep] I = " + std::to_string(Is[i]) + " done");
       },
       [&](std::size_t i) { return "I = " + std::to_string(Is[i]); });
-  auto num = [](const json& j, const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
+  } catch (const Interrupted& ex) {
+    // nothing computed is lost: the points that finished go into the table before the exit
+    const long n = std::count(done.begin(), done.end(), 1);
+    if (n > 0 && !a.out.empty()) write_table();
+    throw Interrupted(ex.signal, std::string(ex.what()) + "; " + std::to_string(n) + " of " + std::to_string(Is.size()) +
+                                     " point(s) had finished" + (n > 0 && !a.out.empty() ? " and are in " + a.out : ""));
+  }
   std::vector<ShearPoint> pts;
   for (std::size_t i = 0; i < Is.size(); ++i)
     pts.push_back({Is[i], num(res[i], "mu"), num(res[i], "mu_err"), num(res[i], "phi"), num(res[i], "phi_err")});
   const json fits = to_json(fit_sweep(pts));
-  if (!a.out.empty()) {
-    const std::vector<std::string> keys{"N", "kappa", "zeta", "sigma22_mean", "sigma22_rel_fluct", "mu", "mu_err", "mu_rel_fluct", "mu_top1", "phi",
-                                        "phi_err", "phi_rel_fluct", "phi_top1", "z", "z_err", "delta_e_norm",
-                                        "delta_e_norm_err", "F12", "F11_F22", "F33", "rattler_fraction",
-                                        "strain_transient", "strain_total", "steps", "wall_s"};
-    std::vector<Column> cols{{"I", "1"}};
-    for (const auto& k : keys) cols.push_back({k, k == "wall_s" ? "s" : "1"});
-    CsvWriter w(a.out, cols);
-    for (std::size_t i = 0; i < Is.size(); ++i) {
-      std::vector<double> row{Is[i]};
-      for (const auto& k : keys) row.push_back(num(res[i], k.c_str()));
-      w.row(row);
-    }
-  }
+  if (!a.out.empty()) write_table();
   const json out{{"runs", res}, {"fits", fits}};
   if (a.json_out) std::cout << json_text(out);
   else {
