@@ -28,6 +28,7 @@ Subcommand sweep_command();
 Subcommand static_command();
 Subcommand campaign_command();
 Subcommand export_lammps_command();
+Subcommand nve_command();
 
 // The material of a LAMMPS data file (ours carry theirs): --kappa, --zeta, --damping-convention.
 struct MaterialFlags {
