@@ -24,20 +24,18 @@ GENERATORS = [  # (script, its arguments); each takes --check / --update
 CHECKS = ["scripts/readme_claims.py", "scripts/data_provenance.py"]  # no --update: they only check
 
 
+def run(script, args):
+    """Runs one script, prints its last line, returns True when it passed."""
+    r = subprocess.run([sys.executable, os.path.join(ROOT, script)] + args, cwd=ROOT, capture_output=True, text=True)
+    out = (r.stdout + r.stderr).strip()
+    print(f"[{script}] {out.splitlines()[-1] if out else 'done'}")
+    return r.returncode == 0
+
+
 def main(argv):
     mode = "--update" if "--update" in argv else "--check"
-    failed = []
-    for script, args in GENERATORS:
-        r = subprocess.run([sys.executable, os.path.join(ROOT, script)] + [os.path.join(ROOT, a) for a in args] + [mode],
-                           cwd=ROOT, capture_output=True, text=True)
-        print(f"[{script}] {(r.stdout + r.stderr).strip().splitlines()[-1] if (r.stdout + r.stderr).strip() else 'done'}")
-        if r.returncode != 0:
-            failed.append(script)
-    for script in CHECKS:
-        r = subprocess.run([sys.executable, os.path.join(ROOT, script)], cwd=ROOT, capture_output=True, text=True)
-        print(f"[{script}] {(r.stdout + r.stderr).strip().splitlines()[-1]}")
-        if r.returncode != 0:
-            failed.append(script)
+    failed = [s for s, a in GENERATORS if not run(s, [os.path.join(ROOT, x) for x in a] + [mode])]
+    failed += [s for s in CHECKS if not run(s, [])]
     if failed:
         print("out of date or not computed: " + ", ".join(failed))
         return 1
