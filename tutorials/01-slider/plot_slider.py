@@ -53,7 +53,7 @@ def main():
     ax[1].set_xlabel("piston position (distance pushed)")
     ax[1].set_ylabel("F_p / W")
     ax[1].legend(fontsize=8)
-    ax[1].set_title("piston force: H/lambda on the slope, zero during the drop" if same else
+    ax[1].set_title("piston force: ~H/lambda (plus drag) on the slope, zero during the drop" if same else
                     "piston force: peaks near mu_S (plus viscous drag), zero while the object runs ahead", fontsize=9)
 
     ax[2].semilogx(sw["I_s"], sw["mu_D"], "o-", label="mu_D (this code)")
