@@ -48,7 +48,6 @@ Configuration snapshot(const Engine& e, unsigned long long seed) {
 }
 
 std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int threads) {
-  if (!(dt >= 0) || !std::isfinite(dt)) throw std::invalid_argument("--dt must be >= 0 and finite (0: the material's default)");
   check_material(c.contact);
   // a configuration must be a pack of unit spheres: not a dilute gas, not squeezed, no grain
   // inside another (the force law is meant for overlaps of a few 1e-3 a)
@@ -61,7 +60,7 @@ std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int t
     throw std::invalid_argument(b);
   }
   EngineOptions eo;
-  eo.dt = dt > 0 ? dt : default_dt(c.contact);
+  eo.dt = resolve_dt(dt, c.contact);
   eo.threads = threads;
   auto e = std::make_unique<Engine>(Model{c.contact, eo}, c);
   for (const auto& k : e->contacts())

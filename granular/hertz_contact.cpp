@@ -99,4 +99,9 @@ double zeta_for_restitution(double e_N, DampingConvention conv, double kappa) {
 
 double default_dt(const HertzContact& c) { return c.contact_period(10.0) / 40.0; }
 
+double resolve_dt(double dt, const HertzContact& c) {
+  if (!(dt >= 0) || !std::isfinite(dt)) throw std::invalid_argument("--dt must be >= 0 and finite (0: the material's default)");
+  return dt > 0 ? dt : default_dt(c);
+}
+
 }  // namespace fl::granular

@@ -63,5 +63,8 @@ double zeta_for_restitution(double e_N, DampingConvention conv, double kappa = 8
 // Default time step: 1/40 of the linearised contact period at a contact force of 10 P a^2
 // (docs/granular.md, time step study).
 double default_dt(const HertzContact& c);
+// The time step of a run asked for with `--dt dt`: dt itself, or default_dt(c) for 0; anything else
+// (negative, NaN, infinite) throws naming --dt. The one place a "0: the default" dt is resolved.
+double resolve_dt(double dt, const HertzContact& c);
 
 }  // namespace fl::granular

@@ -38,7 +38,7 @@ std::string lammps_input_deck(const Configuration& c, const LammpsDeckOptions& o
   const double f = h.convention == DampingConvention::Tangent ? 1.0 : std::sqrt(2.0 / 3.0);
   const double alpha = std::sqrt(6.0) * f * h.zeta;
   const double kn = 2.0 * h.E() / 3.0;
-  const double dt = o.dt > 0 ? o.dt : default_dt(h);
+  const double dt = resolve_dt(o.dt, h);
   char b[4096];
   std::snprintf(b, sizeof b,
                 "# LAMMPS deck written by `granular export-lammps` (frictionless): the state of the data file with\n"

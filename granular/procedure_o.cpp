@@ -96,7 +96,7 @@ PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(cons
   ctl.mass = o.cell_mass;
   ctl.damping = o.cell_damping;
   EngineOptions eo;
-  eo.dt = o.dt > 0 ? o.dt : default_dt(o.contact);
+  eo.dt = resolve_dt(o.dt, o.contact);
   eo.skin = o.skin;
   eo.threads = o.threads;
   PrepareResult res;

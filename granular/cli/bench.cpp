@@ -38,8 +38,7 @@ int run_bench(const BenchArgs& a) {
   ctl.shear_rate = a.I;
   ctl.stress_axis[1] = !a.fixed_volume;
   EngineOptions eo;
-  if (!(a.dt >= 0) || !std::isfinite(a.dt)) throw std::invalid_argument("--dt must be >= 0 and finite (0: the material's default)");
-  eo.dt = a.dt > 0 ? a.dt : default_dt(c.contact);
+  eo.dt = resolve_dt(a.dt, c.contact);
   eo.threads = static_cast<int>(a.threads);
   eo.skin = a.skin;
   eo.kernel = parse_pair_kernel(a.kernel);

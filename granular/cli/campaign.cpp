@@ -263,8 +263,10 @@ int run_campaign(const CampaignArgs& a) {
     t.done = true;
     t.pid = 0;
     const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t.t0).count();
-    if (WIFEXITED(st) && WEXITSTATUS(st) == 0) {
-      std::error_code ec;
+    const bool succeeded = WIFEXITED(st) && WEXITSTATUS(st) == 0;
+    std::error_code ec;
+    if (!succeeded) fs::remove(t.out, ec);  // no partial result in place (a stopped run resumes; a failed one's log keeps the error)
+    if (succeeded) {
       fs::rename(t.out, t.json, ec);
       if (ec) throw std::runtime_error("cannot rename " + t.out + " to " + t.json + ": " + ec.message());
       for (const auto& f : t.remove_on_success) fs::remove(f, ec);  // a leftover checkpoint is harmless
@@ -281,14 +283,10 @@ int run_campaign(const CampaignArgs& a) {
           if (o.pid && !o.done) kill(o.pid, SIGTERM);
       }
       t.done = false;
-      std::error_code ec;
-      fs::remove(t.out, ec);  // its partial stdout: the result comes from the resumed run
       std::fprintf(stderr, "[campaign] stopped %s after %s\n", t.name.c_str(), duration(w).c_str());
     } else {
       t.failed = true;
       ++finished;
-      std::error_code ec;
-      fs::remove(t.out, ec);  // no partial result in place; the log keeps the error
       std::fprintf(stderr, "[campaign] FAILED %s after %s (%s %d): see %s\n", t.name.c_str(), duration(w).c_str(),
                    WIFEXITED(st) ? "exit status" : "signal", WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), t.log.c_str());
     }

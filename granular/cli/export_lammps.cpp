@@ -19,7 +19,6 @@ struct ExportArgs {
 
 int run_export(ExportArgs& a) {
   if (a.deck.steps < 0) throw std::invalid_argument("--steps must be >= 0");
-  if (!(a.deck.dt >= 0) || !std::isfinite(a.deck.dt)) throw std::invalid_argument("--dt must be >= 0 and finite (0: the material's default)");
   if (!(a.deck.skin > 0) || !(a.deck.skin <= 10)) throw std::invalid_argument("--skin must be in (0, 10]");
   if (a.deck.thermo_every < 1) throw std::invalid_argument("--thermo-every must be >= 1");
   const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";

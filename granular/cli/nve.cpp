@@ -24,37 +24,37 @@ int run_nve(const NveArgs& a) {
   if (a.steps < 1 || a.steps > 1000000000) throw std::invalid_argument("--steps must be in [1, 1e9]");
   if (a.samples < 2 || a.samples > a.steps) throw std::invalid_argument("--samples must be in [2, --steps]");
   if (!(a.v_rms >= 0) || !(a.v_rms <= 10)) throw std::invalid_argument("--v-rms must be in [0, 10] sqrt(aP/m)");
-  if (!(a.dt >= 0) || !std::isfinite(a.dt)) throw std::invalid_argument("--dt must be >= 0 and finite (0: the material's default)");
   Configuration c = load_configuration(a.from, a.material.contact());
   c.contact.zeta = a.zeta;  // undamped unless asked: the energy is then a constant of the motion
-  check_material(c.contact);
   std::mt19937_64 rng(static_cast<unsigned long long>(a.seed));
   std::normal_distribution<double> g(0.0, a.v_rms / std::sqrt(3.0));
   for (auto& u : c.u) u = {g(rng), g(rng), g(rng)};
+  check_material(c.contact);
   EngineOptions eo;
-  eo.dt = a.dt > 0 ? a.dt : default_dt(c.contact);
+  eo.dt = resolve_dt(a.dt, c.contact);
   Engine e(c.contact, c.cell, c.s, c.u, CellControl{}, eo);  // fixed cell: no strain rates, no stress control
-  const double E0 = e.kinetic_energy() + e.potential_energy();
+  const double dt = eo.dt;
+  auto energy = [&] { return e.kinetic_energy() + e.potential_energy(); };
+  const double E0 = energy();
   if (!(E0 > 0)) throw std::invalid_argument("the pack has no energy to conserve (give --v-rms > 0)");
-  double max_err = 0, max_first = 0;
+  double max_err = 0, max_first = 0, final_err = 0;
   const long chunk = a.steps / a.samples;
   for (long k = 1; k <= a.samples; ++k) {
     e.run(k < a.samples ? chunk : a.steps - chunk * (a.samples - 1));
     if (const std::string why = e.blowup(); !why.empty())
       throw std::runtime_error("blow-up at step " + std::to_string(e.steps()) + ": " + why);
-    const double err = std::abs(e.kinetic_energy() + e.potential_energy() - E0) / E0;
-    max_err = std::max(max_err, err);
-    if (2 * k <= a.samples) max_first = max_first < err ? err : max_first;
+    final_err = (energy() - E0) / E0;
+    max_err = std::max(max_err, std::abs(final_err));
+    if (2 * k <= a.samples) max_first = max_err;
   }
-  const double final_err = (e.kinetic_energy() + e.potential_energy() - E0) / E0;
-  json j{{"N", e.size()}, {"kappa", c.contact.kappa}, {"zeta", c.contact.zeta}, {"dt", eo.dt},
-         {"dt_over_default", eo.dt / default_dt(c.contact)}, {"steps", a.steps}, {"v_rms", a.v_rms},
+  json j{{"N", e.size()}, {"kappa", c.contact.kappa}, {"zeta", c.contact.zeta}, {"dt", dt},
+         {"dt_over_default", dt / default_dt(c.contact)}, {"steps", a.steps}, {"v_rms", a.v_rms},
          {"energy_initial", E0}, {"max_relative_energy_error", max_err},
          {"max_relative_energy_error_first_half", max_first}, {"relative_energy_change_final", final_err}};
   if (a.json_out) std::cout << json_text(j);
   else
     std::printf("N = %zu, zeta = %g, dt = %.4g (%.3g x default), %ld steps: max |E - E0|/E0 = %.3e (first half %.3e), "
-                "final %+.3e\n", e.size(), c.contact.zeta, eo.dt, eo.dt / default_dt(c.contact), a.steps, max_err,
+                "final %+.3e\n", e.size(), c.contact.zeta, dt, dt / default_dt(c.contact), a.steps, max_err,
                 max_first, final_err);
   return 0;
 }
