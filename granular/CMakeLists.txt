@@ -14,7 +14,7 @@ set_source_files_properties(pair_forces.cpp grain_kernels.cpp PROPERTIES COMPILE
 set_source_files_properties(scene.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 
 add_executable(granular main.cpp cli/registry.cpp cli/report.cpp cli/prepare.cpp cli/collide.cpp
-  cli/analyze.cpp cli/bench.cpp cli/shear.cpp cli/sweep.cpp cli/static.cpp cli/campaign.cpp cli/export_lammps.cpp cli/nve.cpp)
+  cli/analyze.cpp cli/bench.cpp cli/shear.cpp cli/sweep.cpp cli/static.cpp cli/campaign.cpp cli/export_lammps.cpp cli/nve.cpp cli/fit.cpp)
 target_link_libraries(granular PRIVATE granular_engine CLI11::CLI11)
 # The subcommand files all include the heavy header-only CLI11: compile them as one unit.
 set_target_properties(granular PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
+#include <string>
 
 #include "common/statistics.hpp"
 
@@ -54,26 +56,127 @@ Eq13Fit fit_eq13(std::span<const SizeRow> rows) {
 SweepFits fit_sweep(std::span<const ShearPoint> points, double I_max) {
   SweepFits f;
   f.I_max = I_max;
-  std::vector<double> x, ym, em, yp, ep;
-  for (const auto& p : points) {
-    if (p.I > I_max || !std::isfinite(p.mu) || !std::isfinite(p.phi)) continue;
-    x.push_back(p.I);
-    ym.push_back(p.mu);
-    em.push_back(std::max(p.mu_err, 1e-6));
-    yp.push_back(1.0 / p.phi);
-    ep.push_back(std::max(p.phi_err, 1e-7) / (p.phi * p.phi));
-  }
-  f.points = x.size();
-  if (x.size() < 4) return f;
-  const FitResult fm = fit_power_law(x, ym, em), fp = fit_power_law(x, yp, ep);
+  const CurveFit fm = fit_eq8(points, I_max), fp = fit_eq11(points, I_max);
+  f.points = fm.points;
+  if (!fm.ok || !fp.ok) return f;
   f.ok = true;
   f.mu0 = fm.params[0]; f.mu0_err = fm.errors[0];
   f.c = fm.params[1]; f.c_err = fm.errors[1];
   f.alpha = fm.params[2]; f.alpha_err = fm.errors[2];
-  f.phi0 = 1.0 / fp.params[0]; f.phi0_err = fp.errors[0] / (fp.params[0] * fp.params[0]);
+  f.phi0 = fp.params[0]; f.phi0_err = fp.errors[0];
   f.e = fp.params[1];
   f.nu = fp.params[2]; f.nu_err = fp.errors[2];
   return f;
+}
+
+PackMean pack_mean(std::span<const double> values, std::span<const double> blocking_errors) {
+  if (values.empty() || values.size() != blocking_errors.size())
+    throw std::invalid_argument("pack_mean: one blocking error per value, at least one value");
+  PackMean m;
+  RunningStats s;
+  double e2 = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    s.add(values[i]);
+    e2 += blocking_errors[i] * blocking_errors[i];
+  }
+  m.packs = static_cast<int>(values.size());
+  m.mean = s.mean();
+  m.err_blocking = std::sqrt(e2) / double(values.size());
+  if (m.packs > 1) m.err_between = s.stddev() / std::sqrt(double(m.packs));
+  m.err = m.packs > 1 ? std::max(m.err_blocking, m.err_between) : m.err_blocking;
+  return m;
+}
+
+namespace {
+// The points of a fit: (I, y, sigma) with I <= I_max and finite values; the error floors keep a
+// point with a vanishing error (a one-sample series) from taking all the weight.
+struct FitData {
+  std::vector<double> x, y, e;
+};
+FitData fit_data(std::span<const ShearPoint> points, double I_max, bool phi) {
+  FitData d;
+  for (const auto& p : points) {
+    const double v = phi ? p.phi : p.mu, err = phi ? p.phi_err : p.mu_err;
+    if (!(p.I > 0) || p.I > I_max || !std::isfinite(v) || !(v > 0)) continue;
+    d.x.push_back(p.I);
+    if (phi) {  // 1/Phi is the linear variable of Eq. 11
+      d.y.push_back(1.0 / v);
+      d.e.push_back(std::max(std::isfinite(err) ? err : 0.0, 1e-7) / (v * v));
+    } else {
+      d.y.push_back(v);
+      d.e.push_back(std::max(std::isfinite(err) ? err : 0.0, 1e-6));
+    }
+  }
+  return d;
+}
+
+CurveFit power_law_fit(std::span<const ShearPoint> points, double I_max, double exponent, bool phi) {
+  CurveFit f;
+  f.I_max = I_max;
+  f.exponent_fixed = std::isfinite(exponent);
+  const FitData d = fit_data(points, I_max, phi);
+  f.points = d.x.size();
+  const std::size_t need = f.exponent_fixed ? 3 : 4;
+  if (f.points < need) {
+    f.why = "needs at least " + std::to_string(need) + " points with I <= " + std::to_string(I_max) + " (got " +
+            std::to_string(f.points) + ")";
+    return f;
+  }
+  FitResult r;
+  if (f.exponent_fixed) {
+    std::vector<double> u(d.x.size());
+    for (std::size_t i = 0; i < u.size(); ++i) u[i] = std::pow(d.x[i], exponent);
+    r = linear_fit(u, d.y, d.e);
+    r.params.push_back(exponent);
+    r.errors.push_back(0);
+    for (auto& row : r.covariance) row.push_back(0);
+    r.covariance.push_back({0, 0, 0});
+  } else {
+    r = fit_power_law(d.x, d.y, d.e, 0.4);
+  }
+  // Eq. 11 is fitted in 1/Phi: Phi_0 = 1/p0, d Phi_0 = -d p0 / p0^2 (one sign flip in the correlations)
+  std::array<double, 3> scale{1, 1, 1};
+  if (phi) scale[0] = -1.0 / (r.params[0] * r.params[0]);
+  for (int i = 0; i < 3; ++i) {
+    f.params[i] = (phi && i == 0) ? 1.0 / r.params[0] : r.params[i];
+    f.errors[i] = std::abs(scale[i]) * r.errors[i];
+    for (int j = 0; j < 3; ++j) {
+      const double den = std::sqrt(r.covariance[i][i] * r.covariance[j][j]);
+      f.correlation[i][j] = i == j ? 1.0 : den > 0 ? std::copysign(1.0, scale[i] * scale[j]) * r.covariance[i][j] / den : 0.0;
+    }
+  }
+  f.chi2 = r.chi2;
+  f.dof = r.dof;
+  f.ok = std::isfinite(f.chi2) && std::isfinite(f.params[0]);
+  if (!f.ok) f.why = "the fit did not converge to finite parameters";
+  return f;
+}
+
+CurveChi2 curve_chi2(std::span<const ShearPoint> points, double I_max, bool phi, double y0, double c, double a) {
+  CurveChi2 r;
+  const FitData d = fit_data(points, I_max, phi);
+  r.points = d.x.size();
+  for (std::size_t i = 0; i < d.x.size(); ++i) {
+    const double model = (phi ? 1.0 / y0 : y0) + c * std::pow(d.x[i], a);
+    const double z = (d.y[i] - model) / d.e[i];
+    r.chi2 += z * z;
+    if (std::abs(z) > r.max_abs_z) { r.max_abs_z = std::abs(z); r.I_worst = d.x[i]; }
+  }
+  return r;
+}
+}  // namespace
+
+CurveFit fit_eq8(std::span<const ShearPoint> points, double I_max, double alpha_fixed) {
+  return power_law_fit(points, I_max, alpha_fixed, false);
+}
+CurveFit fit_eq11(std::span<const ShearPoint> points, double I_max, double nu_fixed) {
+  return power_law_fit(points, I_max, nu_fixed, true);
+}
+CurveChi2 chi2_eq8(std::span<const ShearPoint> points, double I_max, double mu0, double c, double alpha) {
+  return curve_chi2(points, I_max, false, mu0, c, alpha);
+}
+CurveChi2 chi2_eq11(std::span<const ShearPoint> points, double I_max, double phi0, double e, double nu) {
+  return curve_chi2(points, I_max, true, phi0, e, nu);
 }
 
 }  // namespace fl::granular

@@ -2,8 +2,11 @@
 // Ensembles of runs: the per-size table of procedure S with the fit of paper Eq. 13, and the fits
 // of a procedure-D sweep (paper Eqs. 8 and 11). Typed in, typed out; JSON is made at the edge
 // (granular/cli/report.hpp).
+#include <array>
+#include <cmath>
 #include <cstddef>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace fl::granular {
@@ -44,5 +47,44 @@ struct SweepFits {
   double phi0 = 0, phi0_err = 0, e = 0, nu = 0, nu_err = 0;
 };
 SweepFits fit_sweep(std::span<const ShearPoint> points, double I_max = 0.01);
+
+// ---- one point of a campaign: the mean over its independent packs (seeds). Single-run blocking
+// errors have been ~2x optimistic here, so the error is the larger of the runs' blocking errors
+// combined, sqrt(sum e_i^2) / n, and the packs' standard error (the brief's "honest error bars").
+struct PackMean {
+  int packs = 0;
+  double mean = 0, err = 0;
+  double err_blocking = 0;
+  double err_between = NAN;  // NaN with one pack: err is then the blocking error alone
+};
+PackMean pack_mean(std::span<const double> values, std::span<const double> blocking_errors);
+
+// ---- Eq. 8, mu* = mu*_0 + c I^alpha, and Eq. 11, 1/Phi = 1/Phi_0 + e I^nu, on the points with
+// I <= I_max, weighted by their errors (absolute: chi2 / dof says whether they are right). Free: all
+// three parameters (>= 4 points); exponent fixed (a finite value given): linear in (mu*_0, c) or
+// (1/Phi_0, e) (>= 3 points), the exponent's error 0. params/errors: {mu*_0, c, alpha} or
+// {Phi_0, e, nu} (Phi_0's error and correlations propagated from 1/Phi_0).
+struct CurveFit {
+  bool ok = false;
+  std::string why;  // when not ok
+  std::size_t points = 0;
+  double I_max = 0.01;
+  bool exponent_fixed = false;
+  std::array<double, 3> params{}, errors{};
+  std::array<std::array<double, 3>, 3> correlation{};
+  double chi2 = 0;
+  int dof = 0;
+};
+CurveFit fit_eq8(std::span<const ShearPoint> points, double I_max = 0.01, double alpha_fixed = NAN);
+CurveFit fit_eq11(std::span<const ShearPoint> points, double I_max = 0.01, double nu_fixed = NAN);
+
+// chi2 of the points with I <= I_max against a given curve (the paper's Tables V, VI): no parameter
+// is fitted, so dof = points; the worst point's z and I are named.
+struct CurveChi2 {
+  std::size_t points = 0;
+  double chi2 = 0, max_abs_z = 0, I_worst = 0;
+};
+CurveChi2 chi2_eq8(std::span<const ShearPoint> points, double I_max, double mu0, double c, double alpha);
+CurveChi2 chi2_eq11(std::span<const ShearPoint> points, double I_max, double phi0, double e, double nu);
 
 }  // namespace fl::granular

@@ -2,6 +2,7 @@
 // the fits of a procedure-D sweep (Eqs. 8 and 11), on data with known answers.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "granular/ensemble.hpp"
@@ -53,4 +54,116 @@ TEST_CASE("sweep fits recover the paper's Eq. 8 and Eq. 11 parameters from exact
   CHECK(f.nu == Approx(0.85).margin(1e-4));
   pts.resize(3);
   CHECK_FALSE(fit_sweep(pts).ok);
+}
+
+TEST_CASE("a point's error over packs is the larger of the combined blocking errors and the packs' scatter") {
+  // scatter larger than the blocking errors (the ~2x optimism of single runs): the between-pack error wins
+  const std::vector<double> v{0.120, 0.124}, e{0.0005, 0.0005};
+  const PackMean m = pack_mean(v, e);
+  CHECK(m.packs == 2);
+  CHECK(m.mean == Approx(0.122));
+  CHECK(m.err_blocking == Approx(std::sqrt(2 * 0.0005 * 0.0005) / 2));
+  CHECK(m.err_between == Approx(0.002));  // sd 0.002 sqrt(2) over sqrt(2)
+  CHECK(m.err == Approx(0.002));
+  // agreeing packs: the blocking errors win
+  const std::vector<double> v2{0.1220, 0.1221}, e2{0.001, 0.001};
+  CHECK(pack_mean(v2, e2).err == Approx(std::sqrt(2e-6) / 2));
+  // one pack: its blocking error, no between-pack error
+  const std::vector<double> v1{0.3}, e1{0.01};
+  CHECK(pack_mean(v1, e1).err == Approx(0.01));
+  CHECK(std::isnan(pack_mean(v1, e1).err_between));
+}
+
+namespace {
+// Eq. 8 and Eq. 11 points at the paper's seven I <= 0.01 with Gaussian noise of the given errors
+std::vector<ShearPoint> noisy_points(std::mt19937_64& rng, double mu_err, double phi_err) {
+  std::normal_distribution<double> g(0, 1);
+  std::vector<ShearPoint> pts;
+  for (double I : {1e-5, 3.2e-5, 1e-4, 3.2e-4, 1e-3, 3.2e-3, 1e-2}) {
+    const double mu = 0.101 + 0.40 * std::pow(I, 0.38), phi = 1.0 / (1.0 / 0.6398 + 0.1786 * std::pow(I, 0.39));
+    pts.push_back({I, mu + mu_err * g(rng), mu_err, phi + phi_err * g(rng), phi_err});
+  }
+  return pts;
+}
+}  // namespace
+
+TEST_CASE("with the exponent fixed at the true one, Eq. 8 and Eq. 11 are linear fits that recover the other two parameters") {
+  std::mt19937_64 rng(1);
+  auto pts = noisy_points(rng, 0.0, 0.0);
+  for (auto& p : pts) { p.mu_err = 1e-3; p.phi_err = 1e-4; }
+  const CurveFit m = fit_eq8(pts, 0.01, 0.38), p = fit_eq11(pts, 0.01, 0.39);
+  REQUIRE(m.ok);
+  REQUIRE(p.ok);
+  CHECK(m.exponent_fixed);
+  CHECK(m.params[0] == Approx(0.101).margin(1e-12));
+  CHECK(m.params[1] == Approx(0.40).margin(1e-11));
+  CHECK(m.params[2] == 0.38);
+  CHECK(m.errors[2] == 0);
+  CHECK(m.dof == 5);
+  CHECK(m.chi2 == Approx(0).margin(1e-18));
+  CHECK(p.params[0] == Approx(0.6398).margin(1e-12));
+  CHECK(p.params[1] == Approx(0.1786).margin(1e-11));
+  // three points are enough with the exponent fixed, not for the free fit
+  pts.resize(3);
+  CHECK(fit_eq8(pts, 0.01, 0.38).ok);
+  CHECK_FALSE(fit_eq8(pts, 0.01).ok);
+  CHECK_FALSE(fit_eq8(pts, 0.01).why.empty());
+}
+
+TEST_CASE("the free fits' errors are the parameters' scatter over noisy replicas, and their correlation matrix is symmetric with a unit diagonal") {
+  // 400 replicas of the seven points with the errors of a campaign (2e-3 on mu*, 1e-4 on Phi): the
+  // reported errors must match the scatter of the fitted parameters (within the ~7 % sampling error
+  // of a standard deviation from 400 draws, plus the small nonlinearity), and chi2 must average dof
+  std::mt19937_64 rng(12345);
+  const int R = 400;
+  std::vector<double> mu0, alpha, phi0, nu;
+  double chi2_mu = 0, chi2_phi = 0, err_mu0 = 0, err_alpha = 0, err_phi0 = 0, corr_sum = 0;
+  for (int r = 0; r < R; ++r) {
+    const auto pts = noisy_points(rng, 2e-3, 1e-4);
+    const CurveFit m = fit_eq8(pts), p = fit_eq11(pts);
+    REQUIRE(m.ok);
+    REQUIRE(p.ok);
+    mu0.push_back(m.params[0]); alpha.push_back(m.params[2]);
+    phi0.push_back(p.params[0]); nu.push_back(p.params[2]);
+    chi2_mu += m.chi2 / R; chi2_phi += p.chi2 / R;
+    err_mu0 += m.errors[0] / R; err_alpha += m.errors[2] / R; err_phi0 += p.errors[0] / R;
+    corr_sum += m.correlation[0][2] / R;
+    for (int i = 0; i < 3; ++i) {
+      CHECK(m.correlation[i][i] == 1.0);
+      for (int j = 0; j < 3; ++j) {
+        CHECK(m.correlation[i][j] == Approx(m.correlation[j][i]));
+        CHECK(std::abs(p.correlation[i][j]) <= 1.0 + 1e-12);
+      }
+    }
+  }
+  auto sd = [](const std::vector<double>& x) {
+    double m = 0, s = 0;
+    for (double v : x) m += v / double(x.size());
+    for (double v : x) s += (v - m) * (v - m);
+    return std::sqrt(s / double(x.size() - 1));
+  };
+  CHECK(err_mu0 == Approx(sd(mu0)).epsilon(0.2));
+  CHECK(err_alpha == Approx(sd(alpha)).epsilon(0.2));
+  CHECK(err_phi0 == Approx(sd(phi0)).epsilon(0.2));
+  CHECK(chi2_mu == Approx(4.0).epsilon(0.15));  // 7 points, 3 parameters
+  CHECK(chi2_phi == Approx(4.0).epsilon(0.15));
+  CHECK(corr_sum > 0.5);  // mu*_0 and alpha rise together: a larger alpha lowers c I^alpha, mu*_0 makes up
+}
+
+TEST_CASE("chi2 against the true curve averages the number of points; a wrong curve is named by its worst point") {
+  std::mt19937_64 rng(7);
+  double mean = 0;
+  for (int r = 0; r < 400; ++r) {
+    const auto pts = noisy_points(rng, 2e-3, 1e-4);
+    mean += chi2_eq8(pts, 0.01, 0.101, 0.40, 0.38).chi2 / 400;
+  }
+  CHECK(mean == Approx(7.0).epsilon(0.12));
+  const auto pts = noisy_points(rng, 0.0, 0.0);
+  std::vector<ShearPoint> p2 = pts;
+  for (auto& p : p2) { p.mu_err = 1e-3; p.phi_err = 1e-4; }
+  const CurveChi2 wrong = chi2_eq11(p2, 0.01, 0.6410, 0.1786, 0.39);  // Phi_0 off by 1.2e-3
+  CHECK(wrong.points == 7);
+  CHECK(wrong.I_worst == 1e-5);  // where Phi is closest to Phi_0, the offset weighs most
+  CHECK(wrong.max_abs_z > 10);
+  CHECK(chi2_eq11(p2, 0.01, 0.6398, 0.1786, 0.39).chi2 == Approx(0).margin(1e-16));
 }

@@ -8,7 +8,7 @@ namespace fl::granular::cli {
 const std::vector<Subcommand>& registry() {
   static const std::vector<Subcommand> r{prepare_command(), run_command(),   collide_command(), analyze_command(),
                                          bench_command(),   shear_command(), sweep_command(),   static_command(),
-                                         campaign_command(), export_lammps_command(), nve_command()};
+                                         campaign_command(), export_lammps_command(), nve_command(), fit_command()};
   return r;
 }
 

@@ -29,6 +29,7 @@ Subcommand static_command();
 Subcommand campaign_command();
 Subcommand export_lammps_command();
 Subcommand nve_command();
+Subcommand fit_command();
 
 // The material of a LAMMPS data file (ours carry theirs): --kappa, --zeta, --damping-convention.
 struct MaterialFlags {
