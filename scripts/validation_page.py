@@ -18,6 +18,7 @@ GENERATORS = [  # (script, its arguments); each takes --check / --update
     ("scripts/cell_summary.py", ["docs/data/cell"]),
     ("scripts/static_calibration.py", ["docs/data/static_creep"]),
     ("scripts/table3_summary.py", []),
+    ("scripts/fit_summary.py", []),  # runs `granular fit` (FRICTIONLESS_GRANULAR, default build/granular/granular)
     ("scripts/bench_summary.py", []),
     ("tutorials/check_tutorials.py", []),
 ]

@@ -1,0 +1,177 @@
+#!/usr/bin/env python3
+"""Eqs. 8 and 11 (the paper's Tables V, VI) fitted to the committed procedure-D data, three ways, and
+the size effect between N = 1372 and 4000 that decides whether N = 1372 may stand for N = 4000.
+
+Usage: scripts/fit_summary.py [--granular PATH] [--update | --check]
+Each dataset (a folder of run results and one N, kappa) goes through `granular fit` (docs/granular.md:
+points are pack means, errors the larger of the combined blocking errors and the packs' standard
+error), with the paper's exponents fixed (--alpha, --nu) and its curves (--mu-curve, --phi-curve) from
+docs/data/paper_values.json (table_V, table_VI, the row of the dataset's kappa). Verdicts:
+z = (ours - paper) / sqrt(err_ours^2 + err_paper^2), |z| <= 2 agrees, for mu*_0 and alpha (free fit),
+mu*_0 (alpha fixed), Phi_0 and nu (free), Phi_0 (nu fixed); and chi2 / points of our points against
+the paper's curve. The paper fits N = 4000; a Phi_0 from N = 1372 is moved to N = 4000 by the paper's
+size law (eq_fitphiN: Phi(N) = Phi_1 - k_1 N^-1/2, measured at kappa1, I = 3.2e-5, its smallest I)
+before the comparison; the size table compares our N = 4000 - 1372 differences with Table III's.
+Errors of fits are absolute (from the points' errors); when chi2/dof > 1 they are scaled by
+sqrt(chi2/dof) for the verdicts (said in the table). --update writes the block between the
+fit_summary.py markers of docs/validation.md; --check (ctest label docs) fails when it is stale.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+
+from generated_block import check_or_update
+
+HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+DATASETS = [  # (folder, N, kappa)
+    ("docs/data/campaign_fits", 1372, 8400.0),
+    ("docs/data/campaign_fits", 4000, 8400.0),
+    ("docs/data/campaign_table3", 4000, 39000.0),
+    ("docs/data/cell", 1372, 39000.0),
+]
+I_MAX = 0.01
+
+
+def granular_path(argv):
+    if "--granular" in argv:
+        return argv[argv.index("--granular") + 1]
+    return os.environ.get("FRICTIONLESS_GRANULAR", os.path.join(HERE, "build", "granular", "granular"))
+
+
+def paper_row(table, kappa):
+    return next(r for r in table["rows"] if abs(r["kappa"] - kappa) < 1)
+
+
+def run_fit(g, folder, v, p):
+    args = [g, "fit", os.path.join(HERE, folder), "--I-max", str(I_MAX), "--alpha", str(v["alpha"]), "--nu", str(p["nu"]),
+            "--mu-curve", f"{v['mu0']},{v['c']},{v['alpha']}", "--phi-curve", f"{p['phi0']},{p['e']},{p['nu']}", "--json"]
+    r = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    if r.returncode != 0:
+        sys.exit(f"{' '.join(args)} exited {r.returncode}: {r.stderr[-600:]}")
+    return json.loads(r.stdout)
+
+
+def default_group(out, N, kappa):
+    """The dataset's group with the default protocol (inertial cell law, default mass and rate cap)."""
+    gs = [g for g in out["shear"] if g["N"] == N and abs(g["kappa"] - kappa) < 1 and abs(g["zeta"] - 0.98) < 1e-9
+          and g.get("cell_law") == "inertial" and abs(g.get("cell_mass", 0) - 0.01) < 1e-12 and "max_rate=default" in g["group"]]
+    if len(gs) > 1:
+        sys.exit(f"more than one default-protocol group for N = {N}, kappa = {kappa}")
+    return gs[0] if gs else None
+
+
+def z(ours, err, paper, perr):
+    return (ours - paper) / math.sqrt(err ** 2 + perr ** 2)
+
+
+def verdict(zv):
+    return f"z = {zv:+.1f}, " + ("agrees" if abs(zv) <= 2 else "disagrees")
+
+
+def main(argv):
+    g = granular_path(argv)
+    pv = json.load(open(os.path.join(HERE, "docs", "data", "paper_values.json")))
+    size_law = pv["eq_fitphiN"]
+    out = ["Fits of Eqs. 8 and 11 on I <= 0.01 (`granular fit`, paper values from `docs/data/paper_values.json`; "
+           "|z| <= 2 agrees):", ""]
+    verdicts = []
+    groups = {}
+    for folder, N, kappa in DATASETS:
+        v, p = paper_row(pv["table_V"], kappa), paper_row(pv["table_VI"], kappa)
+        has_runs = any(f.startswith("D_") and f.endswith(".json") for f in os.listdir(os.path.join(HERE, folder)))
+        res = run_fit(g, folder, v, p) if has_runs else {"shear": []}
+        grp = default_group(res, N, kappa)
+        groups[(N, kappa)] = grp
+        label = f"N = {N}, kappa = {kappa:.3g} (`{folder}`)"
+        pts = [q for q in grp["points"] if q["I"] <= I_MAX] if grp else []
+        out.append(f"**{label}**: " + (f"{len(pts)} point(s) with I <= {I_MAX:g}" if grp else "no finished run yet") +
+                   (": " + ", ".join(f"I = {q['I']:g} ({q['packs']} packs) mu* {q['mu']:.4f} ± {q['mu_err']:.4f}, "
+                                     f"Phi {q['phi']:.5f} ± {q['phi_err']:.5f}" for q in pts) if pts else "") + ".")
+        if not grp:
+            out.append("")
+            continue
+        e8, e11 = grp["eq8"], grp["eq11"]
+        shift = size_law["k1"] * (1 / math.sqrt(N) - 1 / math.sqrt(4000)) if N != 4000 else 0.0
+        shift_err = size_law["k1_err"] * abs(1 / math.sqrt(N) - 1 / math.sqrt(4000))
+        rows = []
+        for name, fitted, paper_keys in (("Eq. 8 free", e8["free"], ("mu0", "alpha")),
+                                         ("Eq. 8, alpha fixed at %g" % v["alpha"], e8.get("exponent_fixed", {}), ("mu0",)),
+                                         ("Eq. 11 free", e11["free"], ("phi0", "nu")),
+                                         ("Eq. 11, nu fixed at %g" % p["nu"], e11.get("exponent_fixed", {}), ("phi0",))):
+            if "note" in fitted or not fitted:
+                rows.append(f"| {name} | {fitted.get('note', '-')} | |")
+                continue
+            scale = math.sqrt(fitted["chi2"] / fitted["dof"]) if fitted["dof"] > 0 and fitted["chi2"] > fitted["dof"] else 1.0
+            ref = v if name.startswith("Eq. 8") else p
+            keys = ("mu0", "c", "alpha") if name.startswith("Eq. 8") else ("phi0", "e", "nu")
+            par = ", ".join(f"{k} = {fitted[k]:.4g} ± {fitted[k + '_err']:.2g}" for k in keys if fitted[k + "_err"] > 0 or k != keys[2])
+            cells = []
+            for k in paper_keys:
+                ours = fitted[k] + (shift if k == "phi0" else 0.0)
+                err = math.hypot(fitted[k + "_err"] * scale, shift_err if k == "phi0" else 0.0)
+                zv = z(ours, err, ref[k], ref[k + "_err"])
+                cells.append(f"{k}{' (moved to N = 4000: %+.5f)' % shift if k == 'phi0' and shift else ''} "
+                             f"{ours:.4f} vs {ref[k]:.4f} ± {ref[k + '_err']:.4f}: {verdict(zv)}")
+                verdicts.append((label, name, k, zv))
+            corr = ""
+            if "correlation" in fitted:
+                corr = f"; corr({keys[0]}, {keys[2]}) = {fitted['correlation'][0][2]:+.2f}"
+            rows.append(f"| {name} | {par}; chi2/dof = {fitted['chi2']:.2f}/{fitted['dof']}{corr}"
+                        f"{' (errors scaled by %.2f)' % scale if scale > 1 else ''} | " + "; ".join(cells) + " |")
+        for name, c in (("Eq. 8: our points against the paper's curve", e8["against_curve"]),
+                        ("Eq. 11: our points against the paper's curve", e11["against_curve"])):
+            if c["points"]:
+                rows.append(f"| {name} | chi2 = {c['chi2']:.1f} over {c['points']} points (no parameter fitted) | "
+                            f"worst point I = {c['I_worst']:g}, {c['max_abs_z']:.1f} errors off" +
+                            (" (not moved for the size effect: N = 1372 against the N = 4000 curve)" if name.startswith("Eq. 11") and N != 4000 else "") + " |")
+        out.append("")
+        out.append("| fit | parameters | against the paper (Tables V, VI) |")
+        out.append("|---|---|---|")
+        out += rows
+        out.append("")
+    # the size effect: the same kappa at N = 1372 and 4000, the same I, against the paper's own Table III
+    # difference at that I (kappa1 rows; the paper gives no error bars there, so z uses ours)
+    t3 = {(round(math.log10(r["I"]), 4), r["N"]): r for r in pv["table_III"]["rows"]}
+    out.append("Size effect: N = 4000 minus N = 1372 at the same kappa and I, against the same difference in the "
+               "paper's Table III (kappa1; the paper: mu* independent of N for N >~ 1000, Phi rising as N^-1/2 by an "
+               "amount that grows as I falls):")
+    size_rows = []
+    for kappa in (8400.0, 39000.0):
+        a, b = groups.get((1372, kappa)), groups.get((4000, kappa))
+        if not a or not b:
+            continue
+        bI = {round(math.log10(q["I"]), 4): q for q in b["points"]}
+        for q in a["points"]:
+            key = round(math.log10(q["I"]), 4)
+            r = bI.get(key)
+            if not r or (key, 1372) not in t3 or (key, 4000) not in t3:
+                continue
+            cells = []
+            for k, dig in (("mu", 4), ("phi", 5)):
+                d = r[k] - q[k]
+                ref = t3[(key, 4000)][k] - t3[(key, 1372)][k]
+                zv = (d - ref) / math.hypot(q[k + "_err"], r[k + "_err"])
+                cells.append(f"{d:+.{dig}f} ± {math.hypot(q[k + '_err'], r[k + '_err']):.{dig}f} vs {ref:+.{dig}f}: {verdict(zv)}")
+                verdicts.append((f"size effect kappa = {kappa:.3g}", f"I = {q['I']:g}", f"{k}(4000) - {k}(1372)", zv))
+            size_rows.append(f"| {kappa:.3g} | {q['I']:g} | " + " | ".join(cells) + " |")
+    if size_rows:
+        out += ["", "| kappa | I | mu*(4000) - mu*(1372), ours vs paper | Phi(4000) - Phi(1372), ours vs paper |",
+                "|---|---|---|---|"] + size_rows
+    else:
+        out.append("no I with both sizes at one kappa yet.")
+    out.append("")
+    agree = [x for x in verdicts if abs(x[3]) <= 2]
+    out.append(f"Verdicts: {len(agree)} of {len(verdicts)} agree" +
+               ("; disagreeing: " + "; ".join(f"{l}, {n}, {k} (z = {zv:+.1f})" for l, n, k, zv in verdicts if abs(zv) > 2)
+                if len(agree) < len(verdicts) else "") + ".")
+    text = "\n".join(out) + "\n"
+    doc = os.path.join(HERE, "docs", "validation.md")
+    if not check_or_update(doc, "fit_summary.py", text, argv, "docs/data/campaign_fits, campaign_table3, cell",
+                           "scripts/fit_summary.py"):
+        print(text, end="")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
