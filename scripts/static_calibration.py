@@ -1,20 +1,25 @@
 #!/usr/bin/env python3
 """The fail-strain calibration of procedure S from `granular static --json` outputs.
 
-Usage: static_calibration.py DIR [--update]   (reads DIR/S_*.json, writes DIR/calibration.txt and
-prints it; --update also replaces the block between the static_calibration.py markers of
-docs/validation.md)
+Usage: static_calibration.py DIR [--granular PATH] [--update | --check]   (reads DIR/S_*.json, writes
+DIR/calibration.txt and prints it; --update also replaces the block between the static_calibration.py
+markers of docs/validation.md; Eq. 13 goes through `granular fit`, PATH or $FRICTIONLESS_GRANULAR or
+build/granular/granular)
 Per N and kappa, and per N over both kappas: mean, standard deviation and standard error of mu_stat
 at each fail strain that the runs resolve (mu_stat_by_fail_strain, exact replays of the same runs);
 shear-ordered samples (bond-order flag, paper Appendix) are counted apart. A plateau is where the
 mean moves by less than its standard error between neighbouring fail strains. Verdicts against
 Table IV (docs/data/paper_values.json) per N and fail strain, both kappas pooled as the paper does:
-z = (ours - paper) / sqrt(sem_ours^2 + (std_paper / sqrt(S_N))^2); |z| <= 2 agrees."""
+z = (ours - paper) / sqrt(sem_ours^2 + (std_paper / sqrt(S_N))^2); |z| <= 2 agrees. Then Eq. 13 per
+fail strain (N >= 500) against the paper's mu_inf and d, mu_stat against mu*_0 (the paper: mu_stat >=
+mu*_0 at every N) and against procedure D's top-percentile mu*,100 at the lowest I run (Fig. 9's
+crosses)."""
 import glob
 import json
 import math
 import os
 import re
+import subprocess
 import sys
 
 from generated_block import check_or_update
@@ -94,8 +99,91 @@ def table(runs, fails, table4, label):
     return out
 
 
+def granular_path(argv):
+    if "--granular" in argv:
+        return argv[argv.index("--granular") + 1]
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    return os.environ.get("FRICTIONLESS_GRANULAR", os.path.join(here, "build", "granular", "granular"))
+
+
+def d_top1(here):
+    """Procedure D's top-percentile mu (mu*,100) per N at the lowest I finished, over kappa1 and kappa2 packs
+    of the default protocol (docs/data/campaign_table3, campaign_fits, cell): the crosses of Fig. 9."""
+    best = {}
+    for folder in ("campaign_table3", "campaign_fits", "cell"):
+        for f in glob.glob(os.path.join(here, "docs", "data", folder, "D_*.json")):
+            j = json.load(open(f))
+            if j.get("cell_law") != "inertial" or abs(j.get("cell_mass", 0) - 0.01) > 1e-12 or abs(j["zeta"] - 0.98) > 1e-9 \
+                    or j.get("control_ok") is False or j.get("fixed_volume"):
+                continue
+            best.setdefault(j["N"], []).append(j)
+    out = {}
+    for N, js in best.items():
+        Imin = min(j["I"] for j in js)
+        xs = [j["mu_top1"] for j in js if abs(j["I"] - Imin) <= 1e-9 * Imin]
+        m = sum(xs) / len(xs)
+        se = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) if len(xs) > 1 else None
+        out[N] = (Imin, m, se, len(xs))
+    return out
+
+
+def size_law(d, by_variant, paper, g, here):
+    """Eq. 13 and Fig. 9 at each fail strain: the default runs where they reach (g <= their 0.5), the fail2
+    runs for the sizes the default runs lack (exact replays at g <= 2), through `granular fit`."""
+    out = ["", "## Eq. 13 and Fig. 9: mu_stat(N) at each fail strain (`granular fit --fail-strain g --N-min 500`; default",
+           "## runs, and the fail2 runs for the sizes the default runs lack; replays are exact, so both are one protocol)"]
+    eq = paper["eq_13"]
+    mu0 = paper["mu_star_0"]
+    top = d_top1(here)
+    default = [f for f in glob.glob(os.path.join(d, "S_N*.json"))]
+    fail2 = [f for f in glob.glob(os.path.join(d, "S_fail2N*.json"))]
+    size_of = lambda f: int(re.search(r"N(\d+)_k", os.path.basename(f)).group(1))
+    dN = {size_of(f) for f in default}
+    for gf in (0.2, 0.5, 1.0, 2.0):
+        files = (default if gf <= 0.5 else []) + [f for f in fail2 if gf > 0.5 or size_of(f) not in dN]
+        if not files:
+            continue
+        r = subprocess.run([g, "fit"] + sorted(files) + ["--fail-strain", repr(gf), "--N-min", "500", "--json"],
+                           capture_output=True, text=True, timeout=120)
+        if r.returncode != 0:
+            sys.exit(f"granular fit at fail strain {gf} exited {r.returncode}: {r.stderr[-500:]}")
+        grps = json.loads(r.stdout)["static"]
+        if len(grps) != 1:
+            sys.exit(f"fail strain {gf}: the runs form {len(grps)} protocols, not one")
+        grp = grps[0]
+        out.append(f"g_f = {gf:g}: " + ", ".join(
+            f"N = {row['N']} {row['mu_stat_mean']:.4f}" + (f" +- {row['mu_stat_sem']:.4f}" if row["mu_stat_sem"] is not None else "")
+            + f" (n={row['samples']})" for row in grp["by_N"]))
+        f13 = grp["eq13"]
+        if "mu_inf" in f13:
+            z1 = (f13["mu_inf"] - eq["mu_inf"]) / math.hypot(f13["mu_inf_err"], eq["mu_inf_err"])
+            z2 = (f13["d"] - eq["d"]) / math.hypot(f13["d_err"], eq["d_err"])
+            out.append(f"  Eq. 13 on {f13['sizes']} sizes: mu_inf = {f13['mu_inf']:.4f} +- {f13['mu_inf_err']:.4f} vs "
+                       f"{eq['mu_inf']} +- {eq['mu_inf_err']} (z = {z1:+.1f} {'agrees' if abs(z1) <= 2 else 'disagrees'}), "
+                       f"d = {f13['d']:.2f} +- {f13['d_err']:.2f} vs {eq['d']} +- {eq['d_err']} (z = {z2:+.1f} "
+                       f"{'agrees' if abs(z2) <= 2 else 'disagrees'}), chi2/dof = {f13['chi2']:.2f}/{f13['dof']}")
+        else:
+            out.append(f"  Eq. 13: {f13.get('note', 'not fitted')}")
+        cmp = []
+        for row in grp["by_N"]:
+            if row["mu_stat_sem"] is None:
+                continue
+            z0 = (row["mu_stat_mean"] - mu0["value"]) / math.hypot(row["mu_stat_sem"], mu0["err"])
+            c = f"N = {row['N']}: mu_stat - mu*_0 = {row['mu_stat_mean'] - mu0['value']:+.4f} (z = {z0:+.1f}, " \
+                f"{'mu_stat >= mu*_0 holds' if z0 > -2 else 'mu_stat < mu*_0'})"
+            if row["N"] in top:
+                I, m, se, n = top[row["N"]]
+                if se is not None:
+                    zt = (row["mu_stat_mean"] - m) / math.hypot(row["mu_stat_sem"], se)
+                    c += f", against D's mu*,100 {m:.4f} +- {se:.4f} (I = {I:g}, {n} packs): z = {zt:+.1f}"
+            cmp.append(c)
+        if cmp:
+            out.append("  " + "; ".join(cmp))
+    return out
+
+
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    args = [a for a in sys.argv[1:] if not a.startswith("--") and a != granular_path(sys.argv)]
     d = args[0]
     here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     paper = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))
@@ -114,6 +202,7 @@ def main():
             r0["max_rate"])
         out.append("")
         out += table(runs, fails, table4, label)
+    out += size_law(d, by_variant, paper, granular_path(sys.argv), here)
     text = "\n".join(out) + "\n"
     doc = os.path.join(here, "docs", "validation.md")
     rel = os.path.relpath(d, here)

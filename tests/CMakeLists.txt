@@ -152,7 +152,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME "docs: the sigma_22-law verdicts in validation.md are up to date with docs/data/cell"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/cell_summary.py ${CMAKE_SOURCE_DIR}/docs/data/cell --check)
 add_test(NAME "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/static_calibration.py ${CMAKE_SOURCE_DIR}/docs/data/static_creep --check)
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/static_calibration.py ${CMAKE_SOURCE_DIR}/docs/data/static_creep --granular $<TARGET_FILE:granular> --check)
 add_test(NAME "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/bench_summary.py --check)
 add_test(NAME "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"
