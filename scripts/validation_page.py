@@ -15,6 +15,7 @@ import sys
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 GENERATORS = [  # (script, its arguments); each takes --check / --update
+    ("scripts/procedure_o_summary.py", []),
     ("scripts/cell_summary.py", ["docs/data/cell"]),
     ("scripts/static_calibration.py", ["docs/data/static_creep"]),
     ("scripts/table3_summary.py", []),

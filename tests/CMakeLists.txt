@@ -157,9 +157,12 @@ add_test(NAME "docs: the performance numbers and verdicts in performance.md are 
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/bench_summary.py --check)
 add_test(NAME "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/table3_summary.py --check)
+add_test(NAME "docs: the procedure-O verdicts in validation.md are up to date with the packs in docs/data"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/procedure_o_summary.py --check)
 add_test(NAME "docs: the Eq. 8 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/fit_summary.py --granular $<TARGET_FILE:granular> --check)
 set_tests_properties("docs: the sigma_22-law verdicts in validation.md are up to date with docs/data/cell"
+                     "docs: the procedure-O verdicts in validation.md are up to date with the packs in docs/data"
                      "docs: the Eq. 8 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
                      "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"
                      "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"

@@ -38,6 +38,17 @@ void add_scene_flags(CLI::App* app, Scene& s) {
   }
 }
 
+// The resolved scene as JSON, section by section (the keys of --print-scene); output paths left out.
+json scene_json(Scene& s) {
+  json j = json::object();
+  for (const auto& k : scene_keys(s)) {
+    if (k.section == "output") continue;
+    json& sec = j[k.section.empty() ? "scene" : k.section];
+    std::visit([&](auto* p) { sec[k.name] = *p; }, k.ptr);
+  }
+  return j;
+}
+
 int do_prepare(Scene& s, bool json_out) {
   validate_scene(s);
   PrepareOptions o;
@@ -105,6 +116,7 @@ int do_prepare(Scene& s, bool json_out) {
   j["neighbor_builds"] = e.neighbor_builds();
   j["threads"] = s.threads;
   j["wall_s"] = r.wall_s;
+  j["scene"] = scene_json(s);  // every parameter of the run, the cell law's included (as --print-scene)
   Configuration cfg = snapshot(e, static_cast<unsigned long long>(s.seed));
   if (!s.out.empty()) write_configuration(s.out, cfg);
   if (!s.lammps.empty()) write_lammps_data(s.lammps, cfg);
