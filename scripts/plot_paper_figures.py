@@ -1,13 +1,19 @@
 #!/usr/bin/env python3
 """Analogues of the paper's Figures 2-10 and 14-17, drawn from our own outputs.
 
-Usage: plot_paper_figures.py [--sweep-dir DIR] [--static-dir DIR] [--out-dir DIR]
+Usage: plot_paper_figures.py [--sweep-dir DIR] [--static-dir DIR] [--out-dir DIR] [--granular PATH]
 
---sweep-dir (default docs/data/sweep): output of scripts/validate_sweep.sh
-    sweep_*.json (granular sweep --json), profiles_I*.csv (--series-dir with --profiles),
-    size_N*_I*.json (granular shear --json at one I for several N)
---static-dir (default docs/data/static): output of scripts/validate_static.sh
-    S_*.json (granular static --json, several runs) and S_*.csv (--table)
+From the current protocol (inertial sigma_22 law, creep shear law), merged by `granular fit`:
+    Figs. 5, 7   mu*(I), Phi(I): docs/data/campaign_fits (kappa2), campaign_table3 (kappa1, N = 4000), cell
+                 (N = 1372, both kappa), with our Eq. 8 / 11 fits where a group has enough points, the
+                 paper's Table III points and its Tables V, VI curves (docs/data/paper_values.json)
+    Figs. 6, 8   Delta mu / mu*, Delta Phi / Phi against N at each I run at two sizes, with Table III's
+    Fig. 9       <mu_stat>(N): docs/data/static_creep (g_f = 0.5, and g_f = 2 from the fail2 runs), Table IV,
+                 Eq. 13 (the paper's and ours), D's mu*,100 at the lowest I per N, the paper's mu*_0
+    Fig. 10      Phi(tau) of the largest-N procedure-S samples of docs/data/static_creep
+From the earlier sweep (--sweep-dir, default docs/data/sweep: scripts/validate_sweep.sh, first-order
+sigma_22 law, I <= 1e-2 where that law held): Figs. 2, 3, 4, 14, 15, 16; Fig. 17 from --static-dir
+(default docs/data/static, the ordered N = 256 sample).
 Each figure is drawn only when its inputs exist; the script lists what it drew and what it skipped."""
 import argparse
 import glob
@@ -25,6 +31,10 @@ import matplotlib.pyplot as plt
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fl_csv import read_columns  # noqa: E402
+import fit_summary  # noqa: E402  (granular fit on the campaigns' folders, the default-protocol groups)
+
+HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+PV = json.load(open(os.path.join(HERE, "docs", "data", "paper_values.json")))
 
 drawn, skipped = [], []
 
@@ -46,18 +56,13 @@ def load_sweep(sweep_dir):
     return sorted(runs, key=lambda r: r["I"]), fits
 
 
-# the paper's Table III (N = 1372, kappa1) and its fits (N = 4000, kappa1; Tables V, VI)
-PAPER_TABLE3 = {"mu": {3.2e-4: 0.1209, 3.2e-3: 0.1457, 3.2e-2: 0.2123},
-                "phi": {3.2e-4: 0.6365, 3.2e-3: 0.6322, 3.2e-2: 0.6197}}
-PAPER_FIT = {"mu": lambda x: 0.101 + 0.40 * x ** 0.38, "phi": lambda x: 1.0 / (1.0 / 0.6398 + 0.1786 * x ** 0.39)}
-
-
 def controlled(r):
     """False where the sigma_22 control failed (mean sigma_22 off P by more than 5 %): not plotted as data."""
     return r.get("sigma22") is None or abs(r["sigma22"] - 1.0) < 0.05
 
 
 def versus_I(runs, fits, key, err, ylabel, name, out_dir, logy=False, fit=None, title=""):
+    """The earlier sweep's observables against I (Figs. 2, 14, 16)."""
     groups = {}
     for r in runs:
         if r.get(key) is not None:
@@ -81,11 +86,6 @@ def versus_I(runs, fits, key, err, ylabel, name, out_dir, logy=False, fit=None, 
         if fit and all(k in fp for k in fit[0]):
             xs = [10 ** (math.log10(min(I)) + k * (math.log10(max(I)) - math.log10(min(I))) / 100) for k in range(101)]
             ax.plot(xs, [fit[1](fp, x) for x in xs], "-", lw=1, label="fit on I <= 0.01 (%s)" % fit[2])
-    if key in PAPER_TABLE3:
-        t = PAPER_TABLE3[key]
-        ax.plot(list(t), list(t.values()), "s", mfc="none", color="gray", label="paper Table III (N = 1372)")
-        xs = [10 ** (-5 + 4 * k / 100) for k in range(101)]
-        ax.plot(xs, [PAPER_FIT[key](x) for x in xs], "--", color="gray", lw=0.8, label="paper fit (N = 4000)")
     ax.set_xscale("log")
     if logy:
         ax.set_yscale("log")
@@ -145,111 +145,160 @@ def profiles(sweep_dir, out_dir):
     save(fig, out_dir, "fig04_profile_windows.png")
 
 
-def size_series(sweep_dir, runs, out_dir):
-    """Figs. 6 and 8 from size_N*_I*.json plus the sweep run at the same I; of several I, the one
-    with the most sizes where the sigma_22 control held."""
-    groups = {}
-    for f in glob.glob(os.path.join(sweep_dir, "size_N*_I*.json")):
-        try:
-            r = json.load(open(f))
-        except ValueError:
+def campaign_groups(g):
+    """{(N, kappa): default-protocol group of `granular fit`} over the current-protocol folders."""
+    out = {}
+    for folder, N, kappa in fit_summary.DATASETS:
+        if not any(f.startswith("D_") and f.endswith(".json") for f in os.listdir(os.path.join(HERE, folder))):
             continue
-        groups.setdefault((r["I"], r["kappa"]), []).append(r)
+        v, p = fit_summary.paper_row(PV["table_V"], kappa), fit_summary.paper_row(PV["table_VI"], kappa)
+        grp = fit_summary.default_group(fit_summary.run_fit(g, folder, v, p), N, kappa)
+        if grp:
+            out[(N, kappa)] = grp
+    return out
+
+
+def versus_I_campaigns(groups, key, name, ylabel, out_dir):
     if not groups:
-        skipped.append("fig06/fig08 (no size_N*_I*.json)")
-        return []
-    for (I0, kappa), pts in groups.items():
-        pts += [r for r in runs if abs(r["I"] - I0) < 1e-9 * I0 and r["kappa"] == kappa]
-        bad = sorted(r["N"] for r in pts if not controlled(r))
-        if bad:
-            skipped.append("size series I = %g: N = %s (sigma22 control failed)" % (I0, bad))
-    I0, kappa = max(groups, key=lambda k: sum(1 for r in groups[k] if controlled(r)))
-    pts = sorted([r for r in groups[(I0, kappa)] if controlled(r)], key=lambda r: r["N"])
-    if len(pts) < 2:
-        skipped.append("fig06/fig08 (fewer than 2 sizes with a working sigma22 control)")
-        return pts
-    for key, name, lab in (("mu_rel_fluct", "fig06_dmu_vs_N.png", "Delta mu / mu*"),
-                           ("phi_rel_fluct", "fig08_dphi_vs_N.png", "Delta Phi / Phi")):
-        fig, ax = plt.subplots(figsize=(5.5, 4))
-        N = [r["N"] for r in pts]
-        y = [r[key] for r in pts]
-        ax.loglog(N, y, "o", label="ours, I = %.2g, kappa = %.2g" % (I0, pts[0]["kappa"]))
-        # reference slope N^{-1/2} (paper Eqs. 10, 12) through the largest N
-        ax.loglog(N, [y[-1] * math.sqrt(N[-1] / n) for n in N], "k--", lw=1, label="N^(-1/2)")
+        skipped.append(name + " (no campaign results)")
+        return
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    xs = [10 ** (-5.2 + 3.3 * k / 100) for k in range(101)]
+    for (N, kappa), grp in sorted(groups.items()):
+        pts = grp["points"]
+        ax.errorbar([q["I"] for q in pts], [q[key] for q in pts], yerr=[q[key + "_err"] for q in pts], fmt="o", ms=4,
+                    capsize=2, label="ours, N = %d, kappa = %.2g (%s packs)" % (N, kappa, "/".join(sorted({str(q["packs"]) for q in pts}))))
+        f = grp["eq8" if key == "mu" else "eq11"]["free"]
+        if "note" not in f:
+            fx = [x for x in xs if x <= 0.01]
+            if key == "mu":
+                ax.plot(fx, [f["mu0"] + f["c"] * x ** f["alpha"] for x in fx], "-", lw=1,
+                        label="our Eq. 8 fit, N = %d, kappa = %.2g" % (N, kappa))
+            else:
+                ax.plot(fx, [1 / (1 / f["phi0"] + f["e"] * x ** f["nu"]) for x in fx], "-", lw=1,
+                        label="our Eq. 11 fit, N = %d, kappa = %.2g" % (N, kappa))
+    for Nref, mk in ((1372, "s"), (4000, "D")):
+        rows = [r for r in PV["table_III"]["rows"] if r["N"] == Nref]
+        ax.plot([r["I"] for r in rows], [r[key] for r in rows], mk, mfc="none", color="gray", label="paper Table III, N = %d (kappa1)" % Nref)
+    for row, ls in ((fit_summary.paper_row(PV["table_V" if key == "mu" else "table_VI"], 39000.0), "--"),
+                    (fit_summary.paper_row(PV["table_V" if key == "mu" else "table_VI"], 8400.0), ":")):
+        fx = [x for x in xs if x <= 0.01]
+        y = ([row["mu0"] + row["c"] * x ** row["alpha"] for x in fx] if key == "mu"
+             else [1 / (1 / row["phi0"] + row["e"] * x ** row["nu"]) for x in fx])
+        ax.plot(fx, y, ls, color="gray", lw=0.9, label="paper %s, kappa = %.2g (N = 4000)" % ("Table V" if key == "mu" else "Table VI", row["kappa"]))
+    ax.set_xscale("log")
+    ax.set_xlabel("inertial number I")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=6.5)
+    save(fig, out_dir, name)
+
+
+def fluctuations_vs_N(groups, out_dir):
+    """Figs. 6, 8: the relative fluctuations of our runs (mean over packs) at every I run at two sizes or more."""
+    byI = {}
+    for (N, kappa), grp in groups.items():
+        for q in grp["points"]:
+            js = [json.load(open(f)) for f in q["files"]]
+            byI.setdefault((round(math.log10(q["I"]), 4), kappa), []).append(
+                (N, sum(j["mu_rel_fluct"] for j in js) / len(js), sum(j["phi_rel_fluct"] for j in js) / len(js)))
+    series = {k: sorted(v) for k, v in byI.items() if len(v) >= 2}
+    if not series:
+        skipped.append("fig06/fig08 (no I run at two sizes)")
+        return
+    for idx, name, lab, law in ((1, "fig06_dmu_vs_N.png", "Delta mu / mu*", ("eq_flucrelmu", "B")),
+                                (2, "fig08_dphi_vs_N.png", "Delta Phi / Phi", ("eq_flucrelphi", "A"))):
+        fig, ax = plt.subplots(figsize=(5.8, 4.2))
+        Ns = [256 + k * 100 for k in range(80)]
+        for (lI, kappa), pts in sorted(series.items()):
+            ax.loglog([p[0] for p in pts], [p[idx] for p in pts], "o-", ms=4, label="ours, I = %.2g, kappa = %.2g" % (10 ** lI, kappa))
+            rows = sorted((r for r in PV["table_III"]["rows"] if abs(math.log10(r["I"]) - lI) < 1e-3), key=lambda r: r["N"])
+            if rows:
+                ax.loglog([r["N"] for r in rows], [r["dmu_rel" if idx == 1 else "dphi_rel"] for r in rows], "s--", mfc="none",
+                          color="gray", lw=0.6, label="paper Table III, I = %.2g" % (10 ** lI))
+        c = PV[law[0]][law[1]]
+        ax.loglog(Ns, [c / math.sqrt(n) for n in Ns], "k:", lw=1, label="paper Eq. %s, I = 3.2e-5: %g N^-1/2" % ("10" if idx == 1 else "(flucrelphi)", c))
         ax.set_xlabel("N")
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=6.5)
         save(fig, out_dir, name)
-    return pts
 
 
-def static_figures(static_dir, sweep_fits, size_pts, out_dir):
+def static_figures(g, out_dir):
+    d = os.path.join(HERE, "docs", "data", "static_creep")
+    default = sorted(glob.glob(os.path.join(d, "S_N*.json")))
+    fail2 = sorted(glob.glob(os.path.join(d, "S_fail2N*.json")))
+    if not default and not fail2:
+        skipped.append("fig09/fig10 (no procedure-S runs in docs/data/static_creep)")
+        return
+    size_of = lambda f: int(os.path.basename(f).split("N")[1].split("_")[0])
+    dN = {size_of(f) for f in default}
+
+    def fit_at(gf, files):
+        r = subprocess.run([g, "fit"] + files + ["--fail-strain", repr(gf), "--N-min", "500", "--json"],
+                           capture_output=True, text=True, check=True)
+        return json.loads(r.stdout)["static"][0]
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for gf, files, mk in ((0.5, default + [f for f in fail2 if size_of(f) not in dN], "o"), (2.0, fail2, "^")):
+        if not files:
+            continue
+        grp = fit_at(gf, files)
+        rows = [r for r in grp["by_N"] if r["mu_stat_sem"] is not None]
+        ax.errorbar([r["N"] for r in rows], [r["mu_stat_mean"] for r in rows], yerr=[r["mu_stat_sem"] for r in rows], fmt=mk,
+                    capsize=3, label="ours, <mu_stat> +- sem, fail strain %g" % gf)
+        f = grp["eq13"]
+        if "mu_inf" in f:
+            xs = [200 + 100 * k for k in range(90)]
+            ax.plot(xs, [f["mu_inf"] + f["d"] / math.sqrt(x) for x in xs], "-", lw=0.9,
+                    label="our Eq. 13 fit (g_f %g, N >= 500): %.3f + %.2f N^-1/2" % (gf, f["mu_inf"], f["d"]))
+    t4 = PV["table_IV"]["rows"]
+    ax.errorbar([r["N"] for r in t4], [r["mu_stat"] for r in t4], yerr=[r["std"] for r in t4], fmt="s", mfc="none", capsize=3,
+                color="gray", label="paper Table IV (+- std)")
+    e = PV["eq_13"]
+    xs = [200 + 100 * k for k in range(90)]
+    ax.plot(xs, [e["mu_inf"] + e["d"] / math.sqrt(x) for x in xs], "--", color="gray", lw=0.8, label="paper Eq. 13")
+    m0 = PV["mu_star_0"]
+    ax.axhspan(m0["value"] - m0["err"], m0["value"] + m0["err"], color="gray", alpha=0.15, label="paper mu*_0 (procedure D)")
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import static_calibration
+    top = static_calibration.d_top1(HERE)
+    if top:
+        ax.plot(list(top), [v[1] for v in top.values()], "x", ms=8, color="C3",
+                label="ours: D's mu*,100 at the lowest I run (%s)" % ", ".join("N %d: I %.2g" % (n, v[0]) for n, v in sorted(top.items())))
+    ax.set_xscale("log")
+    ax.set_xlabel("N")
+    ax.set_ylabel("mu")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=6.5)
+    save(fig, out_dir, "fig09_mu_stat_vs_N.png")
+    # Fig. 10: Phi(tau) of the largest-N samples (the paper: five N = 4000 kappa2 samples)
+    tables = sorted(glob.glob(os.path.join(d, "S_*N*_k*_s*.csv")))
+    if tables:
+        Nmax = max(size_of(t.replace("fail2", "").replace("fire_", "").replace("slowcreep", "")) for t in tables)
+        fig, ax = plt.subplots(figsize=(6, 4.2))
+        for t in tables:
+            c = read_columns(t)
+            if int(c["N"][0]) != Nmax or "fire" in t:
+                continue
+            ax.plot(c["tau"], c["phi"], ".-", lw=0.8, label=os.path.basename(t)[:-4])
+        ax.set_xlabel("tau / P")
+        ax.set_ylabel("Phi")
+        ax.set_title("procedure S, N = %d: Phi at each equilibrated tau" % Nmax, fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, ncol=2)
+        save(fig, out_dir, "fig10_phi_vs_tau.png")
+
+
+def old_static_runs(static_dir):
     runs = []
     for f in glob.glob(os.path.join(static_dir, "S_*.json")):
         try:
             j = json.load(open(f))
         except ValueError:
-            skipped.append("%s (not a complete JSON file: a run in progress?)" % f)
             continue
         runs += j["runs"] if "runs" in j else [j]
-    if not runs:
-        skipped.append("fig09/fig10 (no static runs)")
-        return runs
-    byN = {}
-    for r in runs:
-        if not r.get("ordered", False):  # shear-ordered samples (Appendix) are another material state
-            byN.setdefault(r["N"], []).append(r["mu_stat"])
-    Ns = sorted(byN)
-    mean = [sum(byN[n]) / len(byN[n]) for n in Ns]
-    sd = [math.sqrt(sum((x - m) ** 2 for x in byN[n]) / (len(byN[n]) - 1)) if len(byN[n]) > 1 else 0
-          for n, m in zip(Ns, mean)]
-    fig, ax = plt.subplots(figsize=(6, 4.2))
-    ax.errorbar(Ns, mean, yerr=sd, fmt="o", capsize=3, label="ours: <mu_stat> +- std (procedure S, disordered)")
-    ordered = [r for r in runs if r.get("ordered", False)]
-    if ordered:
-        ax.plot([r["N"] for r in ordered], [r["mu_stat"] for r in ordered], "^", color="C3",
-                label="ours: shear-ordered samples (left out)")
-    paper = {256: (0.246, 0.022), 500: (0.210, 0.007), 1372: (0.169, 0.004), 2048: (0.154, 0.004),
-             2916: (0.145, 0.007), 4000: (0.136, 0.007), 8788: (0.122, 0.005)}
-    ax.errorbar(list(paper), [v[0] for v in paper.values()], yerr=[v[1] for v in paper.values()], fmt="s", mfc="none",
-                capsize=3, color="gray", label="paper Table IV")
-    xs = [200 + 100 * k for k in range(90)]
-    ax.plot(xs, [0.091 + 2.87 / math.sqrt(x) for x in xs], color="gray", lw=0.8, label="paper Eq. 13 fit")
-    if size_pts:
-        ax.plot([r["N"] for r in size_pts], [r["mu_top1"] for r in size_pts], "x", ms=8,
-                label="ours: top 1 %% of mu, procedure D, I = %.2g" % size_pts[0]["I"])
-    for fp in sweep_fits.values():
-        if "mu0" in fp:
-            ax.axhspan(fp["mu0"] - fp["mu0_err"], fp["mu0"] + fp["mu0_err"], color="C2", alpha=0.2,
-                       label="ours: mu*_0 from the sweep fit")
-    ax.set_xscale("log")
-    ax.set_xlabel("N")
-    ax.set_ylabel("mu")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    save(fig, out_dir, "fig09_mu_stat_vs_N.png")
-    tables = glob.glob(os.path.join(static_dir, "S_*.csv"))
-    if tables:
-        ordered = {(r["seed"], r["N"]) for r in runs if r.get("ordered", False)}
-        fig, axs = plt.subplots(1, 2 if ordered else 1, figsize=(11 if ordered else 6, 4.2), squeeze=False)
-        for t in tables:
-            c = read_columns(t)
-            keys = sorted(set(zip(c["sample"], c["N"])))
-            for seed, N in keys:
-                idx = [i for i in range(len(c["tau"])) if c["sample"][i] == seed and c["N"][i] == N]
-                ax = axs[0, 1] if (int(seed), int(N)) in ordered else axs[0, 0]
-                ax.plot([c["tau"][i] for i in idx], [c["phi"][i] for i in idx], ".-", lw=0.8,
-                        label="N = %d, seed %d" % (N, seed))
-        axs[0, 0].set_title("disordered samples", fontsize=9)
-        if ordered:
-            axs[0, 1].set_title("shear-ordered samples (Appendix)", fontsize=9)
-        for ax in axs[0]:
-            ax.set_xlabel("tau / P")
-            ax.set_ylabel("Phi")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=6, ncol=2)
-        save(fig, out_dir, "fig10_phi_vs_tau.png")
     return runs
 
 
@@ -318,32 +367,31 @@ def crystal(static_dir, static_runs, out_dir, granular):
 
 
 def main():
-    here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--sweep-dir", default=os.path.join(here, "docs", "data", "sweep"))
-    ap.add_argument("--static-dir", default=os.path.join(here, "docs", "data", "static"))
-    ap.add_argument("--out-dir", default=os.path.join(here, "docs", "figures"))
-    ap.add_argument("--granular", default=os.path.join(here, "build", "granular", "granular"))
+    ap.add_argument("--sweep-dir", default=os.path.join(HERE, "docs", "data", "sweep"))
+    ap.add_argument("--static-dir", default=os.path.join(HERE, "docs", "data", "static"))
+    ap.add_argument("--out-dir", default=os.path.join(HERE, "docs", "figures"))
+    ap.add_argument("--granular", default=os.environ.get("FRICTIONLESS_GRANULAR", os.path.join(HERE, "build", "granular", "granular")))
     a = ap.parse_args()
     os.makedirs(a.out_dir, exist_ok=True)
     runs, fits = load_sweep(a.sweep_dir)
-    pw = (("mu0", "c", "alpha"), lambda p, x: p["mu0"] + p["c"] * x ** p["alpha"], "Eq. 8")
-    ph = (("phi0", "e", "nu"), lambda p, x: 1.0 / (1.0 / p["phi0"] + p["e"] * x ** p["nu"]), "Eq. 11")
     versus_I(runs, fits, "delta_e_norm", "delta_e_norm_err", "delta e_c / (m a^2 gdot^2)", "fig02_delta_e_vs_I.png",
-             a.out_dir, logy=True, title="kinetic energy of the velocity fluctuations (Eq. 6)")
+             a.out_dir, logy=True, title="kinetic energy of the velocity fluctuations (Eq. 6), earlier sweep")
     profiles(a.sweep_dir, a.out_dir)
-    versus_I(runs, fits, "mu", "mu_err", "mu* = <|sigma12| / sigma22>", "fig05_mu_vs_I.png", a.out_dir, fit=pw)
-    size_pts = size_series(a.sweep_dir, runs, a.out_dir)
-    versus_I(runs, fits, "phi", "phi_err", "Phi", "fig07_phi_vs_I.png", a.out_dir, fit=ph)
-    static_runs = static_figures(a.static_dir, fits, size_pts, a.out_dir)
-    versus_I(runs, fits, "z", "z_err", "coordination number z", "fig14_z_vs_I.png", a.out_dir)
+    groups = campaign_groups(a.granular)
+    versus_I_campaigns(groups, "mu", "fig05_mu_vs_I.png", "mu* = <|sigma12| / sigma22>", a.out_dir)
+    versus_I_campaigns(groups, "phi", "fig07_phi_vs_I.png", "Phi", a.out_dir)
+    fluctuations_vs_N(groups, a.out_dir)
+    static_figures(a.granular, a.out_dir)
+    static_runs = old_static_runs(a.static_dir)
+    versus_I(runs, fits, "z", "z_err", "coordination number z", "fig14_z_vs_I.png", a.out_dir, title="earlier sweep")
     force_distributions(runs, static_runs, a.out_dir)
-    versus_I(runs, fits, "F12", None, "fabric F12", "fig16_F12_vs_I.png", a.out_dir)
+    versus_I(runs, fits, "F12", None, "fabric F12", "fig16_F12_vs_I.png", a.out_dir, title="earlier sweep")
     crystal(a.static_dir, static_runs, a.out_dir, a.granular)
     for p in drawn:
         print("drew", os.path.relpath(p))
-    for s in skipped:
-        print("skipped", s)
+    for sk in skipped:
+        print("skipped", sk)
 
 
 if __name__ == "__main__":
