@@ -26,12 +26,22 @@ struct LammpsDeckOptions {
   double skin = 0.1;
   long steps = 0;                         // 0: forces and pressure of the state only (run 0)
   int thermo_every = 100;
+  // procedure D (shear_I > 0): Lees-Edwards shear at gdot = I (fix deform xy, remap v) for `strain`,
+  // sigma_yy held at P by the first-order law of procedure D (docs/granular.md) on a running mean:
+  // d ln L2 / dt = (<sigma_yy>_50 - P) / (kappa P tau_c), |rate| <= max(max_rate, I); L1, L3 fixed.
+  double shear_I = 0, strain = 0;
+  double relax_time = 0.01, max_rate = 1e-3;
+  bool control_sigma22 = true;  // false: fixed volume
+  std::string series_file = "series.dat";  // strain, Phi, sigma_yy, sigma_xy, mu every sample_strain
+  double sample_strain = 1e-3;
 };
 
 // The input deck (text): units lj (a = m = P = 1), atom_style sphere, the contact law above, no
-// tangential force, fix nve (velocity Verlet, as ours), the virial pressure tensor in the thermo
-// output. The box stays fixed: a deck for the state and its NVE continuation, not for procedure D
-// (the sheared deck with its sigma_yy controller is shared/peers/lammps/shear/in.shear).
+// tangential force, fix nve (velocity Verlet, as ours). Without shear_I: the box stays fixed, the
+// virial pressure tensor in the thermo output (the state and its NVE continuation). With shear_I:
+// procedure D as above; stresses from the peculiar velocities (compute temp/deform) and the virial,
+// the time series in series_file. The affine velocity profile of the new rate is added to the data
+// file's velocities (ours carry their own streaming velocity, gdot x2 from x2 = ylo).
 std::string lammps_input_deck(const Configuration& c, const LammpsDeckOptions& o);
 
 }  // namespace fl::granular

@@ -14,13 +14,19 @@ struct ExportArgs {
   std::string from, out_dir;
   MaterialFlags material;
   LammpsDeckOptions deck;
-  bool no_velocities = false;
+  bool no_velocities = false, fixed_volume = false;
 };
 
 int run_export(ExportArgs& a) {
   if (a.deck.steps < 0) throw std::invalid_argument("--steps must be >= 0");
   if (!(a.deck.skin > 0) || !(a.deck.skin <= 10)) throw std::invalid_argument("--skin must be in (0, 10]");
   if (a.deck.thermo_every < 1) throw std::invalid_argument("--thermo-every must be >= 1");
+  if (!(a.deck.shear_I >= 0) || !(a.deck.shear_I <= 1)) throw std::invalid_argument("--shear-I must be in [0, 1] (0: no shear)");
+  if (a.deck.shear_I > 0 && !(a.deck.strain > 0 && a.deck.strain <= 1e6)) throw std::invalid_argument("--strain must be in (0, 1e6] with --shear-I");
+  if (a.deck.shear_I == 0 && (a.deck.strain != 0 || a.fixed_volume)) throw std::invalid_argument("--strain and --fixed-volume need --shear-I");
+  if (!(a.deck.relax_time > 0)) throw std::invalid_argument("--relax-time must be > 0");
+  if (!(a.deck.max_rate > 0)) throw std::invalid_argument("--max-rate must be > 0");
+  a.deck.control_sigma22 = !a.fixed_volume;
   const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";
   check_writable(data, "--out-dir");
   Configuration c = load_configuration(a.from, a.material.contact());
@@ -47,6 +53,15 @@ Subcommand export_lammps_command() {
             app.add_option("--steps", a->deck.steps, "steps of fix nve (0: run 0, the state's forces and pressure)")->capture_default_str();
             app.add_option("--thermo-every", a->deck.thermo_every, "steps between thermo lines")->capture_default_str();
             app.add_flag("--no-velocities", a->no_velocities, "write the grains at rest (a state to compare forces and stress on)");
+            app.add_option("--shear-I", a->deck.shear_I,
+                           "procedure D in LAMMPS: shear at this inertial number (Lees-Edwards, sigma_yy held at P; 0: fixed box)")
+                ->capture_default_str();
+            app.add_option("--strain", a->deck.strain, "with --shear-I: the total strain");
+            app.add_option("--sample-strain", a->deck.sample_strain, "with --shear-I: strain between samples of series.dat")
+                ->capture_default_str();
+            app.add_option("--relax-time", a->deck.relax_time, "with --shear-I: tau_c of the sigma_yy rate law")->capture_default_str();
+            app.add_option("--max-rate", a->deck.max_rate, "with --shear-I: cap of |d ln L2/dt| (at least I)")->capture_default_str();
+            app.add_flag("--fixed-volume", a->fixed_volume, "with --shear-I: keep L2 fixed (no sigma_yy control)");
             return [a] { return run_export(*a); };
           }};
 }
