@@ -116,3 +116,25 @@ TEST_CASE("inertial sigma_22 law at I = 0.32, N = 500: <sigma_22> = P, and mu*, 
   CHECK(std::abs(a.mu.mean - b.mu.mean) < 3 * std::hypot(a.mu.err, b.mu.err));
   CHECK(std::abs(a.phi.mean - b.phi.mean) < 3 * std::hypot(a.phi.err, b.phi.err));
 }
+
+TEST_CASE("mu* at I = 3.2e-2 does not depend on the stiffness: kappa1 and kappa2 agree within 3 combined errors (the paper: within 2 %)") {
+  // One pack, sheared with kappa2 (its own) and with kappa1 = 3.9e4 (the same grains, the material
+  // changed: the steady state forgets the start; dt follows the material). Paper Sec. III.F.1: mu*
+  // changes by less than 2 % between the two kappa; the fluctuations and Phi (denser at kappa2) are
+  // not compared.
+  Configuration c2 = pack(500), c1 = pack(500);
+  c1.contact.kappa = 3.9e4;
+  c1.has_dynamics = false;  // forces recomputed with the new stiffness
+  ShearOptions o;
+  o.I = 0.032;
+  o.strain = 5;
+  auto e2 = engine_of(c2), e1 = engine_of(c1);
+  const ShearResult r2 = procedure_d(*e2, o, 5), r1 = procedure_d(*e1, o, 5);
+  REQUIRE(r1.control_ok);
+  REQUIRE(r2.control_ok);
+  const double diff = r1.mu.mean - r2.mu.mean, err = std::hypot(r1.mu.err, r2.mu.err);
+  INFO("mu*(kappa1) = " << r1.mu.mean << " +- " << r1.mu.err << ", mu*(kappa2) = " << r2.mu.mean << " +- " << r2.mu.err
+                        << ": difference " << diff / r2.mu.mean * 100 << " % (" << diff / err << " combined errors)");
+  CHECK(std::abs(diff) < 3 * err);
+  CHECK(e1->options().dt < e2->options().dt);  // the stiffer material ran with its own, shorter step
+}
