@@ -388,6 +388,9 @@ def main():
     force_distributions(runs, static_runs, a.out_dir)
     versus_I(runs, fits, "F12", None, "fabric F12", "fig16_F12_vs_I.png", a.out_dir, title="earlier sweep")
     crystal(a.static_dir, static_runs, a.out_dir, a.granular)
+    if os.path.realpath(a.out_dir) == os.path.realpath(os.path.join(HERE, "docs", "figures")):
+        import figure_inputs
+        figure_inputs.write()  # the digests the docs check compares with the data (figure_inputs.py --check)
     for p in drawn:
         print("drew", os.path.relpath(p))
     for sk in skipped:

@@ -7,7 +7,8 @@ checks.
     validation_page.py --check     # exit 1 if any block is out of date or a claim is not computed
     validation_page.py --update    # rewrite every block from the data
 
-The figures of docs/figures come from scripts/plot_paper_figures.py (matplotlib; not run here).
+--update also redraws the figures (scripts/plot_paper_figures.py, when matplotlib is there); --check
+compares the digests of the figures' inputs with the data (scripts/figure_inputs.py).
 """
 import os
 import subprocess
@@ -23,7 +24,7 @@ GENERATORS = [  # (script, its arguments); each takes --check / --update
     ("scripts/bench_summary.py", []),
     ("tutorials/check_tutorials.py", []),
 ]
-CHECKS = ["scripts/readme_claims.py", "scripts/data_provenance.py"]  # no --update: they only check
+CHECKS = ["scripts/readme_claims.py", "scripts/data_provenance.py", "scripts/figure_inputs.py"]  # they only check
 
 
 def run(script, args):
@@ -37,6 +38,13 @@ def run(script, args):
 def main(argv):
     mode = "--update" if "--update" in argv else "--check"
     failed = [s for s, a in GENERATORS if not run(s, [os.path.join(ROOT, x) for x in a] + [mode])]
+    if mode == "--update":
+        try:
+            import matplotlib  # noqa: F401
+            if not run("scripts/plot_paper_figures.py", []):
+                failed.append("scripts/plot_paper_figures.py")
+        except ImportError:
+            print("[scripts/plot_paper_figures.py] no matplotlib here: figures not redrawn (scripts/find_python.sh)")
     failed += [s for s in CHECKS if not run(s, [])]
     if failed:
         print("out of date or not computed: " + ", ".join(failed))

@@ -234,6 +234,9 @@ set_tests_properties("physics: two kappa1 packs of 500 grains follow the paper's
 # granular fit: the merge of runs into points (pack means, errors) and Eq. 13, recomputed independently
 add_test(NAME "granular fit: points are pack means with the larger of blocking and between-pack errors, never pooling protocols; Eq. 13 is the weighted line in N^-1/2"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fit.py $<TARGET_FILE:granular>)
+add_test(NAME "docs: the figures of docs/figures were drawn from the committed data (digests of their inputs)"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/figure_inputs.py --check)
+set_tests_properties("docs: the figures of docs/figures were drawn from the committed data (digests of their inputs)" PROPERTIES LABELS docs)
 add_test(NAME "docs: every z-score README quotes is a verdict computed in a generated block of docs/"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/readme_claims.py)
 set_tests_properties("docs: every z-score README quotes is a verdict computed in a generated block of docs/" PROPERTIES LABELS docs)
