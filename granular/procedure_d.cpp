@@ -304,6 +304,8 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   }
   if (o.bond_order) { r.has_bond_order = true; r.bond = bond_order(e); }
   r.dt = dt;
+  r.skin = e.options().skin;
+  r.steps_per_sample = every;
   r.steps = e.steps() - step0;
   r.threads = e.options().threads;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -62,8 +62,8 @@ struct ShearResult {
   HertzContact contact;
   unsigned long long seed = 0;
   ShearOptions options;
-  double dt = 0, wall_s = 0;
-  long steps = 0;
+  double dt = 0, wall_s = 0, skin = 0;
+  long steps = 0, steps_per_sample = 0;
   int threads = 1;
   // the steady state (after strain_transient)
   double strain_total = 0, strain_transient = 0;

@@ -100,6 +100,9 @@ json to_json(const ShearResult& r) {
   }
   if (r.has_bond_order) j.update(bond_order_summary(r.bond));
   j["dt"] = r.dt;
+  j["skin"] = r.skin;
+  j["steps_per_sample"] = r.steps_per_sample;
+  j["sample_strain"] = double(r.steps_per_sample) * r.dt * r.I;  // as applied
   j["steps"] = r.steps;
   j["threads"] = r.threads;
   j["wall_s"] = r.wall_s;
