@@ -2,7 +2,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "granular/analysis.hpp"
 #include "granular/configuration.hpp"
@@ -16,9 +18,32 @@ namespace {
 const Configuration& pack(std::size_t N, unsigned long long seed) { return testing::fixture_pack(N, seed); }
 std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 
+// mu_stat of the committed calibration (docs/data/static_creep: N = 256, both kappa, the default
+// protocol) at fail strain g: the mean and standard deviation over its packs (not shear-ordered)
+std::pair<double, double> calibration_at(double g) {
+  double s = 0, s2 = 0;
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(FRICTIONLESS_SOURCE_DIR "/docs/data/static_creep")) {
+    const std::string name = f.path().filename().string();
+    if (name.rfind("S_N256_k", 0) != 0 || f.path().extension() != ".json") continue;
+    std::ifstream in(f.path());
+    const auto j = nlohmann::json::parse(in);
+    if (j.value("ordered", false)) continue;
+    for (const auto& c : j["mu_stat_by_fail_strain"])
+      if (std::abs(c["fail_strain"].get<double>() - g) < 1e-12 && c["mu_stat"].is_number()) {
+        const double v = c["mu_stat"].get<double>();
+        s += v; s2 += v * v; ++n;
+      }
+  }
+  REQUIRE(n >= 4);
+  const double m = s / n;
+  return {m, std::sqrt((s2 - n * m * m) / (n - 1))};
+}
+
 // The CI check of the issue, for one seed: the state saved at tau_max, rebuilt from the file's
-// data, is an equilibrium with the procedure-O tolerances; mu_stat lies in broad physical bounds
-// (a coarse, short protocol: not Table IV's); Phi stays near Phi_iso at every tau.
+// data, is an equilibrium with the procedure-O tolerances; mu_stat is a sample of the calibration's
+// distribution at the same fail strain (within 3 of its standard deviations, widened by the coarser
+// tau step of this short protocol); Phi stays near Phi_iso at every tau.
 void check_staircase(unsigned long long seed) {
   const Configuration c = pack(256, seed);
   auto e = engine_of(c);
@@ -52,15 +77,20 @@ void check_staircase(unsigned long long seed) {
   const PackingStats ps = analyze(*m);
   CHECK(std::abs(ps.sigma(0, 1) + r.mu_stat) < 2 * o.tol.stress);
   CHECK(r.failed);
-  CHECK(r.mu_stat >= 0.05);  // Table IV, N = 256: 0.246 +- 0.022 over 4 samples
-  CHECK(r.mu_stat <= 0.5);
+  // the calibration ran tau steps of 0.005 and a 5e7-step budget: this run's mu_stat can only be lower
+  // by up to one of its tau steps (0.01) from the quantisation; the budget did not end it (failure by strain)
+  const auto [mean, sd] = calibration_at(o.fail_strain);
+  INFO("calibration at fail strain " << o.fail_strain << ": " << mean << " +- " << sd << " (sd)");
+  CHECK(r.failure == "strain");
+  CHECK(r.mu_stat > mean - 3 * sd - o.tau_step);
+  CHECK(r.mu_stat < mean + 3 * sd);
   CHECK(r.records.back().gamma > 0);  // the pack strained along the applied stress
   CHECK(r.records.back().z_backbone >= 6.0);  // isostatic backbone or more
 }
 }  // namespace
 
-TEST_CASE("procedure S, N = 256, seed 1: equilibria, mu_stat within bounds, no dilatancy") { check_staircase(1); }
-TEST_CASE("procedure S, N = 256, seed 2: equilibria, mu_stat within bounds, no dilatancy") { check_staircase(2); }
+TEST_CASE("procedure S, N = 256, seed 1: equilibria, mu_stat a sample of the calibration's, no dilatancy") { check_staircase(1); }
+TEST_CASE("procedure S, N = 256, seed 2: equilibria, mu_stat a sample of the calibration's, no dilatancy") { check_staircase(2); }
 
 TEST_CASE("procedure S: a smaller fail strain gives the mu_stat that the larger run's per-tau strains predict") {
   // A run is deterministic, so the tau at which a fail strain g' < g would have stopped it is the
