@@ -52,6 +52,9 @@ void write_static_checkpoint(const std::string& path, const Engine& e, unsigned 
   for (const auto& [k, v] : fingerprint(o, e.options().dt)) t << "option " << k << " " << v << "\n";
   t << "next_k " << ck.next_k << "\nstep0 " << ck.step0 << "\ngamma0 " << hex_float(ck.gamma0) << "\nphi_iso "
     << hex_float(ck.phi_iso) << "\nwall_s " << hex_float(ck.wall_s) << "\n";
+  if (ck.in_tau)
+    t << "in_tau " << ck.tau_start_step << " " << hex_float(ck.tau_start_gamma) << " " << hex_float(ck.tau_max_strain)
+      << "\nat_max_steps " << ck.at_max_steps << "\n";
   if (ck.has_bond_order)
     t << "bond_tau0 " << hex_float(ck.bond_tau0.mean_Q4) << " " << hex_float(ck.bond_tau0.mean_Q6) << " "
       << hex_float(ck.bond_tau0.fcc_fraction) << " " << hex_float(ck.bond_tau0.hcp_fraction) << "\n";
@@ -92,6 +95,7 @@ StaticCheckpoint read_static_checkpoint(const std::string& path, const StaticOpt
   const auto want = fingerprint(o, dt);
   std::size_t options_seen = 0;
   bool ended = false, have_next = false, have_steps = false;
+  long at_max_steps = -1;
   while (std::getline(f, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream is(line);
@@ -130,6 +134,13 @@ StaticCheckpoint read_static_checkpoint(const std::string& path, const StaticOpt
       ++options_seen;
     } else if (k == "next_k") { need(1); ck.next_k = whole(t[1]); have_next = true; }
     else if (k == "step0") { need(1); ck.step0 = whole(t[1]); }
+    else if (k == "in_tau") {
+      need(3);
+      ck.in_tau = true;
+      ck.tau_start_step = whole(t[1]);
+      ck.tau_start_gamma = num(t[2]);
+      ck.tau_max_strain = num(t[3]);
+    } else if (k == "at_max_steps") { need(1); at_max_steps = whole(t[1]); }
     else if (k == "gamma0") { need(1); ck.gamma0 = num(t[1]); }
     else if (k == "phi_iso") { need(1); ck.phi_iso = num(t[1]); }
     else if (k == "wall_s") { need(1); ck.wall_s = num(t[1]); }
@@ -153,6 +164,15 @@ StaticCheckpoint read_static_checkpoint(const std::string& path, const StaticOpt
   if (ck.records.empty() || ck.next_k != static_cast<long>(ck.records.size()))
     throw bad("next_k does not follow the records");
   if (ck.step0 > config_steps) throw bad("step0 lies after the configuration's step count");
+  if (ck.in_tau) {
+    if (ck.tau_start_step < ck.step0 || ck.tau_start_step > config_steps) throw bad("in_tau: its start lies outside the run");
+    if (at_max_steps < 0) throw bad("in_tau without at_max_steps");
+    ck.at_max_steps = at_max_steps;
+    ck.at_max = read_configuration(path + ".at_max");
+    if (ck.at_max.steps != at_max_steps)
+      throw bad("'" + path + ".at_max' is at step " + std::to_string(ck.at_max.steps) + ", the checkpoint names step " +
+                std::to_string(at_max_steps) + " (an interrupted write? restart from the pack)");
+  }
   return ck;
 }
 
@@ -181,6 +201,9 @@ void check_static_options(const StaticOptions& o) {
   pos(o.tol.stress, "--stress-tol");
   pos(o.tol.kinetic, "--kinetic-tol");
   if (o.check_interval < 1) throw std::invalid_argument("--check-interval must be >= 1");
+  if (o.checkpoint_steps < 0 || o.checkpoint_steps % o.check_interval != 0)
+    throw std::invalid_argument("--checkpoint-steps must be >= 0 and a multiple of --check-interval (" +
+                                std::to_string(o.check_interval) + ")");
   if (o.step_budget < o.check_interval) throw std::invalid_argument("--budget must be >= --check-interval");
   if (o.force_bins < 0) throw std::invalid_argument("--force-distribution must be >= 0");
 }
@@ -208,7 +231,7 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
     c.damping = 0;
     c.shear_law = ShearLaw::Cell;
   }
-  if (resume) c.tau = resume->records.back().tau;  // the control the checkpoint's state was in
+  if (resume) c.tau = resume->in_tau ? resume->next_k * o.tau_step : resume->records.back().tau;  // the checkpoint state's control
   e.set_control(c);
   const long step0 = resume ? resume->step0 : e.steps();
   const double gamma0 = resume ? resume->gamma0 : e.cell().gamma();
@@ -226,7 +249,7 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
   }
   if (resume) {
     res.records = resume->records;
-    res.at_max = snapshot(e, seed);
+    res.at_max = resume->in_tau ? resume->at_max : snapshot(e, seed);
   }
   StaticCheckpoint ck;
   if (!o.checkpoint.empty()) {
@@ -239,21 +262,41 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
   for (long k = resume ? resume->next_k : 0;; ++k) {
     const double tau = k * o.tau_step;
     if (tau > o.tau_limit * (1 + 1e-12)) break;
+    // a tau resumed from a checkpoint inside it continues from where it was, with its own origin
+    const bool inside = resume && resume->in_tau && k == resume->next_k;
     c.tau = tau;
-    e.set_control(c);
-    const long s0 = e.steps();
-    const double g0 = e.cell().gamma();
-    double max_strain = 0;
+    if (!inside) e.set_control(c);  // (a resumed state already has it, with its cell rates)
+    const long s0 = inside ? resume->tau_start_step : e.steps();
+    const double g0 = inside ? resume->tau_start_gamma : e.cell().gamma();
+    double max_strain = inside ? resume->tau_max_strain : 0;
     bool flowed = false;  // the fail strain was exceeded
+    bool at_max_saved = false;  // path.at_max holds the last equilibrium (written once per tau)
+    auto checkpoint_inside = [&] {
+      if (!at_max_saved) { write_configuration(o.checkpoint + ".at_max", res.at_max); at_max_saved = true; }
+      ck.next_k = k;
+      ck.records = res.records;
+      ck.in_tau = true;
+      ck.tau_start_step = s0;
+      ck.tau_start_gamma = g0;
+      ck.tau_max_strain = max_strain;
+      ck.at_max_steps = res.at_max.steps;
+      ck.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      write_static_checkpoint(o.checkpoint, e, seed, o, ck);
+      ck.in_tau = false;
+    };
+    const bool inside_checkpoints = !o.checkpoint.empty() && !fire && !res.records.empty();
     StepRules rules;
     rules.origin = s0;
-    rules.max_steps = o.step_budget;
+    rules.max_steps = o.step_budget - (e.steps() - s0);  // the budget counts the tau's steps before a resume too
     rules.until_every = o.check_interval;
     rules.until = [&] {
       max_strain = std::max(max_strain, std::abs(e.cell().gamma() - g0));
       if (max_strain > o.fail_strain) return flowed = true;
       last_eq = equilibrium(e, o.tol);
-      return last_eq.reached;
+      if (last_eq.reached) return true;
+      // after the test, so that a resumed run finds max_strain as the uninterrupted one had it here
+      if (inside_checkpoints && o.checkpoint_steps > 0 && (e.steps() - s0) % o.checkpoint_steps == 0) checkpoint_inside();
+      return false;
     };
     auto report = [&](bool equilibrated, long at_tau, double z) {
       const Mat3& st = e.stress();
@@ -268,12 +311,15 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
     if (dr.reason == StopReason::Failure)
       throw std::runtime_error("procedure S: " + dr.message + " at tau/P = " + std::to_string(tau));
     if (dr.reason == StopReason::Interrupted) {
-      // the last equilibrated tau is in the checkpoint (written after each); this one restarts
+      // dynamics: the state at this step is saved (the drive stops between steps, after any test);
+      // FIRE: the last equilibrated tau is in the checkpoint (written after each) and this one restarts
+      if (inside_checkpoints) checkpoint_inside();
       char b[160];
       std::snprintf(b, sizeof b, "procedure S stopped at tau/P = %.4g after %zu equilibrated tau step(s); ", tau, res.records.size());
       throw Interrupted(interrupt_signal(), b + (o.checkpoint.empty() || res.records.empty()
                                                      ? std::string("no checkpoint was written: start it again")
-                                                     : "resume with --resume " + o.checkpoint + " and the same options, without --from"));
+                                                     : std::string(inside_checkpoints ? "its state at this step is saved: " : "") +
+                                                           "resume with --resume " + o.checkpoint + " and the same options, without --from"));
     }
     const bool reached = dr.reason == StopReason::Predicate && !flowed;
     const auto cs = e.contacts();

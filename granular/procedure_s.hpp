@@ -53,6 +53,10 @@ struct StaticOptions {
   int force_bins = 0;           // > 0: p(f) of the state at tau_max, bins on [0, 6)
   bool bond_order = false;      // Q4, Q6, fcc/hcp-like fractions at tau = 0 and tau_max (Appendix)
   std::string checkpoint;       // written after every equilibrated tau (empty: none); see StaticCheckpoint
+  // with checkpoint, method dynamics: also inside a tau every this many of its steps (a multiple of
+  // check_interval; 0: only after each equilibrated tau), and at SIGINT/SIGTERM. FIRE's own state is
+  // not saved, so a FIRE staircase checkpoints after each equilibrated tau only.
+  long checkpoint_steps = 1000000;
 };
 
 // One equilibrated state of the staircase.
@@ -103,7 +107,10 @@ struct StaticProgress {
 // A checkpoint of a staircase, written after every equilibrated tau: the configuration file `path`
 // (the equilibrium at the last tau, hex floats: exact) and `path.static` (the records so far, the
 // run's origin and the options that shape the staircase, the configuration's step count as a
-// consistency check). A run resumed from it continues exactly as the uninterrupted run.
+// consistency check). Inside a tau (checkpoint_steps, or a signal) `path` is the state at that step,
+// `path.static` adds where the tau began (in_tau) and `path.at_max` keeps the equilibrium at the last
+// tau (with its step count in the .static). A run resumed from either continues exactly as the
+// uninterrupted run.
 struct StaticCheckpoint {
   long next_k = 0;             // the tau index to run next (tau = next_k delta tau)
   long step0 = 0;              // the engine's step count at the start of the staircase
@@ -111,6 +118,12 @@ struct StaticCheckpoint {
   std::vector<TauRecord> records;
   bool has_bond_order = false;
   BondOrder bond_tau0;         // its scalars (mean Q4, Q6, fcc and hcp fractions)
+  // inside tau next_k: its start (step count, shear strain) and the largest strain seen so far
+  bool in_tau = false;
+  long tau_start_step = 0;
+  double tau_start_gamma = 0, tau_max_strain = 0;
+  long at_max_steps = -1;      // with in_tau: the step count of path.at_max, the equilibrium at the last tau
+  Configuration at_max;        // read with in_tau
 };
 // Reads path.static; throws naming the file and the field, or the option that differs from `o`.
 StaticCheckpoint read_static_checkpoint(const std::string& path, const StaticOptions& o, long config_steps, double dt);

@@ -6,7 +6,7 @@
 # them (mu_stat_by_fail_strain) and scripts/static_calibration.py tabulates the plateau question.
 # Usage: scripts/calibrate_static.sh [N:S ...]   (default: 256:4 500:4)
 # Resumable: a run whose JSON exists is skipped; an unfinished one resumes from its checkpoint
-# (ck_<tag>.cfg and .static, written after every equilibrated tau). JOBS (default: all cores).
+# (ck_<tag>.cfg, .static and .at_max: after every equilibrated tau and every 1e6 steps inside one). JOBS (default: all cores).
 # The packs are procedure O with the first-order cell law (the calibration began before procedure O's
 # default became the inertial law; PREP_OPTS overrides, in a separate OUT).
 # METHOD=fire relaxes each tau by FIRE instead (granular static --method fire); EXTRA adds options
@@ -41,7 +41,7 @@ for spec in "${specs[@]}"; do
       cmds+=("if [ -s $ck.static ]; then $g static --resume $ck $opts > $d/S_$tag.tmp 2>> $d/S_$tag.log; else \
 { [ -s $p ] || $g prepare --N $N --kappa $kappa --seed $seed $prep --out $p --json > $d/O_$pt.json 2>/dev/null; } && \
 $g static --from $p --checkpoint $ck $opts > $d/S_$tag.tmp 2> $d/S_$tag.log; fi \
-&& mv $d/S_$tag.tmp $d/S_$tag.json && rm -f $ck $ck.static")
+&& mv $d/S_$tag.tmp $d/S_$tag.json && rm -f $ck $ck.static $ck.at_max")
     done
   done
 done

@@ -211,6 +211,60 @@ TEST_CASE("a staircase resumed from its checkpoint ends exactly as the uninterru
   std::filesystem::remove(path + ".static");
 }
 
+TEST_CASE("a staircase resumed from a checkpoint inside a tau ends exactly as the uninterrupted one") {
+  // checkpoints every 500 steps inside each tau: the last one the run leaves lies inside its failed
+  // tau (the expensive one at large N: up to the 5e7-step budget); resumed there, the run must end as
+  // the uninterrupted one, bit for bit, and checkpointing must not change the run
+  const Configuration& c = pack(64, 4);
+  StaticOptions o;
+  o.tau_step = 0.01;
+  o.fail_strain = 0.1;
+  auto ea = engine_of(c);
+  const StaticResult plain = procedure_s(*ea, o, 4);
+  REQUIRE(plain.failed);
+  const std::string path = (std::filesystem::temp_directory_path() / "fl_static_ck_inside.cfg").string();
+  StaticOptions w = o;
+  w.checkpoint = path;
+  w.checkpoint_steps = 500;
+  auto eb = engine_of(c);
+  const StaticResult whole = procedure_s(*eb, w, 4);
+  CHECK(whole.steps == plain.steps);
+  CHECK(whole.failed_record.gamma == plain.failed_record.gamma);
+  const Configuration ckc = read_configuration(path);
+  const StaticCheckpoint ck = read_static_checkpoint(path, w, ckc.steps, eb->options().dt);
+  REQUIRE(ck.in_tau);
+  CHECK(ck.next_k * o.tau_step == Approx(whole.failed_tau));
+  CHECK(ckc.steps > ck.tau_start_step);  // saved partway through the failed tau
+  CHECK(ck.at_max.steps == ck.at_max_steps);
+  auto ec = engine_of(ckc);
+  const StaticResult resumed = procedure_s(*ec, w, 4, {}, &ck);
+  CHECK(resumed.mu_stat == whole.mu_stat);
+  CHECK(resumed.failed_tau == whole.failed_tau);
+  CHECK(resumed.steps == whole.steps);
+  CHECK(resumed.failed_record.steps == whole.failed_record.steps);
+  CHECK(resumed.failed_record.gamma == whole.failed_record.gamma);
+  CHECK(resumed.failed_record.max_strain == whole.failed_record.max_strain);
+  REQUIRE(resumed.records.size() == whole.records.size());
+  CHECK(resumed.records.back().phi == whole.records.back().phi);
+  CHECK(resumed.at_max.cell.tilt == whole.at_max.cell.tilt);  // the last equilibrium, from path.at_max
+  CHECK(resumed.at_max.steps == whole.at_max.steps);
+  // an .at_max that is not the one the checkpoint names is refused
+  Configuration other = ck.at_max;
+  other.steps += 1;
+  write_configuration(path + ".at_max", other);
+  CHECK_THROWS_WITH(read_static_checkpoint(path, w, read_configuration(path).steps, eb->options().dt), Catch::Contains("at_max"));
+  // FIRE keeps no state file of its own: its staircase checkpoints after each equilibrated tau only
+  for (const auto& f : {path, path + ".static", path + ".at_max"}) std::filesystem::remove(f);
+  StaticOptions fo = w;
+  fo.method = StaticMethod::Fire;
+  fo.tau_limit = 0.02;
+  auto ed = engine_of(c);
+  procedure_s(*ed, fo, 4);
+  CHECK_FALSE(std::filesystem::exists(path + ".at_max"));
+  CHECK_FALSE(read_static_checkpoint(path, fo, read_configuration(path).steps, ed->options().dt).in_tau);
+  for (const auto& f : {path, path + ".static", path + ".at_max"}) std::filesystem::remove(f);
+}
+
 TEST_CASE("procedure S rejects bad options with the option's name") {
   const Configuration c = pack(64, 4);
   auto e = engine_of(c);

@@ -189,7 +189,7 @@ int run_campaign(const CampaignArgs& a) {
       if (resume) t.argv.insert(t.argv.end(), {"--resume", ck});
       else t.argv.insert(t.argv.end(), {"--from", pcfg, "--checkpoint", ck});
       t.argv.insert(t.argv.end(), {"--fail-strain", fmt(r.fail_strain), "--threads", T, "--table", c.out + "/" + name + ".csv", "--json"});
-      t.remove_on_success = {ck, ck + ".static"};
+      t.remove_on_success = {ck, ck + ".static", ck + ".at_max"};
     }
     t.argv.insert(t.argv.end(), r.options.begin(), r.options.end());
     t.estimate = cost.seconds(r, c.threads);

@@ -135,7 +135,12 @@ Subcommand static_command() {
             app.add_option("--from", a->from,
                            "procedure-O configuration(s) (ours, or LAMMPS data); several: run in parallel, fit Eq. 13");
             app.add_option("--checkpoint", so.checkpoint,
-                           "after every equilibrated tau write FILE (the state) and FILE.static (records, options)");
+                           "after every equilibrated tau write FILE (the state) and FILE.static (records, options); "
+                           "inside a tau too, every --checkpoint-steps steps and at SIGINT/SIGTERM (with FILE.at_max)");
+            app.add_option("--checkpoint-steps", so.checkpoint_steps,
+                           "with --checkpoint: steps between checkpoints inside a tau (a multiple of --check-interval; "
+                           "0: after each equilibrated tau only; method dynamics only)")
+                ->capture_default_str();
             app.add_option("--resume", a->resume,
                            "continue the staircase of this checkpoint (with the options it was started with: a "
                            "mismatch is an error); it keeps checkpointing into the same file");
