@@ -12,8 +12,9 @@ mu*_0 (alpha fixed), Phi_0 and nu (free), Phi_0 (nu fixed); and chi2 / points of
 the paper's curve. The paper fits N = 4000; a Phi_0 from N = 1372 is moved to N = 4000 by the paper's
 size law (eq_fitphiN: Phi(N) = Phi_1 - k_1 N^-1/2, measured at kappa1, I = 3.2e-5, its smallest I)
 before the comparison; the size table compares our N = 4000 - 1372 differences with Table III's.
-Errors of fits are absolute (from the points' errors); when chi2/dof > 1 they are scaled by
-sqrt(chi2/dof) for the verdicts (said in the table). --update writes the block between the
+Errors of fits are absolute (from the points' errors); when 1 < chi2/dof <= 4 they are scaled by
+sqrt(chi2/dof) for the verdicts (said in the table); above 4 the form does not describe our points
+and the fit counts as a disagreement, with no verdict on its parameters. --update writes the block between the
 fit_summary.py markers of docs/validation.md; --check (ctest label docs) fails when it is stale.
 """
 import json
@@ -108,6 +109,11 @@ def main(argv):
             keys = ("mu0", "c", "alpha") if name.startswith("Eq. 8") else ("phi0", "e", "nu")
             par = ", ".join(f"{k} = {fitted[k]:.4g} ± {fitted[k + '_err']:.2g}" for k in keys if fitted[k + "_err"] > 0 or k != keys[2])
             cells = []
+            if fitted["dof"] > 0 and fitted["chi2"] / fitted["dof"] > 4:
+                rows.append(f"| {name} | {par}; chi2/dof = {fitted['chi2']:.2f}/{fitted['dof']} | the form does not fit our points "
+                            f"(chi2/dof > 4): no verdict on its parameters |")
+                verdicts.append((label, name, "chi2/dof", float("inf")))
+                continue
             for k in paper_keys:
                 ours = fitted[k] + (shift if k == "phi0" else 0.0)
                 err = math.hypot(fitted[k + "_err"] * scale, shift_err if k == "phi0" else 0.0)
@@ -161,10 +167,61 @@ def main(argv):
                 "|---|---|---|---|"] + size_rows
     else:
         out.append("no I with both sizes at one kappa yet.")
+    # Eq. 10 (and its Phi analogue) at I = 3.2e-5: the relative fluctuations times sqrt(N) against the
+    # paper's prefactors (kappa1); our packs' scatter is the error of the mean
+    out.append("")
+    out.append("Fluctuations at I = 3.2e-5 (Eq. 10: Delta mu / mu* = B N^-1/2, B = %g ± %g; eq_flucrelphi: "
+               "Delta Phi / Phi = A N^-1/2, A = %g ± %g; kappa1 in the paper):" % (
+                   pv["eq_flucrelmu"]["B"], pv["eq_flucrelmu"]["B_err"], pv["eq_flucrelphi"]["A"], pv["eq_flucrelphi"]["A_err"]))
+    fl_rows = []
+    for (N, kappa), grp in sorted(groups.items()):
+        if not grp:
+            continue
+        for q in grp["points"]:
+            if abs(math.log10(q["I"] / 3.2e-5)) > 1e-3:
+                continue
+            js = [json.load(open(f)) for f in q["files"]]
+            for key, law, name in (("mu_rel_fluct", pv["eq_flucrelmu"], "B"), ("phi_rel_fluct", pv["eq_flucrelphi"], "A")):
+                xs = [j[key] * math.sqrt(N) for j in js]
+                m = sum(xs) / len(xs)
+                se = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) if len(xs) > 1 else None
+                if se is None:
+                    fl_rows.append(f"| {N} | {kappa:.3g} | {name} | {m:.3f} (one pack) | {law[name]} ± {law[name + '_err']} | no error, no verdict |")
+                    continue
+                zv = (m - law[name]) / math.hypot(se, law[name + "_err"])
+                fl_rows.append(f"| {N} | {kappa:.3g} | {name} | {m:.3f} ± {se:.3f} ({len(xs)} packs) | {law[name]} ± {law[name + '_err']} | {verdict(zv)} |")
+                verdicts.append((f"N = {N}, kappa = {kappa:.3g}", "I = 3.2e-5", f"{name} sqrt(N)", zv))
+    if fl_rows:
+        out += ["", "| N | kappa | prefactor | ours: (relative fluctuation) sqrt(N) | paper | verdict |", "|---|---|---|---|---|---|"] + fl_rows
+    else:
+        out.append("no run at I = 3.2e-5 has finished yet.")
+    # Eq. 12: Phi*_0 = Phi_0 (kappa1, N = 4000 fit) corrected for the finite N by eq_fitphiN
+    out.append("")
+    g1 = groups.get((4000, 39000.0))
+    e12 = pv["eq_phi0macro"]
+    fit12 = None
+    if g1:
+        for kind in ("free", "exponent_fixed"):
+            f = g1["eq11"].get(kind, {})
+            if "phi0" in f:
+                fit12 = (kind, f)
+                break
+    if fit12:
+        kind, f = fit12
+        corr = size_law["k1"] / math.sqrt(4000)
+        ours = f["phi0"] + corr
+        err = math.hypot(f["phi0_err"], size_law["k1_err"] / math.sqrt(4000))
+        zv = z(ours, err, e12["value"], e12["err"])
+        out.append(f"Eq. 12: Phi*_0 = Phi_0 (kappa1, N = 4000, Eq. 11 {kind.replace('_', ' ')}) + k_1 / sqrt(4000) = "
+                   f"{f['phi0']:.5f} + {corr:.5f} = {ours:.5f} ± {err:.5f} vs {e12['value']} ± {e12['err']}: {verdict(zv)}.")
+        verdicts.append(("Eq. 12", "Phi*_0", "kappa1", zv))
+    else:
+        out.append("Eq. 12 (Phi*_0): needs the Eq. 11 fit at N = 4000, kappa1 (at least 3 points with I <= 0.01).")
     out.append("")
     agree = [x for x in verdicts if abs(x[3]) <= 2]
     out.append(f"Verdicts: {len(agree)} of {len(verdicts)} agree" +
-               ("; disagreeing: " + "; ".join(f"{l}, {n}, {k} (z = {zv:+.1f})" for l, n, k, zv in verdicts if abs(zv) > 2)
+               ("; disagreeing: " + "; ".join(f"{l}, {n}, {k}" + (f" (z = {zv:+.1f})" if zv != float("inf") else " > 4")
+                                              for l, n, k, zv in verdicts if abs(zv) > 2)
                 if len(agree) < len(verdicts) else "") + ".")
     text = "\n".join(out) + "\n"
     doc = os.path.join(HERE, "docs", "validation.md")
