@@ -203,7 +203,7 @@ def main(argv):
     if g1:
         for kind in ("free", "exponent_fixed"):
             f = g1["eq11"].get(kind, {})
-            if "phi0" in f:
+            if "phi0" in f and not (f["dof"] > 0 and f["chi2"] / f["dof"] > 4):  # a form that fits its points
                 fit12 = (kind, f)
                 break
     if fit12:
@@ -216,7 +216,8 @@ def main(argv):
                    f"{f['phi0']:.5f} + {corr:.5f} = {ours:.5f} ± {err:.5f} vs {e12['value']} ± {e12['err']}: {verdict(zv)}.")
         verdicts.append(("Eq. 12", "Phi*_0", "kappa1", zv))
     else:
-        out.append("Eq. 12 (Phi*_0): needs the Eq. 11 fit at N = 4000, kappa1 (at least 3 points with I <= 0.01).")
+        out.append("Eq. 12 (Phi*_0): needs an Eq. 11 fit at N = 4000, kappa1 that describes its points (at least 3 points "
+                   "with I <= 0.01, chi2/dof <= 4).")
     out.append("")
     agree = [x for x in verdicts if abs(x[3]) <= 2]
     out.append(f"Verdicts: {len(agree)} of {len(verdicts)} agree" +
