@@ -225,7 +225,7 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
       char b[120];
       std::snprintf(b, sizeof b, "procedure D stopped at strain %.4g of %.4g; ", (e.steps() - step0) * o.I * dt, o.strain);
       if (o.checkpoint.empty())
-        throw Interrupted(interrupt_signal(), b + std::string("no --checkpoint was given, so the run is lost (give one to keep it)"));
+        throw Interrupted(interrupt_signal(), b + std::string("no checkpoint was asked for, so this run is lost (granular shear --checkpoint FILE keeps one)"));
       write_checkpoint(o.checkpoint, e, seed, samples, step0, o.I);  // the state between two steps: exact
       throw Interrupted(interrupt_signal(), b + ("checkpoint '" + o.checkpoint + "' written: continue with --resume " +
                                                  o.checkpoint + " and the same --I, --strain and --sample-strain"));

@@ -5,6 +5,7 @@
 // state that turns non-finite is reported by `blowup()`, never silent.
 #include <cmath>
 
+#include "fuzz_engine.hpp"
 #include "fuzz_input.hpp"
 #include "granular/configuration.hpp"
 
@@ -34,14 +35,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_REQUIRE(d.s[i].x == c.s[i].x && d.s[i].y == c.s[i].y && d.s[i].z == c.s[i].z && d.u[i].x == c.u[i].x);
   FUZZ_REQUIRE(d.cell.L1 == c.cell.L1 && d.cell.tilt == c.cell.tilt && d.contact.kappa == c.contact.kappa);
 
-  if (c.s.size() > 300) return 0;  // stepping large packs adds time, not coverage
-  std::unique_ptr<Engine> e;
-  try {
-    e = continue_engine(c);
-  } catch (const std::exception&) {
-    return 0;  // not a pack (solid fraction, overlaps, material): refused with a reason
-  }
-  for (int k = 0; k < 20 && e->finite(); ++k) e->step();
-  FUZZ_REQUIRE(e->finite() || !e->blowup().empty());
+  fl::fuzz::engine_steps_or_reports(c);
   return 0;
 }

@@ -5,6 +5,7 @@
 // a crash, a blow-up being reported, not silent.
 #include <cmath>
 
+#include "fuzz_engine.hpp"
 #include "fuzz_input.hpp"
 #include "granular/configuration.hpp"
 
@@ -31,14 +32,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FUZZ_REQUIRE(d.s.size() == c.s.size());
   FUZZ_REQUIRE(std::abs(d.cell.L1 - c.cell.L1) <= 1e-12 * c.cell.L1 && std::abs(d.cell.L2 - c.cell.L2) <= 1e-12 * c.cell.L2);
 
-  if (c.s.size() > 300) return 0;
-  std::unique_ptr<Engine> e;
-  try {
-    e = continue_engine(c);
-  } catch (const std::exception&) {
-    return 0;
-  }
-  for (int k = 0; k < 20 && e->finite(); ++k) e->step();
-  FUZZ_REQUIRE(e->finite() || !e->blowup().empty());
+  fl::fuzz::engine_steps_or_reports(c);
   return 0;
 }
