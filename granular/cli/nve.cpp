@@ -29,11 +29,15 @@ int run_nve(const NveArgs& a) {
   std::mt19937_64 rng(static_cast<unsigned long long>(a.seed));
   std::normal_distribution<double> g(0.0, a.v_rms / std::sqrt(3.0));
   for (auto& u : c.u) u = {g(rng), g(rng), g(rng)};
-  check_material(c.contact);
-  EngineOptions eo;
-  eo.dt = resolve_dt(a.dt, c.contact);
-  Engine e(c.contact, c.cell, c.s, c.u, CellControl{}, eo);  // fixed cell: no strain rates, no stress control
-  const double dt = eo.dt;
+  c.has_dynamics = false;  // the file's forces belong to its own velocities and damping: recomputed
+  c.gdot = 0;
+  c.steps = 0;  // a new run with its own clock: the step count schedules the grains' spatial sorts,
+  c.time = 0;   // hence the rounding of the sums (the same pack at another step count: other bits)
+  for (double& r : c.erate) r = 0;
+  auto ep = continue_engine(c, a.dt, 1);  // the pack checks (solid fraction, nested grains) of every subcommand
+  Engine& e = *ep;
+  e.set_control(CellControl{});  // fixed cell: no strain rates, no stress control
+  const double dt = e.options().dt;
   auto energy = [&] { return e.kinetic_energy() + e.potential_energy(); };
   const double E0 = energy();
   if (!(E0 > 0)) throw std::invalid_argument("the pack has no energy to conserve (give --v-rms > 0)");
