@@ -182,7 +182,7 @@ int run_campaign(const CampaignArgs& a) {
       if (resume) t.argv.insert(t.argv.end(), {"--resume", ck});
       else t.argv.insert(t.argv.end(), {"--from", pcfg, "--checkpoint", ck});
       t.argv.insert(t.argv.end(), {"--I", fmt(r.I), "--strain", fmt(r.strain), "--checkpoint-every", fmt(r.checkpoint_every),
-                                   "--threads", T, "--json"});
+                                   "--threads", T, "--series", c.out + "/" + name + ".series.csv", "--json"});
       t.remove_on_success = {ck, ck + ".samples"};
     } else {
       t.argv = {exe, "static"};
