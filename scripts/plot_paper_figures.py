@@ -4,6 +4,8 @@
 Usage: plot_paper_figures.py [--sweep-dir DIR] [--static-dir DIR] [--out-dir DIR] [--granular PATH]
 
 From the current protocol (inertial sigma_22 law, creep shear law), merged by `granular fit`:
+    Fig. 1       |sigma12| and sigma22 against strain at I = 3.2e-5, N = 4000, kappa1: the campaign's time
+                 series (docs/data/campaign_table3/D_N4000_k39000_s*_I3.2e-05.series.csv) once a run finished
     Figs. 5, 7   mu*(I), Phi(I): docs/data/campaign_fits (kappa2), campaign_table3 (kappa1, N = 4000), cell
                  (N = 1372, both kappa), with our Eq. 8 / 11 fits where a group has enough points, the
                  paper's Table III points and its Tables V, VI curves (docs/data/paper_values.json)
@@ -143,6 +145,24 @@ def profiles(sweep_dir, out_dir):
     ax.set_ylabel("x2 / L2")
     ax.legend(fontsize=8)
     save(fig, out_dir, "fig04_profile_windows.png")
+
+
+def transient_series(out_dir):
+    """Fig. 1: |sigma12| (left) and sigma22 (right) against the strain of one slow N = 4000 kappa1 run."""
+    files = sorted(glob.glob(os.path.join(HERE, "docs", "data", "campaign_table3", "D_N4000_k39000_s*_I3.2e-05.series.csv")))
+    if not files:
+        skipped.append("fig01 (no finished I = 3.2e-5, N = 4000 run with its series yet)")
+        return
+    c = read_columns(files[0])
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    ax.plot(c["strain"], [abs(x) for x in c["sigma12"]], "k-", lw=0.6)
+    ax.set_xlabel("strain gamma")
+    ax.set_ylabel("|sigma12| / P")
+    ax2 = ax.twinx()
+    ax2.plot(c["strain"], c["sigma22"], "r-", lw=0.6)
+    ax2.set_ylabel("sigma22 / P", color="r")
+    ax.set_title("I = 3.2e-5, kappa1, zeta = 0.98, N = 4000 (%s)" % os.path.basename(files[0]), fontsize=8)
+    save(fig, out_dir, "fig01_stress_vs_strain.png")
 
 
 def campaign_groups(g):
@@ -378,6 +398,7 @@ def main():
     versus_I(runs, fits, "delta_e_norm", "delta_e_norm_err", "delta e_c / (m a^2 gdot^2)", "fig02_delta_e_vs_I.png",
              a.out_dir, logy=True, title="kinetic energy of the velocity fluctuations (Eq. 6), earlier sweep")
     profiles(a.sweep_dir, a.out_dir)
+    transient_series(a.out_dir)
     groups = campaign_groups(a.granular)
     versus_I_campaigns(groups, "mu", "fig05_mu_vs_I.png", "mu* = <|sigma12| / sigma22>", a.out_dir)
     versus_I_campaigns(groups, "phi", "fig07_phi_vs_I.png", "Phi", a.out_dir)
