@@ -33,14 +33,14 @@ std::vector<SizeRow> static_by_size(std::span<const StaticSample> runs, bool ski
 
 Eq13Fit fit_eq13(std::span<const SizeRow> rows) {
   Eq13Fit f;
-  f.sizes = rows.size();
   std::vector<double> Ns, ys, es;
   for (const auto& r : rows) {
-    if (!(r.samples > 1 && r.sem > 0)) return f;  // every size needs a measured spread
+    if (!(r.samples > 1 && r.sem > 0)) continue;  // a size without a measured spread has no weight: left out
     Ns.push_back(double(r.N));
     ys.push_back(r.mean);
     es.push_back(r.sem);
   }
+  f.sizes = Ns.size();
   if (Ns.size() < 2) return f;
   const FitResult fr = fit_inverse_sqrt(Ns, ys, es);
   f.ok = true;

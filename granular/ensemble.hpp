@@ -28,11 +28,12 @@ std::vector<SizeRow> static_by_size(std::span<const StaticSample> runs, bool ski
 
 struct Eq13Fit {
   bool ok = false;  // false: fewer than 2 sizes with at least 2 samples (and a spread) each
+  // sizes: the sizes fitted (those with a spread; a size with one sample is left out)
   double mu_inf = 0, mu_inf_err = 0, d = 0, d_err = 0, chi2 = 0;
   int dof = 0;
   std::size_t sizes = 0;
 };
-// Weighted by the standard errors of the means.
+// Weighted by the standard errors of the means; sizes with fewer than 2 samples are left out.
 Eq13Fit fit_eq13(std::span<const SizeRow> rows);
 
 // ---- procedure D sweep: mu*(I) = mu*_0 + c I^alpha (Eq. 8), 1/Phi(I) = 1/Phi*_0 + e I^nu (Eq. 11)

@@ -24,7 +24,7 @@ TEST_CASE("per-size table: mean, standard deviation and standard error; ordered 
   CHECK(static_by_size(runs, false)[0].samples == 3);
 }
 
-TEST_CASE("Eq. 13 fit recovers mu_inf and d from exact data, and refuses sizes without a spread") {
+TEST_CASE("Eq. 13 fit recovers mu_inf and d from exact data, leaving out sizes without a spread") {
   std::vector<SizeRow> rows;
   for (long N : {256L, 500L, 1372L, 4000L}) rows.push_back({N, 4, 0.091 + 2.87 / std::sqrt(double(N)), 0.01, 0.005, 0.64});
   const Eq13Fit f = fit_eq13(rows);
@@ -33,9 +33,16 @@ TEST_CASE("Eq. 13 fit recovers mu_inf and d from exact data, and refuses sizes w
   CHECK(f.d == Approx(2.87).margin(1e-7));
   CHECK(f.chi2 == Approx(0).margin(1e-12));
   CHECK(f.dof == 2);
+  // a size with one sample has no error bar: left out, the other three still fit
   rows[1].samples = 1;
   rows[1].sem = NAN;
-  CHECK_FALSE(fit_eq13(rows).ok);
+  rows[1].mean = 9.0;  // (would pull the line far off if it were used)
+  const Eq13Fit g = fit_eq13(rows);
+  REQUIRE(g.ok);
+  CHECK(g.sizes == 3);
+  CHECK(g.mu_inf == Approx(0.091).margin(1e-9));
+  for (int k : {2, 3}) { rows[k].samples = 1; rows[k].sem = NAN; }
+  CHECK_FALSE(fit_eq13(rows).ok);  // one size with a spread is not a fit
 }
 
 TEST_CASE("sweep fits recover the paper's Eq. 8 and Eq. 11 parameters from exact points with I <= 0.01") {
