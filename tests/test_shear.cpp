@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "granular/configuration.hpp"
 #include "granular/procedure_d.hpp"
@@ -16,7 +18,7 @@ const Configuration& pack256() { return pack(256); }
 std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 }  // namespace
 
-TEST_CASE("procedure D at I = 0.1, N = 500: steady state, sigma_22 = P, physical mu and Phi") {
+TEST_CASE("procedure D at I = 0.1, N = 500: steady state, sigma_22 = P, mu* as at N = 1372 within 3 errors, physical Phi") {
   auto e = engine_of(pack(500));
   ShearOptions o;
   o.I = 0.1;
@@ -25,10 +27,21 @@ TEST_CASE("procedure D at I = 0.1, N = 500: steady state, sigma_22 = P, physical
   INFO("mu = " << s.mu.mean << ", phi = " << s.phi.mean << ", sigma22 = " << s.sigma22.mean << ", z = " << s.z.mean);
   CHECK(s.strain_transient < 3.0);
   CHECK(std::abs(s.sigma22.mean - 1.0) < 1e-2);
-  CHECK(s.mu.mean > 0.15);
-  CHECK(s.mu.mean < 0.40);
+  // mu* hardly depends on N above a few hundred grains (Table III: N = 500 and 1372 within 0.5 % at
+  // I = 3.2e-2): the same as the committed N = 1372 kappa2 runs at I = 0.1 (docs/data/cell, two packs)
+  // within 3 combined errors; Phi, which moves with N, only in physical bounds
+  double ref = 0, ref_e2 = 0;
+  for (int seed : {1, 2}) {
+    std::ifstream in(std::string(FRICTIONLESS_SOURCE_DIR "/docs/data/cell/D_k8.4e3_s") + std::to_string(seed) + "_I0.1.json");
+    REQUIRE(in);
+    const auto j = nlohmann::json::parse(in);
+    ref += j["mu"].get<double>() / 2;
+    ref_e2 += std::pow(j["mu_err"].get<double>() / 2, 2);
+  }
+  INFO("N = 1372 reference mu* = " << ref << " +- " << std::sqrt(ref_e2) << "; this run " << s.mu.mean << " +- " << s.mu.err);
+  CHECK(std::abs(s.mu.mean - ref) < 3 * std::sqrt(ref_e2 + s.mu.err * s.mu.err));
   CHECK(s.phi.mean > 0.59);
-  CHECK(s.phi.mean < 0.64);
+  CHECK(s.phi.mean < 0.62);
   CHECK(s.z.mean > 2.0);
   CHECK(s.z.mean < 6.0);  // below the isostatic value in flow (Sec. IV.A)
   CHECK(s.F12 < 0);  // contacts gather along the compression direction (Sec. IV.C)
