@@ -23,7 +23,7 @@ import os
 import subprocess
 import sys
 
-from generated_block import check_or_update
+from generated_block import publish
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 DATASETS = [  # (folder, N, kappa)
@@ -225,10 +225,7 @@ def main(argv):
                                               for l, n, k, zv in verdicts if abs(zv) > 2)
                 if len(agree) < len(verdicts) else "") + ".")
     text = "\n".join(out) + "\n"
-    doc = os.path.join(HERE, "docs", "validation.md")
-    if not check_or_update(doc, "fit_summary.py", text, argv, "docs/data/campaign_fits, campaign_table3, cell",
-                           "scripts/fit_summary.py"):
-        print(text, end="")
+    publish("fit_summary.py", text, argv, "docs/data/campaign_fits, campaign_table3, cell", "scripts/fit_summary.py")
 
 
 if __name__ == "__main__":

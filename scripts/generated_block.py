@@ -26,3 +26,11 @@ def check_or_update(doc, name, text, argv, data, command):
     if "--update" in argv:
         open(doc, "w").write(new)
     return False
+
+
+def publish(name, text, argv, data, command, doc="docs/validation.md"):
+    """The end of a generator: --check / --update the block NAME of DOC (relative to the repository),
+    or print the text when neither is asked."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", doc)
+    if not check_or_update(path, name, text, argv, data, command):
+        print(text, end="")

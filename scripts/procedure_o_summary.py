@@ -21,7 +21,7 @@ import math
 import os
 import sys
 
-from generated_block import check_or_update
+from generated_block import publish
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 FOLDERS = [("docs/data/campaign_table3", "inertial"), ("docs/data/campaign_fits", "inertial"),
@@ -96,10 +96,7 @@ def main(argv):
                + (" Not at equilibrium, left out: " + ", ".join(not_eq) + "." if not_eq else "")
                + " Left out: " + "; ".join(f"{f} ({why})" for f, why in EXCLUDED.items()) + ".")
     text = "\n".join(out) + "\n"
-    doc = os.path.join(HERE, "docs", "validation.md")
-    if not check_or_update(doc, "procedure_o_summary.py", text, argv, "the procedure-O summaries in docs/data",
-                           "scripts/procedure_o_summary.py"):
-        print(text, end="")
+    publish("procedure_o_summary.py", text, argv, "the procedure-O summaries in docs/data", "scripts/procedure_o_summary.py")
 
 
 if __name__ == "__main__":
