@@ -93,7 +93,10 @@ Campaign read_campaign(const std::string& path) {
           else if (k == "strain") { base.strain = as_number(x, full); has_strain = true; }
           else if (k == "checkpoint_every") base.checkpoint_every = as_number(x, full);
           else if (k == "fail_strain") base.fail_strain = as_number(x, full);
-          else if (k == "options") {
+          else if (k == "series") {
+            if (!x.is_boolean()) throw std::invalid_argument(where + ": series must be true or false");
+            base.series = x.as_boolean();
+          } else if (k == "options") {
             if (!x.is_array()) throw std::invalid_argument(where + ": options must be a list of strings");
             for (const auto& o : x.as_array()) base.options.push_back(o.as_string());
           } else throw std::invalid_argument(where + ": unknown key '" + k + "'");

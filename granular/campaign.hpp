@@ -5,7 +5,8 @@
 // The plan (docs/campaign.md):
 //   [campaign]  out = "DIR"  jobs = 2  threads = 1
 //   [[run]]     procedure = "D"  N = 4000  kappa = 3.9e4  zeta = 0.98  seeds = [1, 2]
-//               I = [3.2e-5, 3.2e-4]  strain = 4  checkpoint_every = 0.05  options = ["--cell-mass", "0.01"]
+//               I = [3.2e-5, 3.2e-4]  strain = 4  checkpoint_every = 0.05  series = true
+//               options = ["--cell-mass", "0.01"]
 //   [[run]]     procedure = "S"  N = 1372  kappa = 8.4e3  seeds = [1, 2, 3]  fail_strain = 0.5
 //   [[run]]     procedure = "O"  N = 4000  kappa = 3.9e4  seeds = [1]
 // Every D and S run shears its seed's procedure-O pack, prepared once (DIR/O_<pack>.cfg).
@@ -24,6 +25,7 @@ struct CampaignRun {
   double strain = 0;             // D: total strain
   double checkpoint_every = 0.05;  // D: strain between checkpoints
   double fail_strain = 0.5;      // S
+  bool series = false;           // D: also write the time series (OUT/<run>.series.csv, ~0.25 MB per unit strain)
   std::vector<std::string> options;  // passed on as they are
   std::string pack() const;  // "O_N4000_k3.9e4_s1" (zeta when not 0.98)
   std::string name() const;  // "D_N4000_k3.9e4_s1_I3.2e-05", "S_N1372_k8.4e3_s2", or pack()

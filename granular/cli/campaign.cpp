@@ -182,7 +182,8 @@ int run_campaign(const CampaignArgs& a) {
       if (resume) t.argv.insert(t.argv.end(), {"--resume", ck});
       else t.argv.insert(t.argv.end(), {"--from", pcfg, "--checkpoint", ck});
       t.argv.insert(t.argv.end(), {"--I", fmt(r.I), "--strain", fmt(r.strain), "--checkpoint-every", fmt(r.checkpoint_every),
-                                   "--threads", T, "--series", c.out + "/" + name + ".series.csv", "--json"});
+                                   "--threads", T, "--json"});
+      if (r.series) t.argv.insert(t.argv.end(), {"--series", c.out + "/" + name + ".series.csv"});
       t.remove_on_success = {ck, ck + ".samples"};
     } else {
       t.argv = {exe, "static"};
