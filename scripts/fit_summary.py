@@ -93,6 +93,13 @@ def main(argv):
         if not grp:
             out.append("")
             continue
+        cost = []
+        for q in grp["points"]:
+            js = [json.load(open(f)) for f in q["files"]]
+            cost.append(f"I = {q['I']:g}: " + ", ".join(f"{j['wall_s']:.0f} s / {j['steps'] * j['N'] / 1e9:.3g}e9 particle-steps"
+                                                      f" ({j.get('threads', 1)} thread{'s' if j.get('threads', 1) > 1 else ''})" for j in js))
+        out.append("")
+        out.append("Cost per pack (wall time as run, beside other jobs on this 2-core machine): " + "; ".join(cost) + ".")
         e8, e11 = grp["eq8"], grp["eq11"]
         shift = size_law["k1"] * (1 / math.sqrt(N) - 1 / math.sqrt(4000)) if N != 4000 else 0.0
         shift_err = size_law["k1_err"] * abs(1 / math.sqrt(N) - 1 / math.sqrt(4000))
