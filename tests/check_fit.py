@@ -103,6 +103,18 @@ def check_static(g):
     print(f"procedure S: {len(files)} runs at fail strain {g_f}, Eq. 13 on {len(rows)} sizes as documented")
 
 
+def check_ensembles(g):
+    """A sweep's JSON (a 'runs' list) counts each of its runs once, named file#k."""
+    files = sorted(glob.glob(os.path.join(DATA, "sweep", "sweep_*.json")))
+    out = fit(g, files)
+    pooled = sorted(f for grp in out["shear"] for p in grp["points"] for f in p["files"])
+    want = sorted(f"{f}#{k}" for f in files for k, r in enumerate(json.load(open(f))["runs"]) if r.get("control_ok", True))
+    if pooled != want:
+        sys.exit(f"the sweeps' runs were not each taken once: {len(pooled)} pooled, {len(want)} expected")
+    print(f"ensembles: {len(want)} runs of {len(files)} sweep files, each once")
+
+
 if __name__ == "__main__":
+    check_ensembles(sys.argv[1])
     check_shear(sys.argv[1])
     check_static(sys.argv[1])

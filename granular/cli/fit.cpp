@@ -55,22 +55,27 @@ std::vector<Input> read_inputs(const std::vector<std::string>& names, int& skipp
       throw std::runtime_error(p + ": not a JSON file (" + std::string(e.what()).substr(0, 200) + ")");
     }
   };
+  // one result, or an ensemble's list of them (`granular sweep --json`, several --from of `granular static`)
+  auto take = [&](const std::string& path, json j) {
+    if (is_result(j)) { out.push_back({path, std::move(j)}); return true; }
+    if (!j.is_object() || !j.contains("runs") || !j["runs"].is_array() || j["runs"].empty()) return false;
+    for (std::size_t k = 0; k < j["runs"].size(); ++k)
+      if (!is_result(j["runs"][k])) return false;
+    for (std::size_t k = 0; k < j["runs"].size(); ++k) out.push_back({path + "#" + std::to_string(k), j["runs"][k]});
+    return true;
+  };
   for (const auto& n : names) {
     if (fs::is_directory(n)) {
       std::vector<std::string> files;
       for (const auto& e : fs::directory_iterator(n))
         if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path().string());
       std::sort(files.begin(), files.end());
-      for (const auto& f : files) {
-        json j = read(f);
-        if (is_result(j)) out.push_back({f, std::move(j)});
-        else ++skipped;
-      }
+      for (const auto& f : files)
+        if (!take(f, read(f))) ++skipped;
     } else {
       if (!fs::exists(n)) throw std::runtime_error(n + ": no such file or folder");
-      json j = read(n);
-      if (!is_result(j)) throw std::runtime_error(n + ": not a procedure-D or procedure-S result (no I/mu/seed or mu_stat keys)");
-      out.push_back({n, std::move(j)});
+      if (!take(n, read(n)))
+        throw std::runtime_error(n + ": not a procedure-D or procedure-S result (no I/mu/seed or mu_stat keys, nor a 'runs' list of them)");
     }
   }
   return out;
