@@ -23,7 +23,7 @@ import os
 import subprocess
 import sys
 
-from generated_block import publish
+from generated_block import granular_path, publish
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 DATASETS = [  # (folder, N, kappa)
@@ -33,12 +33,6 @@ DATASETS = [  # (folder, N, kappa)
     ("docs/data/cell", 1372, 39000.0),
 ]
 I_MAX = 0.01
-
-
-def granular_path(argv):
-    if "--granular" in argv:
-        return argv[argv.index("--granular") + 1]
-    return os.environ.get("FRICTIONLESS_GRANULAR", os.path.join(HERE, "build", "granular", "granular"))
 
 
 def paper_row(table, kappa):

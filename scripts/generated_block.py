@@ -34,3 +34,12 @@ def publish(name, text, argv, data, command, doc="docs/validation.md"):
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", doc)
     if not check_or_update(path, name, text, argv, data, command):
         print(text, end="")
+
+
+def granular_path(argv):
+    """The granular binary the generators run `granular fit` with: --granular PATH, $FRICTIONLESS_GRANULAR,
+    or build/granular/granular."""
+    if "--granular" in argv:
+        return argv[argv.index("--granular") + 1]
+    here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    return os.environ.get("FRICTIONLESS_GRANULAR", os.path.join(here, "build", "granular", "granular"))

@@ -252,19 +252,14 @@ def static_figures(g, out_dir):
     if not default and not fail2:
         skipped.append("fig09/fig10 (no procedure-S runs in docs/data/static_creep)")
         return
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import static_calibration
     size_of = lambda f: int(os.path.basename(f).split("N")[1].split("_")[0])
-    dN = {size_of(f) for f in default}
-
-    def fit_at(gf, files):
-        r = subprocess.run([g, "fit"] + files + ["--fail-strain", repr(gf), "--N-min", "500", "--json"],
-                           capture_output=True, text=True, check=True)
-        return json.loads(r.stdout)["static"][0]
-
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    for gf, files, mk in ((0.5, default + [f for f in fail2 if size_of(f) not in dN], "o"), (2.0, fail2, "^")):
-        if not files:
+    for gf, mk in ((0.5, "o"), (2.0, "^")):
+        grp = static_calibration.fit_at_fail_strain(g, d, gf)
+        if grp is None:
             continue
-        grp = fit_at(gf, files)
         rows = [r for r in grp["by_N"] if r["mu_stat_sem"] is not None]
         ax.errorbar([r["N"] for r in rows], [r["mu_stat_mean"] for r in rows], yerr=[r["mu_stat_sem"] for r in rows], fmt=mk,
                     capsize=3, label="ours, <mu_stat> +- sem, fail strain %g" % gf)
@@ -281,8 +276,6 @@ def static_figures(g, out_dir):
     ax.plot(xs, [e["mu_inf"] + e["d"] / math.sqrt(x) for x in xs], "--", color="gray", lw=0.8, label="paper Eq. 13")
     m0 = PV["mu_star_0"]
     ax.axhspan(m0["value"] - m0["err"], m0["value"] + m0["err"], color="gray", alpha=0.15, label="paper mu*_0 (procedure D)")
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    import static_calibration
     top = static_calibration.d_top1(HERE)
     if top:
         ax.plot(list(top), [v[1] for v in top.values()], "x", ms=8, color="C3",

@@ -22,7 +22,7 @@ import re
 import subprocess
 import sys
 
-from generated_block import check_or_update
+from generated_block import check_or_update, granular_path
 
 
 def stats(xs):
@@ -99,13 +99,6 @@ def table(runs, fails, table4, label):
     return out
 
 
-def granular_path(argv):
-    if "--granular" in argv:
-        return argv[argv.index("--granular") + 1]
-    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    return os.environ.get("FRICTIONLESS_GRANULAR", os.path.join(here, "build", "granular", "granular"))
-
-
 def d_top1(here):
     """Procedure D's top-percentile mu (mu*,100) per N at the lowest I finished, over kappa1 and kappa2 packs
     of the default protocol (docs/data/campaign_table3, campaign_fits, cell): the crosses of Fig. 9."""
@@ -127,6 +120,27 @@ def d_top1(here):
     return out
 
 
+def fit_at_fail_strain(g, d, gf):
+    """`granular fit` of the runs in DIR at fail strain gf (N >= 500 for Eq. 13): the default runs where they
+    reach (gf <= their 0.5) and the fail2 runs for the sizes the default runs lack (exact replays at gf <= 2),
+    one protocol; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9)."""
+    default = glob.glob(os.path.join(d, "S_N*.json"))
+    fail2 = glob.glob(os.path.join(d, "S_fail2N*.json"))
+    size_of = lambda f: int(re.search(r"N(\d+)_k", os.path.basename(f)).group(1))
+    dN = {size_of(f) for f in default}
+    files = (default if gf <= 0.5 else []) + [f for f in fail2 if gf > 0.5 or size_of(f) not in dN]
+    if not files:
+        return None
+    r = subprocess.run([g, "fit"] + sorted(files) + ["--fail-strain", repr(gf), "--N-min", "500", "--json"],
+                       capture_output=True, text=True, timeout=120)
+    if r.returncode != 0:
+        sys.exit(f"granular fit at fail strain {gf} exited {r.returncode}: {r.stderr[-500:]}")
+    grps = json.loads(r.stdout)["static"]
+    if len(grps) != 1:
+        sys.exit(f"fail strain {gf}: the runs form {len(grps)} protocols, not one")
+    return grps[0]
+
+
 def size_law(d, by_variant, paper, g, here):
     """Eq. 13 and Fig. 9 at each fail strain: the default runs where they reach (g <= their 0.5), the fail2
     runs for the sizes the default runs lack (exact replays at g <= 2), through `granular fit`."""
@@ -135,22 +149,10 @@ def size_law(d, by_variant, paper, g, here):
     eq = paper["eq_13"]
     mu0 = paper["mu_star_0"]
     top = d_top1(here)
-    default = [f for f in glob.glob(os.path.join(d, "S_N*.json"))]
-    fail2 = [f for f in glob.glob(os.path.join(d, "S_fail2N*.json"))]
-    size_of = lambda f: int(re.search(r"N(\d+)_k", os.path.basename(f)).group(1))
-    dN = {size_of(f) for f in default}
     for gf in (0.2, 0.5, 1.0, 2.0):
-        files = (default if gf <= 0.5 else []) + [f for f in fail2 if gf > 0.5 or size_of(f) not in dN]
-        if not files:
+        grp = fit_at_fail_strain(g, d, gf)
+        if grp is None:
             continue
-        r = subprocess.run([g, "fit"] + sorted(files) + ["--fail-strain", repr(gf), "--N-min", "500", "--json"],
-                           capture_output=True, text=True, timeout=120)
-        if r.returncode != 0:
-            sys.exit(f"granular fit at fail strain {gf} exited {r.returncode}: {r.stderr[-500:]}")
-        grps = json.loads(r.stdout)["static"]
-        if len(grps) != 1:
-            sys.exit(f"fail strain {gf}: the runs form {len(grps)} protocols, not one")
-        grp = grps[0]
         out.append(f"g_f = {gf:g}: " + ", ".join(
             f"N = {row['N']} {row['mu_stat_mean']:.4f}" + (f" +- {row['mu_stat_sem']:.4f}" if row["mu_stat_sem"] is not None else "")
             + f" (n={row['samples']})" for row in grp["by_N"]))
