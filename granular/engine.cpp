@@ -167,12 +167,17 @@ void Engine::wrap_positions() {
 }
 
 void Engine::rebuild() {
-  ws_.nl.build(st_.s, st_.cell, 1.0 + model_.options.skin);
+  begin_rebuild(1);
+  ws_.nl.rows(0);
+  finish_rebuild();
+}
+
+void Engine::begin_rebuild(int parts) { ws_.nl.bin(st_.s, st_.cell, 1.0 + model_.options.skin, parts); }
+
+void Engine::finish_rebuild() {
+  ws_.nl.assemble();
   std::fill(ws_.disp.begin(), ws_.disp.end(), Vec3{0, 0, 0});
   ws_.cell_at_build = st_.cell;
-  // one block (64 entries) of slack per buffer: the vectorised stage writes whole blocks
-  const std::size_t np = ws_.nl.pairs();
-  if (ws_.fbuf.size() < 6 * (np + 64)) ws_.fbuf.resize(6 * (np + np / 8 + 64));
   if (model_.options.threads > 1) partition();
 }
 
@@ -261,10 +266,8 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
 // rows for the vectorised kernel); forces on grains >= jsplit go to *foreign.
 void Engine::pair_loop(int i0, int i1, int jsplit, std::vector<ForeignForce>* foreign, const Vec3* u, const double* rows,
                        double* S) {
-  const std::size_t stride = ws_.fbuf.size() / 6;
-  double* fb = ws_.fbuf.data();
   const PairLoop L{st_.s.data(), u, st_.f.data(), ws_.nl.start().data(), ws_.nl.neighbors().data(),
-                   ws_.nl.owners().data(), rows, fb, fb + stride, fb + 2 * stride, stride, i0, i1, jsplit, foreign,
+                   ws_.nl.owners().data(), rows, i0, i1, jsplit, foreign,
                    frame(), k_, k_.cv != 0.0, model_.contact.clamp};
   pair_forces(model_.options.kernel, L, S);
 }
@@ -459,56 +462,130 @@ void Engine::run_team(long nsteps) {
   bool stress_now = need_stress();
   LeesEdwardsCell built{};  // the cell of the last list build as of this step's start (thread 0 may rebuild)
   if (ws_.part.size() != std::size_t(nt) + 1) partition();
+  const long nn = static_cast<long>(st_.s.size());
+
+  // The stages of one step for worker v < nt: a thread of the team, or thread 0 playing every
+  // worker in turn (solo). Drift and kick split the grains in equal counts, the pair loop in equal
+  // pair counts (part); a worker's sums are its own, so both ways give the same bits.
+  auto grains = [&](int v) { return std::pair<int, int>(int(nn * v / nt), int(nn * (v + 1) / nt)); };
+  auto begin_step = [&] {
+    canonical_bookkeeping();
+    drift = begin_drift(dt);
+    stress_now = need_stress();
+    built = ws_.cell_at_build;
+  };
+  auto drift_part = [&](int v) {
+    const auto [g0, g1] = grains(v);
+    dmax[v] = granular::kick_drift(drift, g0, g1);
+  };
+  auto rebuild_due = [&] {  // the same answer on every thread: the data stay fixed until the kick
+    double dmax2 = 0;
+    for (double d : dmax) dmax2 = std::max(dmax2, d);
+    return ws_.flipped || needs_rebuild(dmax2, built);
+  };
+  auto begin_list = [&] {
+    if (ws_.flipped) wrap_positions();
+    begin_rebuild(nt);
+  };
+  auto finish_list = [&] {
+    finish_rebuild();
+    if (drift.rows) pack_rows(ws_.upred);
+  };
+  auto pair_part = [&](int v) {
+    const int j0 = ws_.part[v], j1 = ws_.part[v + 1];
+    std::vector<ForeignForce>& mine = ws_.foreign[v];
+    mine.clear();
+    std::fill(st_.f.begin() + j0, st_.f.begin() + j1, Vec3{0, 0, 0});
+    Sl[v].fill(0.0);
+    pair_loop(j0, j1, j1, &mine, ws_.upred.data(), drift.rows, Sl[v].data());
+  };
+  auto kick_part = [&](int v) {
+    const auto [g0, g1] = grains(v);
+    // a grain's foreign forces in worker order, whoever applies them
+    for (int q = 0; q < nt; ++q)
+      for (const ForeignForce& ff : ws_.foreign[q])
+        if (ff.j >= g0 && ff.j < g1) { st_.f[ff.j].x += ff.fx; st_.f[ff.j].y += ff.fy; st_.f[ff.j].z += ff.fz; }
+    Kl[v].fill(0.0);
+    granular::kick(kick_stage(dt), g0, g1, stress_now ? Kl[v].data() : nullptr);
+  };
+  auto end_step = [&] {
+    double S[7] = {0, 0, 0, 0, 0, 0, 0}, k6[6] = {0, 0, 0, 0, 0, 0};
+    for (int q = 0; q < nt; ++q) {
+      for (int c = 0; c < 7; ++c) S[c] += Sl[q][c];
+      for (int c = 0; c < 6; ++c) k6[c] += Kl[q][c];
+    }
+    ws_.contact_stress_sum << S[0], S[3], S[4], S[3], S[1], S[5], S[4], S[5], S[2];
+    ws_.overlapping_pairs = static_cast<long>(S[6]);
+    if (stress_now) set_stress(k6);
+    ws_.rows_fresh = false;
+    st_.time += dt;
+    ++st_.steps;
+    control_cell();
+  };
+  auto team_step = [&](int t) {
+    if (t == 0) begin_step();
+    barrier.wait();  // the cell of this step
+    drift_part(t);
+    barrier.wait();  // every grain drifted (rows packed)
+    if (rebuild_due()) {
+      if (t == 0) begin_list();
+      barrier.wait();  // grains binned
+      ws_.nl.rows(t);
+      barrier.wait();  // every part listed
+      if (t == 0) finish_list();
+      barrier.wait();  // the new list and partition
+    }
+    pair_part(t);
+    barrier.wait();  // every worker's foreign forces listed
+    kick_part(t);
+    barrier.wait();  // every grain kicked
+    if (t == 0) end_step();
+  };
+  auto solo_step = [&] {
+    begin_step();
+    for (int v = 0; v < nt; ++v) drift_part(v);
+    if (rebuild_due()) {
+      begin_list();
+      for (int v = 0; v < nt; ++v) ws_.nl.rows(v);
+      finish_list();
+    }
+    for (int v = 0; v < nt; ++v) pair_part(v);
+    for (int v = 0; v < nt; ++v) kick_part(v);
+    end_step();
+  };
+
+  // Segments of steps, planned by thread 0: the team runs kTeamSteps together; when more than
+  // kLoadedSpins of its waits (one a step; idle: 1-12 in 64 steps, loaded: ~250) outlasted the spin (a partner off its core: another process shares
+  // the cores), thread 0 runs the next kSoloSteps alone while the others sleep, then the team tries
+  // again. Same bits either way; FRICTIONLESS_TEAM=team|solo|auto (default) fixes the choice.
+  constexpr long kTeamSteps = 64, kSoloSteps = 1024, kLoadedSpins = kTeamSteps;
+  const std::string policy = [] { const char* e = std::getenv("FRICTIONLESS_TEAM"); return std::string(e ? e : "auto"); }();
+  if (policy != "auto" && policy != "team" && policy != "solo")
+    throw std::invalid_argument("FRICTIONLESS_TEAM must be auto, team or solo, got '" + policy + "'");
+  struct Segment { bool solo; long len; };
+  Segment plan[2] = {{false, 0}, {false, 0}};  // by segment parity: a late reader never sees the next plan
+  long done = 0, spins_before = 0;
+  bool was_solo = false;
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    for (long k = 0; k < nsteps; ++k) {
+    for (long seg = 0;; ++seg) {
       if (t == 0) {
-        canonical_bookkeeping();
-        drift = begin_drift(dt);
-        stress_now = need_stress();
-        built = ws_.cell_at_build;
+        const long left = nsteps - done, failed = barrier.failed_spins() - spins_before;
+        bool solo = policy == "solo" || (policy == "auto" && !was_solo && seg > 0 && failed > kLoadedSpins);
+        const long len = std::min(left, solo ? kSoloSteps : kTeamSteps);
+        plan[seg & 1] = {solo, len};
+        done += len;
+        was_solo = solo;
+        spins_before = barrier.failed_spins();
       }
-      barrier.wait();  // A: the cell and the partition of this step
-      const int i0 = ws_.part[t], i1 = ws_.part[t + 1];
-      dmax[t] = granular::kick_drift(drift, i0, i1);
-      barrier.wait();  // B: every grain drifted (rows packed)
-      double dmax2 = 0;
-      for (double d : dmax) dmax2 = std::max(dmax2, d);
-      if (ws_.flipped || needs_rebuild(dmax2, built)) {  // the same decision on every thread: data fixed until E
-        if (t == 0) {
-          if (ws_.flipped) wrap_positions();
-          rebuild();
-          if (drift.rows) pack_rows(ws_.upred);
-        }
-        barrier.wait();  // C (rare): the new list and partition
-      }
-      const int j0 = ws_.part[t], j1 = ws_.part[t + 1];
-      std::vector<ForeignForce>& mine = ws_.foreign[t];
-      mine.clear();
-      std::fill(st_.f.begin() + j0, st_.f.begin() + j1, Vec3{0, 0, 0});
-      Sl[t].fill(0.0);
-      pair_loop(j0, j1, j1, &mine, ws_.upred.data(), drift.rows, Sl[t].data());
-      barrier.wait();  // D: every thread's foreign forces listed
-      for (int q = 0; q < t; ++q)
-        for (const ForeignForce& ff : ws_.foreign[q])
-          if (ff.j >= j0 && ff.j < j1) { st_.f[ff.j].x += ff.fx; st_.f[ff.j].y += ff.fy; st_.f[ff.j].z += ff.fz; }
-      Kl[t].fill(0.0);
-      granular::kick(kick_stage(dt), j0, j1, stress_now ? Kl[t].data() : nullptr);
-      barrier.wait();  // E: every grain kicked
-      if (t == 0) {
-        double S[7] = {0, 0, 0, 0, 0, 0, 0}, k6[6] = {0, 0, 0, 0, 0, 0};
-        for (int q = 0; q < nt; ++q) {
-          for (int c = 0; c < 7; ++c) S[c] += Sl[q][c];
-          for (int c = 0; c < 6; ++c) k6[c] += Kl[q][c];
-        }
-        ws_.contact_stress_sum << S[0], S[3], S[4], S[3], S[1], S[5], S[4], S[5], S[2];
-        ws_.overlapping_pairs = static_cast<long>(S[6]);
-        if (stress_now) set_stress(k6);
-        ws_.rows_fresh = false;
-        st_.time += dt;
-        ++st_.steps;
-        control_cell();
+      barrier.wait(/*counted=*/false);  // the plan of this segment
+      const Segment my = plan[seg & 1];
+      if (my.len == 0) break;
+      if (!my.solo) {
+        for (long k = 0; k < my.len; ++k) team_step(t);
+      } else if (t == 0) {
+        for (long k = 0; k < my.len; ++k) solo_step();
       }
     }
   }

@@ -111,7 +111,6 @@ private:
     NeighborList nl;
     LeesEdwardsCell cell_at_build;
     std::vector<Vec3> upred, disp;                 // predicted velocities, displacement since the list build
-    std::vector<double> fbuf;                      // per-entry forces and separations of the vectorised force loop (6 blocks)
     std::vector<double> rows_store;                // its packed grain rows (pair_forces.hpp) ...
     double* rows = nullptr;                        // ... 64-byte aligned in rows_store
     bool rows_fresh = false;                       // kick_drift packed them with this step's s, u_pred
@@ -148,7 +147,9 @@ private:
   void pack_rows(const std::vector<Vec3>& u_for_damping);
   void advance_cell(double dt);
   void maybe_rebuild(double max_disp2);
-  void rebuild();
+  void rebuild();                    // begin_rebuild(1), the list's rows, finish_rebuild()
+  void begin_rebuild(int parts);     // bin the grains for a list built in parts (one per thread)
+  void finish_rebuild();             // assemble the list; reset displacements, buffers, partition
   void wrap_positions();
   void spatial_sort();
   bool need_stress() const;

@@ -1,6 +1,7 @@
 #include "neighbor_list.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace fl::granular {
@@ -29,12 +30,17 @@ void NeighborList::fill_owners() {
     for (std::size_t k = start_[i]; k < start_[i + 1]; ++k) i_[k] = static_cast<int>(i);
 }
 
-void NeighborList::build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double rc) {
+void NeighborList::bin(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double rc, int parts) {
   const int n = static_cast<int>(s.size());
   // bins along each scaled axis, perpendicular width >= rc
   const double w1 = cell.L1 * cell.L2 / std::sqrt(cell.L2 * cell.L2 + cell.tilt * cell.tilt);
   const int nb[3] = {std::max(1, int(w1 / rc)), std::max(1, int(cell.L2 / rc)), std::max(1, int(cell.L3 / rc))};
-  if (nb[0] < 3 || nb[1] < 3 || nb[2] < 3) { build_brute(s, cell, rc); return; }
+  brute_ = nb[0] < 3 || nb[1] < 3 || nb[2] < 3;
+  if (brute_) { build_brute(s, cell, rc); return; }
+  s_ = &s;
+  cell_ = cell;
+  rc_ = rc;
+  for (int a = 0; a < 3; ++a) nb_[a] = nb[a];
   const int nbins = nb[0] * nb[1] * nb[2];
   bin_head_.assign(nbins, -1);
   bin_next_.resize(n);
@@ -49,12 +55,23 @@ void NeighborList::build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell
     bin_head_[b] = i;
   }
   start_.assign(n + 1, 0);
-  j_.clear();
-  j_.reserve(static_cast<std::size_t>(n) * 8);
-  const double rc2 = rc * rc;
-  const double L1 = cell.L1, L2 = cell.L2, L3 = cell.L3, tilt = cell.tilt;
-  for (int i = 0; i < n; ++i) {
-    start_[i] = j_.size();
+  part_j_.resize(parts);
+}
+
+void NeighborList::rows(int part) {
+  if (brute_) return;
+  const std::vector<Vec3>& s = *s_;
+  const int n = static_cast<int>(s.size());
+  const int parts = static_cast<int>(part_j_.size());
+  std::vector<int>& jl = part_j_[part];
+  jl.clear();
+  const int i0 = static_cast<int>(static_cast<long>(n) * part / parts), i1 = static_cast<int>(static_cast<long>(n) * (part + 1) / parts);
+  jl.reserve(static_cast<std::size_t>(i1 - i0) * 8);
+  const int* nb = nb_;
+  const double rc2 = rc_ * rc_;
+  const double L1 = cell_.L1, L2 = cell_.L2, L3 = cell_.L3, tilt = cell_.tilt;
+  for (int i = i0; i < i1; ++i) {
+    const std::size_t row0 = jl.size();
     const Vec3 si = s[i];
     const int b = bin_of_[i];
     const int bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
@@ -73,14 +90,32 @@ void NeighborList::build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell
             dy -= double(dy > 0.5) - double(dy < -0.5);
             dz -= double(dz > 0.5) - double(dz < -0.5);
             const double rx = L1 * dx + tilt * dy, ry = L2 * dy, rz = L3 * dz;
-            if (rx * rx + ry * ry + rz * rz < rc2) j_.push_back(j);
+            if (rx * rx + ry * ry + rz * rz < rc2) jl.push_back(j);
           }
         }
       }
     }
-    std::sort(j_.begin() + static_cast<std::ptrdiff_t>(start_[i]), j_.end());
+    std::sort(jl.begin() + static_cast<std::ptrdiff_t>(row0), jl.end());
+    start_[i + 1] = jl.size() - row0;
   }
-  start_[n] = j_.size();
+}
+
+void NeighborList::assemble() {
+  if (brute_) return;
+  const std::size_t n = start_.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
+  const std::size_t parts = part_j_.size();
+  if (parts == 1) {
+    j_.swap(part_j_[0]);  // one part: the list is that part's rows (its old buffer is reused next time)
+  } else {
+    j_.resize(start_[n]);
+    std::size_t at = 0;
+    for (const std::vector<int>& jl : part_j_) {
+      std::copy(jl.begin(), jl.end(), j_.begin() + static_cast<std::ptrdiff_t>(at));
+      at += jl.size();
+    }
+  }
+  s_ = nullptr;
   fill_owners();
   ++builds_;
 }

@@ -13,7 +13,18 @@ namespace fl::granular {
 
 class NeighborList {
 public:
-  void build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double cutoff);
+  void build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double cutoff) {
+    bin(s, cell, cutoff, 1);
+    rows(0);
+    assemble();
+  }
+  // The same build in three stages for a thread team (the list is the same, bit for bit, for any
+  // number of parts): bin() on one thread; rows(p) on each thread p < parts for its grains
+  // [p n / parts, (p + 1) n / parts); assemble() on one thread once every part is done. s must
+  // stay unchanged until assemble() returns.
+  void bin(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double cutoff, int parts);
+  void rows(int part);
+  void assemble();
   // Brute-force O(N^2) build (tests and tiny systems).
   void build_brute(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double cutoff);
   std::size_t pairs() const { return j_.size(); }
@@ -27,6 +38,14 @@ private:
   std::vector<std::size_t> start_;   // CSR: neighbours of i are j_[start_[i] .. start_[i+1])
   std::vector<int> j_, i_;
   std::vector<int> bin_head_, bin_next_, bin_of_;
+  // between bin() and assemble(): the binned positions and each part's rows (start_[i + 1] holds
+  // the length of row i until assemble() turns the lengths into offsets)
+  const std::vector<Vec3>* s_ = nullptr;
+  LeesEdwardsCell cell_{};
+  double rc_ = 0;
+  int nb_[3] = {0, 0, 0};
+  bool brute_ = false;  // fewer than 3 bins along an axis: bin() built the list by brute force
+  std::vector<std::vector<int>> part_j_;
   long builds_ = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
+#include <vector>
 
 namespace fl::granular {
 
@@ -87,8 +88,13 @@ typedef double v4d __attribute__((vector_size(32)));
   store4(Z, __builtin_shufflevector(t0, t2, 2, 3, 6, 7));
 }
 
+// The buffers of one chunk of entries (ChunkBuffers::at(e) for the chunk's e-th entry).
+struct ChunkBuffers {
+  double *fx, *fy, *fz, *rx, *ry, *rz;
+};
+
 template <bool Damping, bool Clamp>
-[[gnu::always_inline]] inline void simd_loop(const PairLoop& L, double* S) {
+[[gnu::always_inline]] inline void simd_loop(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& ncont) {
   constexpr int B = 64;
   alignas(64) double DX[B], DY[B], DZ[B], WX[B], WY[B], WZ[B];
   const CellFrame P = L.frame;
@@ -96,14 +102,14 @@ template <bool Damping, bool Clamp>
   const double* __restrict rows = L.rows;
   const int* __restrict nb = L.nb;
   const int* __restrict pi = L.pi;
-  double* __restrict fbx = L.fbx;
-  double* __restrict fby = L.fby;
-  double* __restrict fbz = L.fbz;
-  double* __restrict brx = L.fbz + L.stride;
-  double* __restrict bry = L.fbz + 2 * L.stride;
-  double* __restrict brz = L.fbz + 3 * L.stride;
-  const std::size_t k0 = L.start[L.i0], k1 = L.start[L.i1];
-  double ncont = 0;
+  const std::size_t k0 = L.start[ia], k1 = L.start[ib];
+  double* __restrict fbx = cb.fx - k0;  // indexed by the list entry
+  double* __restrict fby = cb.fy - k0;
+  double* __restrict fbz = cb.fz - k0;
+  double* __restrict brx = cb.rx - k0;
+  double* __restrict bry = cb.ry - k0;
+  double* __restrict brz = cb.rz - k0;
+  double nc = 0;
   for (std::size_t kb = k0; kb < k1; kb += B) {
     const int m = static_cast<int>(std::min<std::size_t>(B, k1 - kb));
     int q = 0;
@@ -124,7 +130,7 @@ template <bool Damping, bool Clamp>
       DX[q] = rj[0] - ri[0]; DY[q] = rj[1] - ri[1]; DZ[q] = rj[2] - ri[2];
       WX[q] = rj[4] - ri[4]; WY[q] = rj[5] - ri[5]; WZ[q] = rj[6] - ri[6];
     }
-#pragma omp simd reduction(+ : ncont)
+#pragma omp simd reduction(+ : nc)
     for (int l = 0; l < m; ++l) {
       double dx = DX[l], dy = DY[l], dz = DZ[l];
       // minimum image: |ds| < 1.5 (positions wrapped)
@@ -146,73 +152,88 @@ template <bool Damping, bool Clamp>
       F = in ? F : 0.0;
       fbx[kb + l] = F * nx; fby[kb + l] = F * ny; fbz[kb + l] = F * nz;
       brx[kb + l] = rx; bry[kb + l] = ry; brz[kb + l] = rz;
-      ncont += in ? 1.0 : 0.0;  // an integer count: exact in any lane order
+      nc += in ? 1.0 : 0.0;  // an integer count: exact in any lane order
     }
   }
-  S[6] += ncont;
+  ncont += nc;
 }
 
 
 template <bool Damping>
-[[gnu::always_inline]] inline void simd_pass(const PairLoop& L, double* S) {
-  if (L.clamp) simd_loop<Damping, true>(L, S); else simd_loop<Damping, false>(L, S);
+[[gnu::always_inline]] inline void simd_pass(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
+  if (L.clamp) simd_loop<Damping, true>(L, ia, ib, cb, n); else simd_loop<Damping, false>(L, ia, ib, cb, n);
 }
-void simd_pass_baseline(const PairLoop& L, double* S) {
-  if (L.damping) simd_pass<true>(L, S); else simd_pass<false>(L, S);
+void simd_pass_baseline(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
+  if (L.damping) simd_pass<true>(L, ia, ib, cb, n); else simd_pass<false>(L, ia, ib, cb, n);
 }
 #if defined(FL_MULTI_TARGET)
-FL_TARGET_AVX2 void simd_pass_avx2(const PairLoop& L, double* S) {
-  if (L.damping) simd_pass<true>(L, S); else simd_pass<false>(L, S);
+FL_TARGET_AVX2 void simd_pass_avx2(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
+  if (L.damping) simd_pass<true>(L, ia, ib, cb, n); else simd_pass<false>(L, ia, ib, cb, n);
 }
-FL_TARGET_AVX512 void simd_pass_avx512(const PairLoop& L, double* S) {
-  if (L.damping) simd_pass<true>(L, S); else simd_pass<false>(L, S);
+FL_TARGET_AVX512 void simd_pass_avx512(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
+  if (L.damping) simd_pass<true>(L, ia, ib, cb, n); else simd_pass<false>(L, ia, ib, cb, n);
 }
 #endif
 
+// Grains in chunks of at most kChunkEntries list entries (a grain's row never split): the force
+// pass writes a chunk's entries into a buffer small enough to stay in L1 and the scatter reads them
+// back at once, instead of a pass over the whole list through memory (6 doubles per entry).
+constexpr std::size_t kChunkEntries = 512;
+
 void simd_kernel(const PairLoop& L, double* S, SimdTarget target) {
+  using PassFn = void (*)(const PairLoop&, int, int, const ChunkBuffers&, double&);
+  PassFn pass = simd_pass_baseline;
 #if defined(FL_MULTI_TARGET)
-  switch (target) {
-    case SimdTarget::Avx512: simd_pass_avx512(L, S); break;
-    case SimdTarget::Avx2: simd_pass_avx2(L, S); break;
-    default: simd_pass_baseline(L, S);
-  }
+  if (target == SimdTarget::Avx512) pass = simd_pass_avx512;
+  else if (target == SimdTarget::Avx2) pass = simd_pass_avx2;
 #else
   (void)target;
-  simd_pass_baseline(L, S);
 #endif
-  // Scatter and the stress sum F d n (x) n = f (x) r, entry by entry in list order: the sums do not
-  // depend on where the vector lanes fell (an entry out of contact adds exact zeros), so a run
-  // resumed with a freshly built list continues bit for bit.
-  const double* __restrict bx = L.fbx;
-  const double* __restrict by = L.fby;
-  const double* __restrict bz = L.fbz;
-  const double* __restrict rx = L.fbz + L.stride;
-  const double* __restrict ry = L.fbz + 2 * L.stride;
-  const double* __restrict rz = L.fbz + 3 * L.stride;
-  const int* __restrict nb = L.nb;
   const std::size_t* __restrict start = L.start;
+  thread_local std::vector<double> buf;  // 6 blocks of stride entries; grows to the longest chunk
+  const int* __restrict nb = L.nb;
   Vec3* __restrict f = L.f;
   const int jsplit = L.jsplit;
+  double ncont = 0;
   // per-grain partial sums first: the grains' short chains overlap, the total adds one per grain
   double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
-  for (int i = L.i0; i < L.i1; ++i) {
-    double fix = 0, fiy = 0, fiz = 0, txx = 0, tyy = 0, tzz = 0, txy = 0, txz = 0, tyz = 0;
-    for (std::size_t k = start[i]; k < start[i + 1]; ++k) {
-      const double cx = bx[k], cy = by[k], cz = bz[k];
-      fix -= cx; fiy -= cy; fiz -= cz;
-      txx += cx * rx[k]; tyy += cy * ry[k]; tzz += cz * rz[k];
-      txy += cx * ry[k]; txz += cx * rz[k]; tyz += cy * rz[k];
-      const int j = nb[k];
-      if (j < jsplit) {
-        f[j].x += cx; f[j].y += cy; f[j].z += cz;
-      } else if (cx != 0 || cy != 0 || cz != 0) {
-        L.foreign->push_back({j, cx, cy, cz});
+  for (int ia = L.i0; ia < L.i1;) {
+    int ib = ia + 1;
+    while (ib < L.i1 && start[ib + 1] - start[ia] <= kChunkEntries) ++ib;
+    const std::size_t k0 = start[ia], stride = start[ib] - k0 + 64;  // + 64: the pass writes whole blocks
+    if (buf.size() < 6 * stride) buf.resize(6 * std::max(stride, kChunkEntries + 64));
+    const ChunkBuffers cb{buf.data(), buf.data() + stride, buf.data() + 2 * stride,
+                          buf.data() + 3 * stride, buf.data() + 4 * stride, buf.data() + 5 * stride};
+    pass(L, ia, ib, cb, ncont);
+    // Scatter and the stress sum F d n (x) n = f (x) r, entry by entry in list order: the sums do
+    // not depend on where the vector lanes or the chunks fell (an entry out of contact adds exact
+    // zeros), so a run resumed with a freshly built list continues bit for bit.
+    const double* __restrict bx = cb.fx - k0;
+    const double* __restrict by = cb.fy - k0;
+    const double* __restrict bz = cb.fz - k0;
+    const double* __restrict rx = cb.rx - k0;
+    const double* __restrict ry = cb.ry - k0;
+    const double* __restrict rz = cb.rz - k0;
+    for (int i = ia; i < ib; ++i) {
+      double fix = 0, fiy = 0, fiz = 0, txx = 0, tyy = 0, tzz = 0, txy = 0, txz = 0, tyz = 0;
+      for (std::size_t k = start[i]; k < start[i + 1]; ++k) {
+        const double cx = bx[k], cy = by[k], cz = bz[k];
+        fix -= cx; fiy -= cy; fiz -= cz;
+        txx += cx * rx[k]; tyy += cy * ry[k]; tzz += cz * rz[k];
+        txy += cx * ry[k]; txz += cx * rz[k]; tyz += cy * rz[k];
+        const int j = nb[k];
+        if (j < jsplit) {
+          f[j].x += cx; f[j].y += cy; f[j].z += cz;
+        } else if (cx != 0 || cy != 0 || cz != 0) {
+          L.foreign->push_back({j, cx, cy, cz});
+        }
       }
+      f[i].x += fix; f[i].y += fiy; f[i].z += fiz;
+      sxx += txx; syy += tyy; szz += tzz; sxy += txy; sxz += txz; syz += tyz;
     }
-    f[i].x += fix; f[i].y += fiy; f[i].z += fiz;
-    sxx += txx; syy += tyy; szz += tzz; sxy += txy; sxz += txz; syz += tyz;
+    ia = ib;
   }
-  S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz;
+  S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz; S[6] += ncont;
 }
 
 }  // namespace

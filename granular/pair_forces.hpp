@@ -5,7 +5,8 @@
 //   Scalar - the reference: pair by pair, skipping pairs out of contact (contact_kernel.hpp);
 //   Simd   - branch-free over the flattened list (row gathers, masked force, lane
 //            reductions), compiled for AVX-512, AVX2+FMA and the baseline and picked at run
-//            time (simd_target.hpp); the forces then scattered grain by grain.
+//            time (simd_target.hpp); the forces then scattered grain by grain, a chunk of
+//            grains (<= 512 entries) at a time so that the per-entry buffers stay in L1.
 // They differ only in the order of the floating-point sums and in fused multiply-adds (the test
 // bounds the difference at 1e-12 of the largest contact force); a run is bit-reproducible for a
 // given kernel and instruction set (simd_target.hpp).
@@ -36,8 +37,6 @@ struct PairLoop {
   const int* nb;
   const int* pi;          // the i of every pair (Simd)
   const double* rows;     // packed rows {s, 0, u, 0} per grain, 64-byte aligned (Simd)
-  double *fbx, *fby, *fbz;  // per-entry buffers (Simd): force, and at fbz + stride, + 2 stride,
-  std::size_t stride;       // + 3 stride the separation r_ij (each >= list size + 64)
   int i0, i1;             // grains of this call
   int jsplit;             // forces on grains j >= jsplit go to *foreign (another thread's range)
   std::vector<ForeignForce>* foreign;

@@ -1,9 +1,10 @@
 #pragma once
 // The barrier of the engine's thread team (Engine::run with threads > 1): a thread that arrives
 // early spins briefly (a balanced step's threads meet within microseconds), then sleeps on the
-// futex instead of spinning on: with another CPU-bound process on the machine a
-// spinning waiter would hold the core its partner needs (measured with OpenMP's active barriers:
-// 30-160x slower than one thread; docs/performance.md).
+// futex instead of spinning on: with another CPU-bound process on the machine a spinning waiter
+// holds the core its partner needs (OpenMP's active barriers: 30-160x slower than one thread).
+// It counts the spins that ended in sleep, from which the team sees that it shares its cores
+// (Engine::run_team then runs solo for a while; docs/performance.md).
 #include <atomic>
 #include <chrono>
 #include <climits>
@@ -20,7 +21,10 @@ namespace fl::granular {
 class TeamBarrier {
 public:
   explicit TeamBarrier(int threads, double spin_us = 20) : n_(threads), spin_(std::chrono::duration<double, std::micro>(spin_us)) {}
-  void wait() {
+
+  // counted: a spin that ends in sleep adds to failed_spins() (false for waits that are long by
+  // design, e.g. beside a thread that runs a segment alone)
+  void wait(bool counted = true) {
     const unsigned gen = gen_.load(std::memory_order_acquire);
     if (count_.fetch_add(1, std::memory_order_acq_rel) == n_ - 1) {
       count_.store(0, std::memory_order_relaxed);
@@ -28,25 +32,20 @@ public:
       if (sleepers_.load(std::memory_order_seq_cst) > 0) wake();
       return;
     }
-    thread_local int loaded = 0;           // waits left on the short spin
-    thread_local unsigned history = 0;     // bit k: the wait k waits ago ended in sleep
-    history <<= 1;
-    const auto limit = loaded > 0 ? std::chrono::duration<double, std::micro>(1) : spin_;
-    if (loaded > 0) --loaded;
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0;; ++k) {
       if (gen_.load(std::memory_order_acquire) != gen) return;
 #if defined(__x86_64__) || defined(__i386__)
       __builtin_ia32_pause();
 #endif
-      if ((k & 15) == 15 && std::chrono::steady_clock::now() - t0 > limit) break;
+      if ((k & 15) == 15 && std::chrono::steady_clock::now() - t0 > spin_) break;
     }
-    history |= 1;
-    if (__builtin_popcount(history & 0xffff) >= 2) loaded = 256;
+    if (counted) failed_.fetch_add(1, std::memory_order_relaxed);
     sleepers_.fetch_add(1, std::memory_order_seq_cst);
     while (gen_.load(std::memory_order_seq_cst) == gen) sleep_while(gen);
     sleepers_.fetch_sub(1, std::memory_order_seq_cst);
   }
+  long failed_spins() const { return failed_.load(std::memory_order_relaxed); }
 
 private:
   // futex on the generation word: sleeps only while it still equals gen (no lost wake-up)
@@ -66,6 +65,7 @@ private:
   alignas(64) std::atomic<int> count_{0};
   alignas(64) std::atomic<int> sleepers_{0};
   alignas(64) std::atomic<unsigned> gen_{0};
+  alignas(64) std::atomic<long> failed_{0};
   int n_;
   std::chrono::duration<double, std::micro> spin_;
 };

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include <cmath>
+#include <cstdlib>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -415,6 +417,53 @@ TEST_CASE("two OpenMP threads compute the same forces and stress as one") {
   CHECK(worst < 1e-9 * scale);
   CHECK(B.stress()(0, 1) == Approx(A.stress()(0, 1)).epsilon(1e-9));
   CHECK(B.overlapping_pairs() == A.overlapping_pairs());
+}
+
+TEST_CASE("a two-thread run gives the same bits whether its threads run together or thread 0 plays both (shared cores)") {
+  Configuration c = snapshot(packing256(), 3);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> g(0.0, 0.05);
+  for (auto& u : c.u) u = {g(rng), g(rng), g(rng)};
+  CellControl ctl;
+  ctl.shear_rate = 0.5;  // list builds within the run
+  ctl.stress_axis[1] = true;
+  EngineOptions o;
+  o.threads = 2;
+  auto run = [&](const char* policy) {
+    setenv("FRICTIONLESS_TEAM", policy, 1);
+    auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, ctl, o);
+    e->run(1500);
+    unsetenv("FRICTIONLESS_TEAM");
+    return e;
+  };
+  auto team = run("team"), solo = run("solo");
+  INFO("list builds " << team->neighbor_builds());
+  REQUIRE(team->neighbor_builds() > 3);
+  CHECK(solo->neighbor_builds() == team->neighbor_builds());
+  long differ = 0;
+  for (std::size_t i = 0; i < team->size(); ++i)
+    differ += team->scaled()[i].x != solo->scaled()[i].x || team->scaled()[i].y != solo->scaled()[i].y ||
+              team->scaled()[i].z != solo->scaled()[i].z || team->forces()[i].x != solo->forces()[i].x;
+  CHECK(differ == 0);
+  CHECK(team->stress()(0, 1) == solo->stress()(0, 1));
+  CHECK(team->cell().L2 == solo->cell().L2);
+  setenv("FRICTIONLESS_TEAM", "sometimes", 1);
+  Engine bad(c.contact, c.cell, c.s, c.u, ctl, o);
+  CHECK_THROWS_WITH(bad.run(10), Catch::Contains("FRICTIONLESS_TEAM"));
+  unsetenv("FRICTIONLESS_TEAM");
+}
+
+TEST_CASE("the neighbour list built in parts (one per thread) is the list built at once") {
+  const Engine& e = packing256();
+  NeighborList whole, parts;
+  whole.build(e.scaled(), e.cell(), 1.1);
+  parts.bin(e.scaled(), e.cell(), 1.1, 3);
+  for (int p = 2; p >= 0; --p) parts.rows(p);  // any order
+  parts.assemble();
+  REQUIRE(whole.pairs() > 0);
+  CHECK(parts.start() == whole.start());
+  CHECK(parts.neighbors() == whole.neighbors());
+  CHECK(parts.owners() == whole.owners());
 }
 
 TEST_CASE("stress-controlled shear: sigma_12 is driven to -tau with sigma_aa = P (procedure S control law)") {

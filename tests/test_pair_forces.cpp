@@ -80,13 +80,12 @@ struct PairScene {
     if (i1 < 0) i1 = n;
     Evaluation e;
     e.f.assign(s.size(), {0, 0, 0});
-    std::vector<double> buf(6 * (nl.pairs() + 64)), rows;
+    std::vector<double> rows;
     const double* r = pack_rows(rows);
-    const std::size_t st = buf.size() / 6;
     ContactCoeffs kk = k;
     if (!damping) kk.cv = 0;
     PairLoop L{s.data(), u.data(), e.f.data(), nl.start().data(), nl.neighbors().data(), nl.owners().data(), r,
-               buf.data(), buf.data() + st, buf.data() + 2 * st, st, i0, i1, n, nullptr, frame, kk, damping, clamp};
+               i0, i1, n, nullptr, frame, kk, damping, clamp};
     pair_forces(kernel, L, e.S, target);
     return e;
   }
@@ -157,12 +156,11 @@ TEST_CASE("the vectorised force loop over two grain ranges sends the forces on t
     // grains [0, half) with jsplit = half: forces on j >= half go to the foreign list
     std::vector<Vec3> f(n, {0, 0, 0});
     std::vector<ForeignForce> foreign;
-    std::vector<double> buf(6 * (scene.nl.pairs() + 64)), rows;
+    std::vector<double> rows;
     const double* r = scene.pack_rows(rows);
-    const std::size_t st = buf.size() / 6;
     double S[7] = {0, 0, 0, 0, 0, 0, 0};
     PairLoop A{scene.s.data(), scene.u.data(), f.data(), scene.nl.start().data(), scene.nl.neighbors().data(),
-               scene.nl.owners().data(), r, buf.data(), buf.data() + st, buf.data() + 2 * st, st, 0, half, half, &foreign,
+               scene.nl.owners().data(), r, 0, half, half, &foreign,
                scene.frame, scene.k, true, true};
     pair_forces(PairKernel::Simd, A, S, t);
     for (const Vec3& fj : std::vector<Vec3>(f.begin() + half, f.end())) CHECK((fj.x == 0 && fj.y == 0 && fj.z == 0));
