@@ -4,6 +4,7 @@
 #include <thread>
 
 #include <algorithm>
+#include <chrono>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 
 #include "cell_law.hpp"
 #include "team_barrier.hpp"
+#include "team_schedule.hpp"
 #include "grain_kernels.hpp"
 #include "common/velocity_verlet.hpp"
 
@@ -554,33 +556,24 @@ void Engine::run_team(long nsteps) {
     end_step();
   };
 
-  // Segments of steps, planned by thread 0: the team runs kTeamSteps together; when more than
-  // kLoadedSpins of its waits (one a step; idle: 1-12 in 64 steps, loaded: ~250) outlasted the spin (a partner off its core: another process shares
-  // the cores), thread 0 runs the next kSoloSteps alone while the others sleep, then the team tries
-  // again. Same bits either way; FRICTIONLESS_TEAM=team|solo|auto (default) fixes the choice.
-  constexpr long kTeamSteps = 64, kSoloSteps = 1024, kLoadedSpins = kTeamSteps;
-  const std::string policy = [] { const char* e = std::getenv("FRICTIONLESS_TEAM"); return std::string(e ? e : "auto"); }();
-  if (policy != "auto" && policy != "team" && policy != "solo")
-    throw std::invalid_argument("FRICTIONLESS_TEAM must be auto, team or solo, got '" + policy + "'");
-  struct Segment { bool solo; long len; };
-  Segment plan[2] = {{false, 0}, {false, 0}};  // by segment parity: a late reader never sees the next plan
-  long done = 0, spins_before = 0;
-  bool was_solo = false;
+  // Segments of steps, planned and timed by thread 0 (team_schedule.hpp): together or solo.
+  const TeamSchedule::Policy policy = TeamSchedule::policy_from_env();
+  TeamSchedule::Segment plan[2] = {{false, 0}, {false, 0}};  // by parity: a late reader never sees the next plan
+  long done = 0;
+  std::chrono::steady_clock::time_point seg_start{};
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
     for (long seg = 0;; ++seg) {
       if (t == 0) {
-        const long left = nsteps - done, failed = barrier.failed_spins() - spins_before;
-        bool solo = policy == "solo" || (policy == "auto" && !was_solo && seg > 0 && failed > kLoadedSpins);
-        const long len = std::min(left, solo ? kSoloSteps : kTeamSteps);
-        plan[seg & 1] = {solo, len};
-        done += len;
-        was_solo = solo;
-        spins_before = barrier.failed_spins();
+        const auto now = std::chrono::steady_clock::now();
+        if (seg > 0) ws_.team.record(plan[(seg - 1) & 1], std::chrono::duration<double>(now - seg_start).count());
+        seg_start = now;
+        plan[seg & 1] = ws_.team.next(nsteps - done, policy);
+        done += plan[seg & 1].len;
       }
-      barrier.wait(/*counted=*/false);  // the plan of this segment
-      const Segment my = plan[seg & 1];
+      barrier.wait();  // the plan of this segment
+      const TeamSchedule::Segment my = plan[seg & 1];
       if (my.len == 0) break;
       if (!my.solo) {
         for (long k = 0; k < my.len; ++k) team_step(t);

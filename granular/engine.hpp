@@ -28,6 +28,7 @@
 
 #include "contact_kernel.hpp"
 #include "neighbor_list.hpp"
+#include "team_schedule.hpp"
 #include "grain_kernels.hpp"
 #include "pair_forces.hpp"
 #include "state.hpp"
@@ -116,6 +117,7 @@ private:
     bool rows_fresh = false;                       // kick_drift packed them with this step's s, u_pred
     std::vector<std::vector<ForeignForce>> foreign;  // per thread
     std::vector<int> part;                         // threads > 1: thread t's grains [part[t], part[t+1]), equal pair counts
+    TeamSchedule team;                             // threads > 1: together or solo, from their measured times
     Mat3 contact_stress_sum = Mat3::Zero();        // sum F d n n of the last force evaluation
     long overlapping_pairs = 0;
     double dmax2 = 0;                              // largest squared displacement since the build

@@ -2,9 +2,8 @@
 // The barrier of the engine's thread team (Engine::run with threads > 1): a thread that arrives
 // early spins briefly (a balanced step's threads meet within microseconds), then sleeps on the
 // futex instead of spinning on: with another CPU-bound process on the machine a spinning waiter
-// holds the core its partner needs (OpenMP's active barriers: 30-160x slower than one thread).
-// It counts the spins that ended in sleep, from which the team sees that it shares its cores
-// (Engine::run_team then runs solo for a while; docs/performance.md).
+// holds the core its partner needs (OpenMP's active barriers: 30-160x slower than one thread;
+// when the cores are shared the team runs solo instead: team_schedule.hpp).
 #include <atomic>
 #include <chrono>
 #include <climits>
@@ -22,9 +21,7 @@ class TeamBarrier {
 public:
   explicit TeamBarrier(int threads, double spin_us = 20) : n_(threads), spin_(std::chrono::duration<double, std::micro>(spin_us)) {}
 
-  // counted: a spin that ends in sleep adds to failed_spins() (false for waits that are long by
-  // design, e.g. beside a thread that runs a segment alone)
-  void wait(bool counted = true) {
+  void wait() {
     const unsigned gen = gen_.load(std::memory_order_acquire);
     if (count_.fetch_add(1, std::memory_order_acq_rel) == n_ - 1) {
       count_.store(0, std::memory_order_relaxed);
@@ -40,12 +37,10 @@ public:
 #endif
       if ((k & 15) == 15 && std::chrono::steady_clock::now() - t0 > spin_) break;
     }
-    if (counted) failed_.fetch_add(1, std::memory_order_relaxed);
     sleepers_.fetch_add(1, std::memory_order_seq_cst);
     while (gen_.load(std::memory_order_seq_cst) == gen) sleep_while(gen);
     sleepers_.fetch_sub(1, std::memory_order_seq_cst);
   }
-  long failed_spins() const { return failed_.load(std::memory_order_relaxed); }
 
 private:
   // futex on the generation word: sleeps only while it still equals gen (no lost wake-up)
@@ -65,7 +60,6 @@ private:
   alignas(64) std::atomic<int> count_{0};
   alignas(64) std::atomic<int> sleepers_{0};
   alignas(64) std::atomic<unsigned> gen_{0};
-  alignas(64) std::atomic<long> failed_{0};
   int n_;
   std::chrono::duration<double, std::micro> spin_;
 };
