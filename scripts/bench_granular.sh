@@ -7,7 +7,8 @@
 #      peak memory of the process;
 #   3. side by side with LAMMPS (Debian lammps, peer deck shared/peers/lammps), interleaved
 #      ours / LAMMPS x REPEAT, 1 thread / 1 rank and 2 threads / 2 ranks;
-#   4. under load: 1 and 2 threads while one other CPU-bound process runs (N = 4000 and 32000).
+#   4. under load: 1 and 2 threads while one other CPU-bound process runs (N = 4000 and 32000);
+#   and, first, the one-way latency of a cache line between cores 0 and 1 (scripts/core_to_core.cpp).
 # Every line is one run; repeated runs show the VM's spread. About 5 minutes.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -28,6 +29,9 @@ row() {  # label, then bench arguments: one line "label N threads kernel simd ns
 {
   echo "# granular bench, $(date -u +%F), $(git -C "$here" describe --always --dirty), $(nproc) cores: $(lscpu | grep 'Model name' | sed 's/.*: *//')"
   echo "# columns: what N threads kernel simd_target ns_per_particle_step max_rss_kB list_builds"
+  if [ "$(nproc)" -ge 2 ] && g++ -O2 -pthread "$here/scripts/core_to_core.cpp" -o "$tmp/c2c" 2>/dev/null; then
+    echo "# core-to-core one-way latency [ns]: $("$tmp/c2c") $("$tmp/c2c") $("$tmp/c2c")"
+  fi
   echo "## 1. force loops (N = 4000 sheared, 5000 steps, 1 thread)"
   for r in $(seq "$repeat"); do
     row kernel --from "$sheared" --I 0.03 --steps 5000 --kernel scalar

@@ -19,10 +19,13 @@ from generated_block import check_or_update
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 bench = os.path.join(here, "docs", "data", "granular_bench.txt")
 cost = os.path.join(here, "docs", "data", "cost_table.csv")
-rows, header = [], []
+rows, header, latency = [], [], []
 for line in open(bench):
     line = line.strip()
     if not line:
+        continue
+    if line.startswith("# core-to-core one-way latency"):
+        latency += [float(x) for x in line.split(":", 1)[1].split()]
         continue
     if line.startswith("#"):
         if line.startswith("# granular bench"):
@@ -74,6 +77,10 @@ if len(sizes) >= 2:
     a, b = sizes[-2], sizes[-1]
     p("")
     p(f"Memory per grain (from N = {a} to {b}): {(mem[b] - mem[a]) * 1024 / (b - a):.0f} bytes.")
+if latency:
+    p("")
+    p(f"A cache line between cores 0 and 1 (scripts/core_to_core.cpp, one way): {med(latency):.0f} ns [{rng(latency)}], "
+      f"{len(latency)} measurements.")
 g1, l1 = sel(what="granular", threads=1), sel(what="lammps", threads=1)
 g2, l2 = sel(what="granular", threads=2), sel(what="lammps", threads=2)
 verdicts = []
