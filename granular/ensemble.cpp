@@ -12,10 +12,12 @@ namespace fl::granular {
 
 std::vector<SizeRow> static_by_size(std::span<const StaticSample> runs, bool skip_ordered) {
   std::map<long, RunningStats> mu, phi;
+  std::map<long, double> res;
   for (const auto& r : runs) {
     if (skip_ordered && r.ordered) continue;
     mu[r.N].add(r.mu_stat);
     phi[r.N].add(r.phi_at_tau_max);
+    res[r.N] = std::max(res[r.N], r.resolution);
   }
   std::vector<SizeRow> out;
   for (auto& [n, rs] : mu) {
@@ -26,6 +28,7 @@ std::vector<SizeRow> static_by_size(std::span<const StaticSample> runs, bool ski
     row.std = rs.count() > 1 ? rs.stddev() : NAN;
     row.sem = row.std / std::sqrt(double(rs.count()));
     row.phi_mean = phi[n].mean();
+    row.resolution = res[n];
     out.push_back(row);
   }
   return out;
@@ -35,10 +38,15 @@ Eq13Fit fit_eq13(std::span<const SizeRow> rows) {
   Eq13Fit f;
   std::vector<double> Ns, ys, es;
   for (const auto& r : rows) {
-    if (!(r.samples > 1 && r.sem > 0)) continue;  // a size without a measured spread has no weight: left out
+    // a mean is known no better than the staircase resolves it: each sample is rounded to a step
+    // delta (uniform error, sd delta / sqrt 12), so the error of n samples' mean is at least
+    // delta / sqrt(12 n), even when they all fell on the same step (sem = 0)
+    const double floor = r.resolution / std::sqrt(12.0 * double(std::max<long>(r.samples, 1)));
+    const double e = std::max(r.sem, floor);
+    if (!(r.samples > 1 && e > 0)) continue;  // a size without a measured spread or resolution: left out
     Ns.push_back(double(r.N));
     ys.push_back(r.mean);
-    es.push_back(r.sem);
+    es.push_back(e);
   }
   f.sizes = Ns.size();
   if (Ns.size() < 2) return f;

@@ -16,6 +16,7 @@ struct StaticSample {
   long N = 0;
   double mu_stat = 0, phi_at_tau_max = 0;
   bool ordered = false;  // shear-ordered (a crystal, Appendix): left out with skip_ordered
+  double resolution = 0;  // the staircase's step delta tau / P: mu_stat is known to within it
 };
 struct SizeRow {
   long N = 0;
@@ -23,6 +24,7 @@ struct SizeRow {
   double mean = 0;
   double std = 0, sem = 0;  // NaN with a single sample
   double phi_mean = 0;
+  double resolution = 0;  // the largest staircase step among the samples
 };
 std::vector<SizeRow> static_by_size(std::span<const StaticSample> runs, bool skip_ordered);
 

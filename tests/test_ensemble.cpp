@@ -45,6 +45,26 @@ TEST_CASE("Eq. 13 fit recovers mu_inf and d from exact data, leaving out sizes w
   CHECK_FALSE(fit_eq13(rows).ok);  // one size with a spread is not a fit
 }
 
+TEST_CASE("Eq. 13: a size whose samples all fell on one staircase step weighs as delta tau / sqrt(12 n), not infinitely or not at all") {
+  std::vector<SizeRow> rows;
+  for (long N : {256L, 500L, 1372L, 4000L}) rows.push_back({N, 4, 0.091 + 2.87 / std::sqrt(double(N)), 0.01, 0.005, 0.64});
+  rows[3].std = 0;  // four samples on the same step: no measured spread
+  rows[3].sem = 0;
+  rows[3].mean += 0.004;  // and off the line by less than a step
+  CHECK(fit_eq13(rows).sizes == 3);  // without a resolution it cannot be weighed: left out
+  for (auto& r : rows) r.resolution = 0.005;
+  const Eq13Fit f = fit_eq13(rows);
+  REQUIRE(f.ok);
+  CHECK(f.sizes == 4);
+  // its error 0.005 / sqrt 48 = 0.0007 is 7x smaller than the others' (0.005): the curve goes
+  // through it (within 2 of its errors), where without it it would pass 0.004 below
+  const double e = 0.005 / std::sqrt(48.0), at4000 = f.mu_inf + f.d / std::sqrt(4000.0);
+  INFO("mu_inf " << f.mu_inf << ", d " << f.d << ", curve at N = 4000 " << at4000 << ", point " << rows[3].mean);
+  CHECK(std::abs(at4000 - rows[3].mean) < 2 * e);
+  CHECK(std::isfinite(f.mu_inf_err));
+  CHECK(f.mu_inf_err > 0);
+}
+
 TEST_CASE("sweep fits recover the paper's Eq. 8 and Eq. 11 parameters from exact points with I <= 0.01") {
   std::vector<ShearPoint> pts;
   for (double I : {1e-5, 3.2e-5, 1e-4, 3.2e-4, 1e-3, 3.2e-3, 1e-2, 0.1}) {

@@ -56,12 +56,19 @@ std::vector<Input> read_inputs(const std::vector<std::string>& names, int& skipp
     }
   };
   // one result, or an ensemble's list of them (`granular sweep --json`, several --from of `granular static`)
+  // the integer keys the groups are made of: a wrong type named here, not by the JSON library
+  auto keep = [&](const std::string& path, json j) {
+    for (const char* k : {"N", "seed"})
+      if (j.contains(k) && !j[k].is_number_integer())
+        throw std::runtime_error(path + ": '" + k + "' must be an integer (got " + j[k].dump().substr(0, 40) + ")");
+    out.push_back({path, std::move(j)});
+  };
   auto take = [&](const std::string& path, json j) {
-    if (is_result(j)) { out.push_back({path, std::move(j)}); return true; }
+    if (is_result(j)) { keep(path, std::move(j)); return true; }
     if (!j.is_object() || !j.contains("runs") || !j["runs"].is_array() || j["runs"].empty()) return false;
     for (std::size_t k = 0; k < j["runs"].size(); ++k)
       if (!is_result(j["runs"][k])) return false;
-    for (std::size_t k = 0; k < j["runs"].size(); ++k) out.push_back({path + "#" + std::to_string(k), j["runs"][k]});
+    for (std::size_t k = 0; k < j["runs"].size(); ++k) keep(path + "#" + std::to_string(k), j["runs"][k]);
     return true;
   };
   for (const auto& n : names) {
@@ -246,6 +253,7 @@ json static_groups(const std::vector<Input>& in, const FitArgs& a) {
       s.mu_stat = mu_stat_at(*r, a.fail_strain);
       s.phi_at_tau_max = num(r->j, "phi_at_tau_max");
       s.ordered = r->j.value("ordered", false);
+      s.resolution = std::isfinite(num(r->j, "tau_step")) ? num(r->j, "tau_step") : 0.0;
       ordered += s.ordered;
       samples.push_back(s);
     }

@@ -14,7 +14,7 @@ json mat_json(const Mat3& m) {
 
 json to_json(const SizeRow& r) {
   return {{"N", r.N}, {"samples", r.samples}, {"mu_stat_mean", r.mean}, {"mu_stat_std", number_or_null(r.std)},
-          {"mu_stat_sem", number_or_null(r.sem)}, {"phi_at_tau_max_mean", r.phi_mean}};
+          {"mu_stat_sem", number_or_null(r.sem)}, {"mu_stat_resolution", r.resolution}, {"phi_at_tau_max_mean", r.phi_mean}};
 }
 
 json to_json(const Eq13Fit& f) {

@@ -30,7 +30,7 @@ struct StaticArgs {
 json size_table(const std::vector<StaticResult>& res, bool skip_ordered, json& fit) {
   std::vector<StaticSample> runs;
   for (const auto& r : res)
-    runs.push_back({static_cast<long>(r.N), r.mu_stat, r.records.back().phi, r.ordered()});
+    runs.push_back({static_cast<long>(r.N), r.mu_stat, r.records.back().phi, r.ordered(), r.options.tau_step});
   const std::vector<SizeRow> rows = static_by_size(runs, skip_ordered);
   json t = json::array();
   for (const auto& row : rows) t.push_back(to_json(row));
