@@ -18,7 +18,7 @@ MANIFEST = os.path.join(HERE, "docs", "figures", "inputs.json")
 INPUTS = {
     "docs/data/paper_values.json": ["."],
     "docs/data/campaign_fits": ["D_*.json"],
-    "docs/data/campaign_table3": ["D_*.json", "D_*.series.csv"],
+    "docs/data/campaign_table3": ["D_*.json", "D_*.series.csv", "ck_D_*_I3.2e-05.cfg.samples"],
     "docs/data/cell": ["D_*.json"],
     "docs/data/static_creep": ["S_*.json", "S_*.csv"],
     "docs/data/sweep": ["sweep_*.json", "profiles_I*.csv"],

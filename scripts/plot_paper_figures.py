@@ -4,7 +4,8 @@
 Usage: plot_paper_figures.py [--sweep-dir DIR] [--static-dir DIR] [--out-dir DIR] [--granular PATH]
 
 From the current protocol (inertial sigma_22 law, creep shear law), merged by `granular fit`:
-    Fig. 1       |sigma12| and sigma22 against strain at I = 3.2e-5, N = 4000, kappa1: the campaign's time
+    Fig. 1       |sigma12| and sigma22 against strain at I = 3.2e-5, N = 4000, kappa1 (a checkpoint's samples
+                 while the run is in progress): the campaign's time
                  series (docs/data/campaign_table3/D_N4000_k39000_s*_I3.2e-05.series.csv) once a run finished
     Figs. 5, 7   mu*(I), Phi(I): docs/data/campaign_fits (kappa2), campaign_table3 (kappa1, N = 4000), cell
                  (N = 1372, both kappa), with our Eq. 8 / 11 fits where a group has enough points, the
@@ -147,13 +148,39 @@ def profiles(sweep_dir, out_dir):
     save(fig, out_dir, "fig04_profile_windows.png")
 
 
+def checkpoint_series(path):
+    """strain, s22, s12 of a procedure-D checkpoint's samples (FILE.cfg.samples: hex floats, the
+    fields of granular/procedure_d.hpp's Sample in order), and the strain the run was sheared to."""
+    fields = ["strain", "t", "s11", "s22", "s33", "s12"]
+    c = {k: [] for k in fields}
+    with open(path) as f:
+        for line in f:
+            if line.startswith("#") or line.startswith("start_step") or line.startswith("inertial_number") or not line.strip():
+                continue
+            v = line.split()
+            for k, x in zip(fields, v):
+                c[k].append(float.fromhex(x))
+    return {"strain": c["strain"], "sigma22": c["s22"], "sigma12": c["s12"]}
+
+
 def transient_series(out_dir):
-    """Fig. 1: |sigma12| (left) and sigma22 (right) against the strain of one slow N = 4000 kappa1 run."""
-    files = sorted(glob.glob(os.path.join(HERE, "docs", "data", "campaign_table3", "D_N4000_k39000_s*_I3.2e-05.series.csv")))
-    if not files:
-        skipped.append("fig01 (no finished I = 3.2e-5, N = 4000 run with its series yet)")
-        return
-    c = read_columns(files[0])
+    """Fig. 1: |sigma12| (left) and sigma22 (right) against the strain of one slow N = 4000 kappa1 run;
+    while no such run has finished, from the samples of the furthest-sheared checkpoint (in progress)."""
+    folder = os.path.join(HERE, "docs", "data", "campaign_table3")
+    files = sorted(glob.glob(os.path.join(folder, "D_N4000_k39000_s*_I3.2e-05.series.csv")))
+    if files:
+        c, what = read_columns(files[0]), os.path.basename(files[0])
+    else:
+        cks = sorted(glob.glob(os.path.join(folder, "ck_D_N4000_k39000_s*_I3.2e-05.cfg.samples")))
+        if not cks:
+            skipped.append("fig01 (no I = 3.2e-5, N = 4000 run with its series, nor a checkpoint of one, yet)")
+            return
+        runs = [(checkpoint_series(f), f) for f in cks]
+        c, f = max(runs, key=lambda r: r[0]["strain"][-1] if r[0]["strain"] else 0)
+        if not c["strain"]:
+            skipped.append("fig01 (the checkpoints hold no samples yet)")
+            return
+        what = "run in progress: %s, strain 0-%.2f" % (os.path.basename(f), c["strain"][-1])
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     ax.plot(c["strain"], [abs(x) for x in c["sigma12"]], "k-", lw=0.6)
     ax.set_xlabel("strain gamma")
@@ -161,7 +188,7 @@ def transient_series(out_dir):
     ax2 = ax.twinx()
     ax2.plot(c["strain"], c["sigma22"], "r-", lw=0.6)
     ax2.set_ylabel("sigma22 / P", color="r")
-    ax.set_title("I = 3.2e-5, kappa1, zeta = 0.98, N = 4000 (%s)" % os.path.basename(files[0]), fontsize=8)
+    ax.set_title("I = 3.2e-5, kappa1, zeta = 0.98, N = 4000\n(%s)" % what, fontsize=8)
     save(fig, out_dir, "fig01_stress_vs_strain.png")
 
 
