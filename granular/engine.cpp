@@ -426,11 +426,12 @@ void Engine::set_stress(const double* k6) {
 }
 
 // ---------------------------------------------------------------- the step on a thread team
-// threads > 1: one parallel region for the whole run, the same stages as step(), each thread on
-// its grain range [part_t, part_t+1) (equal pair counts, fixed between list builds), the serial
-// parts on thread 0, four barriers per step (TeamBarrier: brief spin, then sleep). Forces on
-// another thread's grains go through its foreign list, applied by the owner in thread order, so a
-// run is deterministic for a given thread count.
+// threads > 1: one parallel region for the whole run, the same stages as step() on every thread:
+// drift and kick on equal grain counts, the pair loop on equal pair counts [part_t, part_t+1)
+// (fixed between list builds), the list built in parts; the cell law and the sums on thread 0;
+// five barriers a step (TeamBarrier: brief spin, then sleep). Forces on another thread's grains
+// go through its foreign list, applied in thread order, so a run is deterministic for a given
+// thread count, and the same whether the team runs together or solo (team_schedule.hpp).
 void Engine::run(long nsteps) {
   const int nt = model_.options.threads;
 #ifdef _OPENMP
