@@ -120,10 +120,21 @@ def d_top1(here):
     return out
 
 
+def mean_error(row):
+    """The error of a size's mean mu_stat as Eq. 13 weighs it (granular/ensemble.cpp fit_eq13):
+    max(sem, delta tau / sqrt(12 n)) — samples that all fell on one staircase step still have the
+    staircase's resolution; None for a single sample."""
+    sem, n = row["mu_stat_sem"], row["samples"]
+    if sem is None or n < 2:
+        return None
+    return max(sem, row.get("mu_stat_resolution", 0.0) / math.sqrt(12.0 * n))
+
+
 def fit_at_fail_strain(g, d, gf):
     """`granular fit` of the runs in DIR at fail strain gf (N >= 500 for Eq. 13): the default runs where they
     reach (gf <= their 0.5) and the fail2 runs for the sizes the default runs lack (exact replays at gf <= 2),
-    one protocol; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9)."""
+    one protocol; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9). Each size's
+    mu_stat_sem is the error Eq. 13 weighs it with (mean_error)."""
     default = glob.glob(os.path.join(d, "S_N*.json"))
     fail2 = glob.glob(os.path.join(d, "S_fail2N*.json"))
     size_of = lambda f: int(re.search(r"N(\d+)_k", os.path.basename(f)).group(1))
@@ -138,6 +149,8 @@ def fit_at_fail_strain(g, d, gf):
     grps = json.loads(r.stdout)["static"]
     if len(grps) != 1:
         sys.exit(f"fail strain {gf}: the runs form {len(grps)} protocols, not one")
+    for row in grps[0]["by_N"]:
+        row["mu_stat_sem"] = mean_error(row)  # the error Eq. 13 weighed it with
     return grps[0]
 
 
