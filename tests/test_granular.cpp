@@ -394,11 +394,17 @@ TEST_CASE("bond order: a perfect fcc crystal is all fcc-like, the random close p
   CHECK(rcp.fcc_fraction + rcp.hcp_fraction < 0.3);
 }
 
-TEST_CASE("two OpenMP threads compute the same forces and stress as one") {
+// The N = 256 packing with random velocities (sd 0.05): a state where every force term is active.
+static Configuration agitated_packing(unsigned seed) {
   Configuration c = snapshot(packing256(), 3);
-  std::mt19937_64 rng(8);
+  std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0.0, 0.05);
   for (auto& u : c.u) u = {g(rng), g(rng), g(rng)};
+  return c;
+}
+
+TEST_CASE("two OpenMP threads compute the same forces and stress as one") {
+  const Configuration c = agitated_packing(8);
   CellControl ctl;
   ctl.shear_rate = 0.05;
   ctl.stress_axis[1] = true;
@@ -420,10 +426,7 @@ TEST_CASE("two OpenMP threads compute the same forces and stress as one") {
 }
 
 TEST_CASE("a two-thread run gives the same bits whether its threads run together or thread 0 plays both (shared cores)") {
-  Configuration c = snapshot(packing256(), 3);
-  std::mt19937_64 rng(9);
-  std::normal_distribution<double> g(0.0, 0.05);
-  for (auto& u : c.u) u = {g(rng), g(rng), g(rng)};
+  const Configuration c = agitated_packing(9);
   CellControl ctl;
   ctl.shear_rate = 0.5;  // list builds within the run
   ctl.stress_axis[1] = true;
