@@ -84,12 +84,14 @@ SeriesStats series_stats(const std::vector<double>& x) {
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Engine& e, unsigned long long seed,
-                      const std::vector<Sample>& samples, long start_step, double I) {
+                      const std::vector<Sample>& samples, long start_step, double I, double wall_s) {
   write_configuration(path, snapshot(e, seed));
   std::ostringstream o;
   char b[40];
   std::snprintf(b, sizeof b, "%a", I);
   o << "# frictionless shear samples v1\nstart_step " << start_step << "\ninertial_number " << b << "\n";
+  std::snprintf(b, sizeof b, "%a", wall_s);
+  o << "wall_seconds " << b << "\n";
   for (const auto& s : samples) {
     for (auto field : kSampleFields) {
       std::snprintf(b, sizeof b, "%a", s.*field);
@@ -100,7 +102,7 @@ void write_checkpoint(const std::string& path, const Engine& e, unsigned long lo
   write_file_atomic(path + ".samples", o.str());
 }
 
-std::vector<Sample> read_samples(const std::string& path, long& start_step, double* I) {
+std::vector<Sample> read_samples(const std::string& path, long& start_step, double* I, double* wall_s) {
   std::ifstream f(path + ".samples");
   if (!f) throw std::runtime_error("cannot read '" + path + ".samples' (the checkpoint's samples)");
   std::string line, key;
@@ -110,8 +112,15 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   if (!f || key != "start_step" || start_step < 0) throw std::runtime_error(path + ".samples: missing or bad start_step");
   std::vector<Sample> out;
   if (I) *I = NAN;
+  if (wall_s) *wall_s = 0;
   while (std::getline(f, line)) {
     if (line.empty()) continue;
+    if (line.rfind("wall_seconds ", 0) == 0) {  // the run's wall time so far (absent in older files)
+      const double v = std::strtod(line.c_str() + 13, nullptr);
+      if (!(v >= 0) || !std::isfinite(v)) throw std::runtime_error(path + ".samples: bad wall_seconds");
+      if (wall_s) *wall_s = v;
+      continue;
+    }
     if (line.rfind("inertial_number ", 0) == 0) {  // the I the run was sheared at (absent in older files)
       const double v = std::strtod(line.c_str() + 16, nullptr);
       if (!(v > 0) || !std::isfinite(v)) throw std::runtime_error(path + ".samples: bad inertial_number");
@@ -134,7 +143,7 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
 }
 
 ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed, std::vector<Sample> samples,
-                        long start_step, const std::function<void(const ShearProgress&)>& progress) {
+                        long start_step, const std::function<void(const ShearProgress&)>& progress, double wall_before) {
   // the paper's range is I = 1e-5 ... 0.56; beyond 1 the grains no longer form a dense flow
   if (!(o.I > 0) || !(o.I <= 1)) throw std::invalid_argument("--I must be in (0, 1] (the paper: 1e-5 ... 0.56)");
   if (!(o.strain > 0) || !std::isfinite(o.strain)) throw std::invalid_argument("--strain must be > 0");
@@ -147,6 +156,9 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   if (o.profile_slices < 0 || o.profile_slices > 100000) throw std::invalid_argument("--profiles must be in [0, 1e5]");
   if (o.force_bins < 0 || o.force_bins > 100000) throw std::invalid_argument("--force-distribution must be in [0, 1e5]");
   auto t0 = std::chrono::steady_clock::now();
+  // the run's cost over every invocation: earlier ones (from the checkpoint) plus this one
+  if (!(wall_before >= 0) || !std::isfinite(wall_before)) wall_before = 0;
+  auto wall_so_far = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   CellControl c = e.control();
   for (int a = 0; a < 3; ++a) { c.stress_axis[a] = false; c.rate_axis[a] = 0; c.target_axis[a] = 1.0; }
   c.stress_axis[1] = !o.fixed_volume;  // sigma_22 = P through L2
@@ -203,7 +215,7 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   std::vector<StepObserver> obs{{every, true, sample}};
   if (ck_every > 0 && !o.checkpoint.empty())
     obs.push_back({ck_every, false, [&](long step) {
-                     if (step - step0 < total) write_checkpoint(o.checkpoint, e, seed, samples, step0, o.I);
+                     if (step - step0 < total) write_checkpoint(o.checkpoint, e, seed, samples, step0, o.I, wall_so_far());
                    }});
   StepRules rules;
   rules.origin = step0;
@@ -226,14 +238,14 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
       std::snprintf(b, sizeof b, "procedure D stopped at strain %.4g of %.4g; ", (e.steps() - step0) * o.I * dt, o.strain);
       if (o.checkpoint.empty())
         throw Interrupted(interrupt_signal(), b + std::string("no checkpoint was asked for, so this run is lost (granular shear --checkpoint FILE keeps one)"));
-      write_checkpoint(o.checkpoint, e, seed, samples, step0, o.I);  // the state between two steps: exact
+      write_checkpoint(o.checkpoint, e, seed, samples, step0, o.I, wall_so_far());  // the state between two steps: exact
       throw Interrupted(interrupt_signal(), b + ("checkpoint '" + o.checkpoint + "' written: continue with --resume " +
                                                  o.checkpoint + " and the same --I, --strain and --sample-strain"));
     }
   } else if ((e.steps() - step0) % every == 0) {
     sample(e.steps());  // a checkpoint of a finished run: its last sample, if not taken yet
   }
-  if (!o.checkpoint.empty()) write_checkpoint(o.checkpoint, e, seed, samples, step0, o.I);
+  if (!o.checkpoint.empty()) write_checkpoint(o.checkpoint, e, seed, samples, step0, o.I, wall_so_far());
   // ---- steady state and averages
   std::vector<double> mu, phi, z, de;
   for (const auto& q : samples) {
@@ -308,7 +320,7 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   r.steps_per_sample = every;
   r.steps = e.steps() - step0;
   r.threads = e.options().threads;
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.wall_s = wall_so_far();
   r.samples = std::move(samples);
   r.profiles = std::move(profiles);
   return r;

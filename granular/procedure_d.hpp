@@ -86,12 +86,13 @@ struct ShearResult {
 // interrupted run (resume). progress: called about every 2 s.
 ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed,
                         std::vector<Sample> start_samples = {}, long start_step = -1,
-                        const std::function<void(const ShearProgress&)>& progress = {});
+                        const std::function<void(const ShearProgress&)>& progress = {}, double wall_before = 0);
 
-// Checkpoint: configuration file + "<file>.samples" (hex floats, with the step the shear began and
-// its inertial number; I, when given, receives the latter, NaN for files that lack it).
+// Checkpoint: configuration file + "<file>.samples" (hex floats, with the step the shear began, its
+// inertial number and the wall seconds the run has taken so far over all its invocations; I and
+// wall_s, when given, receive the latter two: NaN / 0 for files that lack them).
 void write_checkpoint(const std::string& path, const Engine& e, unsigned long long seed,
-                      const std::vector<Sample>& samples, long start_step, double I);
-std::vector<Sample> read_samples(const std::string& path, long& start_step, double* I = nullptr);
+                      const std::vector<Sample>& samples, long start_step, double I, double wall_s);
+std::vector<Sample> read_samples(const std::string& path, long& start_step, double* I = nullptr, double* wall_s = nullptr);
 
 }  // namespace fl::granular

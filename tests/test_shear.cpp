@@ -69,9 +69,12 @@ TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one"
   procedure_d(*b, o1, 5);
   Configuration c = read_configuration(ck);
   long start = -1;
-  auto prev = read_samples(ck, start);
+  double wall1 = -1;
+  auto prev = read_samples(ck, start, nullptr, &wall1);
+  CHECK(wall1 > 0);  // the first part's wall time, kept in the checkpoint
   auto cb = engine_of(c);
-  ShearResult B = procedure_d(*cb, o, 5, prev, start);
+  ShearResult B = procedure_d(*cb, o, 5, prev, start, {}, wall1);
+  CHECK(B.wall_s > wall1);  // the resumed run's cost counts both parts
   CHECK(A.samples.size() == B.samples.size());
   CHECK(A.mu.mean == B.mu.mean);
   CHECK(A.phi.mean == B.phi.mean);

@@ -45,9 +45,10 @@ int run_shear(ShearArgs& a) {
   auto e = continue_engine(c, a.dt, static_cast<int>(a.threads));
   std::vector<Sample> prev;
   long start_step = -1;
+  double wall_before = 0;
   if (!a.resume.empty()) {
     double ck_I = NAN;
-    prev = read_samples(a.resume, start_step, &ck_I);
+    prev = read_samples(a.resume, start_step, &ck_I, &wall_before);
     if (std::isfinite(ck_I) && ck_I != a.so.I)
       throw std::invalid_argument("--I " + std::to_string(a.so.I) + " differs from the checkpoint's I = " +
                                   std::to_string(ck_I) + " (resume with the run's own --I)");
@@ -55,7 +56,7 @@ int run_shear(ShearArgs& a) {
   }
   const auto print = progress_printer();
   const ShearResult r = procedure_d(*e, a.so, c.seed, prev, start_step,
-                                    [&](const ShearProgress& p) { print(progress_line(p)); });
+                                    [&](const ShearProgress& p) { print(progress_line(p)); }, wall_before);
   if (!a.out.empty()) write_configuration(a.out, snapshot(*e, c.seed));
   if (!a.series.empty()) write_shear_series(a.series, r);
   if (!a.profile_series.empty()) write_profile_series(a.profile_series, r);

@@ -20,15 +20,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fl::fuzz::input_file(data + 1, size - 1, std::string("ck.cfg") + (is_static ? ".static" : ".samples"));
   if (!is_static) {
     long start_step = -1;
-    double I = 0;
+    double I = 0, wall = -1;
     std::vector<Sample> samples;
     try {
-      samples = read_samples(base, start_step, &I);
+      samples = read_samples(base, start_step, &I, &wall);
     } catch (const std::exception&) {
       return 0;
     }
     FUZZ_REQUIRE(start_step >= 0);
     FUZZ_REQUIRE(std::isnan(I) || (I > 0 && std::isfinite(I)));
+    FUZZ_REQUIRE(wall >= 0 && std::isfinite(wall));
     for (const auto& s : samples) FUZZ_REQUIRE(std::isfinite(s.t) && std::isfinite(s.phi) && std::isfinite(s.s12));
     return 0;
   }
