@@ -112,7 +112,7 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   if (!f || key != "start_step" || start_step < 0) throw std::runtime_error(path + ".samples: missing or bad start_step");
   std::vector<Sample> out;
   if (I) *I = NAN;
-  if (wall_s) *wall_s = 0;
+  if (wall_s) *wall_s = NAN;
   while (std::getline(f, line)) {
     if (line.empty()) continue;
     if (line.rfind("wall_seconds ", 0) == 0) {  // the run's wall time so far (absent in older files)
@@ -156,8 +156,10 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   if (o.profile_slices < 0 || o.profile_slices > 100000) throw std::invalid_argument("--profiles must be in [0, 1e5]");
   if (o.force_bins < 0 || o.force_bins > 100000) throw std::invalid_argument("--force-distribution must be in [0, 1e5]");
   auto t0 = std::chrono::steady_clock::now();
-  // the run's cost over every invocation: earlier ones (from the checkpoint) plus this one
-  if (!(wall_before >= 0) || !std::isfinite(wall_before)) wall_before = 0;
+  // the run's cost over every invocation: earlier ones (from the checkpoint) plus this one; NaN:
+  // a checkpoint that did not keep it (the result then says wall_s_whole_run = false)
+  const bool wall_known = wall_before >= 0 && std::isfinite(wall_before);
+  if (!wall_known) wall_before = 0;
   auto wall_so_far = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   CellControl c = e.control();
   for (int a = 0; a < 3; ++a) { c.stress_axis[a] = false; c.rate_axis[a] = 0; c.target_axis[a] = 1.0; }
@@ -321,6 +323,7 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   r.steps = e.steps() - step0;
   r.threads = e.options().threads;
   r.wall_s = wall_so_far();
+  r.wall_s_whole_run = wall_known;
   r.samples = std::move(samples);
   r.profiles = std::move(profiles);
   return r;

@@ -63,6 +63,7 @@ struct ShearResult {
   unsigned long long seed = 0;
   ShearOptions options;
   double dt = 0, wall_s = 0, skin = 0;
+  bool wall_s_whole_run = true;  // false: resumed from a checkpoint without its wall time (wall_s is this invocation's)
   long steps = 0, steps_per_sample = 0;
   int threads = 1;
   // the steady state (after strain_transient)
@@ -90,7 +91,7 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
 
 // Checkpoint: configuration file + "<file>.samples" (hex floats, with the step the shear began, its
 // inertial number and the wall seconds the run has taken so far over all its invocations; I and
-// wall_s, when given, receive the latter two: NaN / 0 for files that lack them).
+// wall_s, when given, receive the latter two: NaN for files that lack them).
 void write_checkpoint(const std::string& path, const Engine& e, unsigned long long seed,
                       const std::vector<Sample>& samples, long start_step, double I, double wall_s);
 std::vector<Sample> read_samples(const std::string& path, long& start_step, double* I = nullptr, double* wall_s = nullptr);

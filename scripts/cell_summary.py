@@ -23,6 +23,12 @@ import sys
 
 from generated_block import check_or_update
 
+
+def whole_run(j):
+    """Whether a result's wall_s is its whole run's (not only the last invocation of a run resumed from a
+    checkpoint that did not keep the earlier time)."""
+    return j.get("wall_s_whole_run", "--resume" not in j.get("provenance", {}).get("command", ""))
+
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 d = args[0] if args else os.path.join(here, "docs", "data", "cell")
@@ -196,7 +202,8 @@ for I in (1e-3, 0.1, 0.32):
         p(f"- I = {I:g}: mu* varies by {100 * var:.1f} % over zeta = 0.05 ... 0.98 (largest single error {100 * err / lo:.1f} %),"
           f" Phi by {100 * pvar:.2f} % -> {v}")
 p("")
-p("Cost of each run (wall s, one core): " + ", ".join(f"{r['_kappa']}/s{r['_seed']}/I{r['_I']:g}{('/' + r['_tag']) if r['_tag'] else ''}: {r['wall_s']:.0f}" for r in runs))
+p("Cost of each run (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
+    f"{r['_kappa']}/s{r['_seed']}/I{r['_I']:g}{('/' + r['_tag']) if r['_tag'] else ''}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f}" for r in runs))
 text = "\n".join(out)
 doc = os.path.join(here, "docs", "validation.md")
 if check_or_update(doc, "cell_summary.py", text.split("\n", 1)[1].strip() + "\n", sys.argv, "docs/data/cell",

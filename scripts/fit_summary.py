@@ -35,6 +35,14 @@ DATASETS = [  # (folder, N, kappa)
 I_MAX = 0.01
 
 
+def wall_text(j):
+    """A run's wall time: the whole run's, or '>= X s' where it was resumed from a checkpoint that did
+    not keep the earlier invocations' time (wall_s_whole_run false, or absent in a resumed run's JSON)."""
+    resumed = "--resume" in j.get("provenance", {}).get("command", "")
+    whole = j.get("wall_s_whole_run", not resumed)
+    return f"{j['wall_s']:.0f} s" if whole else f">= {j['wall_s']:.0f} s (resumed; the last invocation's)"
+
+
 def paper_row(table, kappa):
     return next(r for r in table["rows"] if abs(r["kappa"] - kappa) < 1)
 
@@ -90,7 +98,7 @@ def main(argv):
         cost = []
         for q in grp["points"]:
             js = [json.load(open(f)) for f in q["files"]]
-            cost.append(f"I = {q['I']:g}: " + ", ".join(f"{j['wall_s']:.0f} s / {j['steps'] * j['N'] / 1e9:.3g}e9 particle-steps"
+            cost.append(f"I = {q['I']:g}: " + ", ".join(f"{wall_text(j)} / {j['steps'] * j['N'] / 1e9:.3g}e9 particle-steps"
                                                       f" ({j.get('threads', 1)} thread{'s' if j.get('threads', 1) > 1 else ''})" for j in js))
         out.append("")
         out.append("Cost per pack (wall time as run, beside other jobs on this 2-core machine): " + "; ".join(cost) + ".")

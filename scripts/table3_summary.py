@@ -21,6 +21,12 @@ import sys
 
 from generated_block import check_or_update
 
+
+def whole_run(j):
+    """Whether a result's wall_s is its whole run's (not only the last invocation of a run resumed from a
+    checkpoint that did not keep the earlier time)."""
+    return j.get("wall_s_whole_run", "--resume" not in j.get("provenance", {}).get("command", ""))
+
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
 d = args[0] if args else os.path.join(here, "docs", "data", "campaign_table3")
@@ -107,7 +113,8 @@ if verdicts:
 else:
     out.append("Verdicts: no run of the campaign has finished yet.")
 out.append("")
-out.append("Cost (wall s, one core): " + ", ".join(f"I {r['_I']:g}/s{r['_seed']}: {r['wall_s']:.0f}" for r in runs))
+out.append("Cost (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
+    f"I {r['_I']:g}/s{r['_seed']}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f}" for r in runs))
 text = "\n".join(out) + "\n"
 doc = os.path.join(here, "docs", "validation.md")
 if not check_or_update(doc, "table3_summary.py", text, sys.argv, os.path.relpath(d, here), "scripts/table3_summary.py"):

@@ -75,6 +75,7 @@ TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one"
   auto cb = engine_of(c);
   ShearResult B = procedure_d(*cb, o, 5, prev, start, {}, wall1);
   CHECK(B.wall_s > wall1);  // the resumed run's cost counts both parts
+  CHECK(B.wall_s_whole_run);
   CHECK(A.samples.size() == B.samples.size());
   CHECK(A.mu.mean == B.mu.mean);
   CHECK(A.phi.mean == B.phi.mean);

@@ -106,6 +106,7 @@ json to_json(const ShearResult& r) {
   j["steps"] = r.steps;
   j["threads"] = r.threads;
   j["wall_s"] = r.wall_s;
+  j["wall_s_whole_run"] = r.wall_s_whole_run;
   return j;
 }
 

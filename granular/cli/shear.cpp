@@ -45,7 +45,7 @@ int run_shear(ShearArgs& a) {
   auto e = continue_engine(c, a.dt, static_cast<int>(a.threads));
   std::vector<Sample> prev;
   long start_step = -1;
-  double wall_before = 0;
+  double wall_before = 0;  // NaN after read_samples: a checkpoint of an earlier version, without it
   if (!a.resume.empty()) {
     double ck_I = NAN;
     prev = read_samples(a.resume, start_step, &ck_I, &wall_before);

@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     FUZZ_REQUIRE(start_step >= 0);
     FUZZ_REQUIRE(std::isnan(I) || (I > 0 && std::isfinite(I)));
-    FUZZ_REQUIRE(wall >= 0 && std::isfinite(wall));
+    FUZZ_REQUIRE(std::isnan(wall) || (wall >= 0 && std::isfinite(wall)));
     for (const auto& s : samples) FUZZ_REQUIRE(std::isfinite(s.t) && std::isfinite(s.phi) && std::isfinite(s.s12));
     return 0;
   }
