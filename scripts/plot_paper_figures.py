@@ -155,7 +155,7 @@ def checkpoint_series(path):
     c = {k: [] for k in fields}
     with open(path) as f:
         for line in f:
-            if line.startswith("#") or line.startswith("start_step") or line.startswith("inertial_number") or not line.strip():
+            if not line.strip() or line.startswith("#") or line[0].isalpha():  # header and key lines (start_step, ...)
                 continue
             v = line.split()
             for k, x in zip(fields, v):
