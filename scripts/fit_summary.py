@@ -23,7 +23,7 @@ import os
 import subprocess
 import sys
 
-from generated_block import granular_path, publish
+from generated_block import granular_path, publish, whole_run
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 DATASETS = [  # (folder, N, kappa)
@@ -38,9 +38,7 @@ I_MAX = 0.01
 def wall_text(j):
     """A run's wall time: the whole run's, or '>= X s' where it was resumed from a checkpoint that did
     not keep the earlier invocations' time (wall_s_whole_run false, or absent in a resumed run's JSON)."""
-    resumed = "--resume" in j.get("provenance", {}).get("command", "")
-    whole = j.get("wall_s_whole_run", not resumed)
-    return f"{j['wall_s']:.0f} s" if whole else f">= {j['wall_s']:.0f} s (resumed; the last invocation's)"
+    return f"{j['wall_s']:.0f} s" if whole_run(j) else f">= {j['wall_s']:.0f} s (resumed; the last invocation's)"
 
 
 def paper_row(table, kappa):

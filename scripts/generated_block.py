@@ -43,3 +43,9 @@ def granular_path(argv):
         return argv[argv.index("--granular") + 1]
     here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     return os.environ.get("FRICTIONLESS_GRANULAR", os.path.join(here, "build", "granular", "granular"))
+
+
+def whole_run(j):
+    """Whether a result's wall_s is its whole run's (not only the last invocation of a run resumed from a
+    checkpoint that did not keep the earlier time)."""
+    return j.get("wall_s_whole_run", "--resume" not in j.get("provenance", {}).get("command", ""))

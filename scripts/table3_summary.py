@@ -19,13 +19,7 @@ import os
 import re
 import sys
 
-from generated_block import check_or_update
-
-
-def whole_run(j):
-    """Whether a result's wall_s is its whole run's (not only the last invocation of a run resumed from a
-    checkpoint that did not keep the earlier time)."""
-    return j.get("wall_s_whole_run", "--resume" not in j.get("provenance", {}).get("command", ""))
+from generated_block import check_or_update, whole_run
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
