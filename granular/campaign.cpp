@@ -1,6 +1,7 @@
 #include "campaign.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -46,6 +47,7 @@ std::string CampaignRun::name() const {
   if (procedure == 'O') return pack();
   std::string n = std::string(1, procedure) + pack().substr(1);
   if (procedure == 'D') n += "_I" + num(I);
+  if (!tag.empty()) n += "_" + tag;
   return n;
 }
 
@@ -96,12 +98,20 @@ Campaign read_campaign(const std::string& path) {
           else if (k == "series") {
             if (!x.is_boolean()) throw std::invalid_argument(where + ": series must be true or false");
             base.series = x.as_boolean();
+          } else if (k == "tag") {
+            if (!x.is_string()) throw std::invalid_argument(where + ": tag must be a string");
+            base.tag = x.as_string();
+            const bool ok = !base.tag.empty() && std::all_of(base.tag.begin(), base.tag.end(), [](unsigned char ch) {
+              return std::isalnum(ch) || ch == '.' || ch == '-' || ch == '+' || ch == '_';
+            });
+            if (!ok) throw std::invalid_argument(where + ": tag '" + base.tag + "' must be letters, digits and . - + _ (it becomes part of file names)");
           } else if (k == "options") {
             if (!x.is_array()) throw std::invalid_argument(where + ": options must be a list of strings");
             for (const auto& o : x.as_array()) base.options.push_back(o.as_string());
           } else throw std::invalid_argument(where + ": unknown key '" + k + "'");
         }
         if (!has_proc) throw std::invalid_argument(where + ": needs 'procedure'");
+        if (base.procedure == 'O' && !base.tag.empty()) throw std::invalid_argument(where + ": 'tag' belongs to procedures D and S (a pack has no variants)");
         if (!has_N || base.N < 2) throw std::invalid_argument(where + ": needs 'N' >= 2");
         if (!(base.kappa > 0) || !(base.zeta >= 0)) throw std::invalid_argument(where + ": kappa must be > 0, zeta >= 0");
         if (base.procedure == 'D') {
@@ -131,7 +141,7 @@ Campaign read_campaign(const std::string& path) {
   if (c.threads < 1) throw std::invalid_argument(path + ": campaign.threads must be >= 1");
   std::set<std::string> names;
   for (const auto& r : c.runs)
-    if (!names.insert(r.name()).second) throw std::invalid_argument(path + ": run " + r.name() + " is listed twice");
+    if (!names.insert(r.name()).second) throw std::invalid_argument(path + ": run " + r.name() + " is listed twice (a variant with other options needs its own 'tag')");
   return c;
 }
 

@@ -6,7 +6,7 @@
 //   [campaign]  out = "DIR"  jobs = 2  threads = 1
 //   [[run]]     procedure = "D"  N = 4000  kappa = 3.9e4  zeta = 0.98  seeds = [1, 2]
 //               I = [3.2e-5, 3.2e-4]  strain = 4  checkpoint_every = 0.05  series = true
-//               options = ["--cell-mass", "0.01"]
+//               options = ["--cell-mass", "0.1"]  tag = "m0.1"   (a variant: "_m0.1" ends its name)
 //   [[run]]     procedure = "S"  N = 1372  kappa = 8.4e3  seeds = [1, 2, 3]  fail_strain = 0.5
 //   [[run]]     procedure = "O"  N = 4000  kappa = 3.9e4  seeds = [1]
 // Every D and S run shears its seed's procedure-O pack, prepared once (DIR/O_<pack>.cfg).
@@ -27,8 +27,9 @@ struct CampaignRun {
   double fail_strain = 0.5;      // S
   bool series = false;           // D: also write the time series (OUT/<run>.series.csv, ~0.25 MB per unit strain)
   std::vector<std::string> options;  // passed on as they are
+  std::string tag;               // D, S: appended to the name ("_tag"), so variants of one run (other options) coexist
   std::string pack() const;  // "O_N4000_k3.9e4_s1" (zeta when not 0.98)
-  std::string name() const;  // "D_N4000_k3.9e4_s1_I3.2e-05", "S_N1372_k8.4e3_s2", or pack()
+  std::string name() const;  // "D_N4000_k3.9e4_s1_I3.2e-05[_tag]", "S_N1372_k8.4e3_s2[_tag]", or pack()
 };
 
 struct Campaign {

@@ -18,6 +18,7 @@ ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 GENERATORS = [  # (script, its arguments); each takes --check / --update
     ("scripts/procedure_o_summary.py", []),
     ("scripts/cell_summary.py", ["docs/data/cell"]),
+    ("scripts/control_summary.py", []),
     ("scripts/static_calibration.py", ["docs/data/static_creep"]),
     ("scripts/table3_summary.py", []),
     ("scripts/fit_summary.py", []),  # runs `granular fit` (FRICTIONLESS_GRANULAR, default build/granular/granular)

@@ -151,6 +151,8 @@ set_tests_properties("granular cli: a sigma_22 control failure is an error" PROP
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME "docs: the sigma_22-law verdicts in validation.md are up to date with docs/data/cell"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/cell_summary.py ${CMAKE_SOURCE_DIR}/docs/data/cell --check)
+add_test(NAME "docs: the control-parameter verdicts of the slow regime in validation.md are up to date with docs/data/campaign_control"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/control_summary.py --check)
 add_test(NAME "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/static_calibration.py ${CMAKE_SOURCE_DIR}/docs/data/static_creep --granular $<TARGET_FILE:granular> --check)
 add_test(NAME "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
@@ -162,6 +164,7 @@ add_test(NAME "docs: the procedure-O verdicts in validation.md are up to date wi
 add_test(NAME "docs: the Eq. 8 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/fit_summary.py --granular $<TARGET_FILE:granular> --check)
 set_tests_properties("docs: the sigma_22-law verdicts in validation.md are up to date with docs/data/cell"
+                     "docs: the control-parameter verdicts of the slow regime in validation.md are up to date with docs/data/campaign_control"
                      "docs: the procedure-O verdicts in validation.md are up to date with the packs in docs/data"
                      "docs: the Eq. 8 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
                      "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"

@@ -28,8 +28,14 @@ campaign(serial)
 results(serial ref)
 string(REGEX MATCHALL ",done," done "${ref}")
 list(LENGTH done ndone)
-if(NOT ndone EQUAL 3)
-  message(FATAL_ERROR "the serial campaign finished ${ndone} of 3 runs:\n${ref}")
+if(NOT ndone EQUAL 4)
+  message(FATAL_ERROR "the serial campaign finished ${ndone} of 4 runs:\n${ref}")
+endif()
+# the tagged variant is its own run, on seed 4's pack, with its own options
+file(READ ${WORK}/serial/campaign_tiny/D_N64_k8400_s4_I0.1_m0.1.json tagged)
+string(JSON mass GET "${tagged}" cell_mass)
+if(NOT mass EQUAL 0.1)
+  message(FATAL_ERROR "the tagged variant ran with cell_mass ${mass}, not its option's 0.1")
 endif()
 
 # interrupted: the S run (~4 s) is stopped after 1 s, then the campaign is started again

@@ -71,5 +71,5 @@ signal_when TERM campaign_tiny/O_N64_k8400_s4.json 60 "$G" campaign "$PLAN" --jo
 grep -q "granular: interrupted by SIGTERM: the campaign stopped" err.txt || fail "campaign message: $(tail -1 err.txt)"
 no_leftovers
 "$G" campaign "$PLAN" --jobs 1 --cost-table "$COST" > /dev/null 2>&1 || fail "campaign restarted after SIGTERM"
-[ "$(grep -c ',done,' campaign_tiny/summary.csv)" -eq 3 ] || fail "campaign after SIGTERM: $(cat campaign_tiny/summary.csv)"
-echo "ok: campaign SIGTERM -> exit 143, restarted campaign finished all 3 runs"
+[ "$(grep -c ',done,' campaign_tiny/summary.csv)" -eq 4 ] || fail "campaign after SIGTERM: $(cat campaign_tiny/summary.csv)"
+echo "ok: campaign SIGTERM -> exit 143, restarted campaign finished all 4 runs"

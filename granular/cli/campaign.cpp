@@ -111,7 +111,7 @@ std::string fmt(double v) {
 
 // DIR/summary.csv: one row per run of the plan, with its status and the main results.
 void write_summary(const Campaign& c, const std::string& path) {
-  std::string text = "name,procedure,N,kappa,zeta,seed,I,strain,status,mu,mu_err,phi,phi_err,mu_stat,wall_s\n";
+  std::string text = "name,procedure,N,kappa,zeta,seed,tag,I,strain,status,mu,mu_err,phi,phi_err,mu_stat,wall_s\n";
   for (const auto& r : c.runs) {
     const std::string j = c.out + "/" + r.name() + ".json";
     std::string status = "pending", mu, mue, phi, phie, mus, wall;
@@ -129,7 +129,7 @@ void write_summary(const Campaign& c, const std::string& path) {
       status = "checkpointed";
     }
     text += r.name() + "," + r.procedure + "," + std::to_string(r.N) + "," + fmt(r.kappa) + "," + fmt(r.zeta) + "," +
-            std::to_string(r.seed) + "," + (r.procedure == 'D' ? fmt(r.I) : "") + "," +
+            std::to_string(r.seed) + "," + r.tag + "," + (r.procedure == 'D' ? fmt(r.I) : "") + "," +
             (r.procedure == 'D' ? fmt(r.strain) : "") + "," + status + "," + mu + "," + mue + "," + phi + "," + phie + "," +
             mus + "," + wall + "\n";
   }

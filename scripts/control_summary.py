@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Control-parameter independence in the slow regime: does a change of ONE control parameter (barostat
+mass c_W, the cell's rate cap, the time step) move procedure D's results beyond their error bars?
+
+Usage: scripts/control_summary.py [--check | --update]   (--update writes the generated block of
+docs/validation.md; --check exits 1 when it is out of date)
+
+Reads the variants docs/data/campaign_control/D_N1372_k8400_s<seed>_I<I>_<tag>.json (plan:
+docs/data/campaign_control/plan.toml) and, for each, the default run of the same pack and I in
+docs/data/campaign_fits (the runs the Eq. 8 and 11 fits use). Per pack the difference
+d = x(variant) - x(default) has the error sqrt(e_v^2 + e_d^2) (blocking errors of the two runs, taken
+as independent: both start from the same pack, so they are correlated over the first ~0.1 strain and
+this error is, if anything, too large); over the packs, the mean difference has the larger of the
+combined blocking error and the between-pack standard error of d. Verdict: |z| < 2 -> "does not move".
+Fluctuations (Delta mu/mu*, Delta Phi/Phi) carry no blocking error: their packs' scatter only.
+sigma_22's own fluctuation is the controller's (it is set by c_W by design) and is shown, not judged.
+"""
+import glob
+import json
+import math
+import os
+import re
+import sys
+
+from generated_block import publish, whole_run
+
+here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+CTRL = os.path.join(here, "docs", "data", "campaign_control")
+REF = os.path.join(here, "docs", "data", "campaign_fits")
+TAGS = {  # tag -> what it changes (the plan's options)
+    "m0.001": "c_W 0.01 -> 0.001",
+    "m0.1": "c_W 0.01 -> 0.1",
+    "cap0.01": "rate cap 1e-3 -> 1e-2",
+    "dt0.5": "dt -> dt/2",
+}
+KEYS = [("mu", "mu_err", "mu*", 4), ("phi", "phi_err", "Phi", 5), ("mu_rel_fluct", None, "Delta mu/mu*", 3),
+        ("phi_rel_fluct", None, "Delta Phi/Phi", 4)]
+
+variants = {}  # (I, tag) -> [(seed, variant json, default json)]
+missing = []
+for f in sorted(glob.glob(os.path.join(CTRL, "D_N1372_k8400_s*_I*_*.json"))):
+    m = re.match(r"D_N1372_k8400_s(\d+)_I([0-9.e-]+)_(.+)\.json$", os.path.basename(f))
+    if not m:
+        continue
+    seed, I, tag = int(m.group(1)), float(m.group(2)), m.group(3)
+    ref = os.path.join(REF, f"D_N1372_k8400_s{seed}_I{m.group(2)}.json")
+    if not os.path.exists(ref):
+        missing.append(os.path.basename(ref))
+        continue
+    variants.setdefault((I, tag), []).append((seed, json.load(open(f)), json.load(open(ref))))
+
+
+def difference(pairs, key, ek):
+    """mean over packs of x(variant) - x(default), its error, relative to the default's mean"""
+    ds = [v[key] - r[key] for _, v, r in pairs]
+    n = len(ds)
+    mean = sum(ds) / n
+    within = math.sqrt(sum(v[ek] ** 2 + r[ek] ** 2 for _, v, r in pairs)) / n if ek else float("nan")
+    between = math.sqrt(sum((d - mean) ** 2 for d in ds) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
+    err = max(x for x in (within, between) if math.isfinite(x)) if math.isfinite(within) or math.isfinite(between) else float("nan")
+    base = sum(r[key] for _, _, r in pairs) / n
+    return mean, err, base
+
+
+out = []
+p = out.append
+p("| I | change | packs | " + " | ".join(f"{lab}: default → variant (Δ, z)" for _, _, lab, _ in KEYS) + " | Δσ22/σ22 default → variant |")
+p("|---|---|---|" + "---|" * len(KEYS) + "---|")
+moved, held, unjudged = [], [], []
+for (I, tag) in sorted(variants, key=lambda k: (-k[0], list(TAGS).index(k[1]) if k[1] in TAGS else 99, k[1])):
+    pairs = variants[(I, tag)]
+    cells = []
+    for key, ek, lab, dg in KEYS:
+        d, e, base = difference(pairs, key, ek)
+        var = base + d
+        if math.isfinite(e) and e > 0:
+            z = d / e
+            cells.append(f"{base:.{dg}f} → {var:.{dg}f} ({d:+.{dg}f} ± {e:.{dg}f}, z = {z:+.1f})")
+            (moved if abs(z) >= 2 else held).append((I, tag, lab, z, e / abs(base)))
+        else:
+            cells.append(f"{base:.{dg}f} → {var:.{dg}f} ({d:+.{dg}f}, 1 pack: no error)")
+            unjudged.append((I, tag, lab))
+    s0 = sum(r["sigma22_rel_fluct"] for _, _, r in pairs) / len(pairs)
+    s1 = sum(v["sigma22_rel_fluct"] for _, v, _ in pairs) / len(pairs)
+    p(f"| {I:g} | {TAGS.get(tag, tag)} | {len(pairs)} | " + " | ".join(cells) + f" | {s0:.2e} → {s1:.2e} |")
+p("")
+if not variants:
+    p("No variant has finished yet (docs/data/campaign_control/plan.toml).")
+for I in sorted({k[0] for k in variants}, reverse=True):
+    h = [x for x in held if x[0] == I]
+    mv = [x for x in moved if x[0] == I]
+    if mv:
+        p(f"- I = {I:g}: MOVES beyond 2 errors: " + "; ".join(f"{lab} under {TAGS.get(t, t)} (z = {z:+.1f})" for _, t, lab, z, _ in mv)
+          + (f"; the other {len(h)} comparisons do not move" if h else ""))
+    elif h:
+        res = ", ".join(f"{lab} {100 * max(r for _, _, l2, _, r in h if l2 == lab):.2g} %" for lab in dict.fromkeys(x[2] for x in h))
+        p(f"- I = {I:g}: no result moves beyond 2 errors under {', '.join(dict.fromkeys(TAGS.get(x[1], x[1]) for x in h))}"
+          f" ({len(h)} comparisons, |z| ≤ {max(abs(x[3]) for x in h):.1f}); resolution (largest error of a difference,"
+          f" relative): {res}")
+    u = [x for x in unjudged if x[0] == I]
+    if u:
+        p(f"- I = {I:g}: not judged (one pack, no error bar): " + ", ".join(f"{lab} under {TAGS.get(t, t)}" for _, t, lab in u))
+if missing:
+    p("- default runs missing for: " + ", ".join(sorted(set(missing))))
+p("")
+p("Cost of each variant (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
+    f"s{s}/I{I:g}/{t}: {'' if whole_run(v) else '>= '}{v['wall_s']:.0f} ({v['steps']:.2e} steps)"
+    for (I, t), prs in sorted(variants.items(), key=lambda k: (-k[0][0], k[0][1])) for s, v, _ in prs))
+publish("control_summary.py", "\n".join(out) + "\n", sys.argv, "docs/data/campaign_control and docs/data/campaign_fits",
+        "scripts/control_summary.py")
