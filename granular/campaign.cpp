@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -173,7 +174,13 @@ double CostTable::seconds(const CampaignRun& run, int threads) const {
     if (d < bd) { bd = d; best = &r; }
   }
   const double per_step = best->ns_per_particle_step * 1e-9 * double(run.N);
-  if (run.procedure == 'D') return per_step * run.strain / (run.I * best->dt * std::sqrt(best->kappa / run.kappa));
+  double dt = best->dt * std::sqrt(best->kappa / run.kappa);  // the material's default, scaled to kappa
+  for (std::size_t i = 0; i + 1 < run.options.size(); ++i)    // a run's own --dt (a dt study) costs what it asks
+    if (run.options[i] == "--dt") {
+      const double v = std::strtod(run.options[i + 1].c_str(), nullptr);
+      if (v > 0) dt = v;
+    }
+  if (run.procedure == 'D') return per_step * run.strain / (run.I * dt);
   if (run.procedure == 'O') return per_step * 1.5e6;
   return per_step * 1e7;
 }

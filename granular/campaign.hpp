@@ -47,7 +47,7 @@ struct CostTable {
   struct Row { double I; std::size_t N; double kappa; int threads; double ns_per_particle_step, dt, wall_per_strain; };
   std::vector<Row> rows;
   // Estimated wall seconds of a run: D from the row of the nearest N, kappa and threads, the
-  // particle-step cost at the nearest I, scaled to N; O as ~1.5e6 steps at that cost (the measured
+  // particle-step cost at the nearest I, scaled to N (and to the run's own --dt when its options give one); O as ~1.5e6 steps at that cost (the measured
   // procedure-O budget at N = 4000), S as ~1e7 steps (the calibration's typical); NaN without data.
   double seconds(const CampaignRun& r, int threads) const;
 };
