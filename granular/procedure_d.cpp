@@ -113,20 +113,16 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   std::vector<Sample> out;
   if (I) *I = NAN;
   if (wall_s) *wall_s = NAN;
+  // a keyed line (each absent in older files): the I the run was sheared at, its wall time so far
+  auto keyed = [&](const std::string& key, double* value, bool zero_allowed) {
+    if (line.rfind(key + " ", 0) != 0) return false;
+    const double v = std::strtod(line.c_str() + key.size() + 1, nullptr);
+    if (!std::isfinite(v) || !(zero_allowed ? v >= 0 : v > 0)) throw std::runtime_error(path + ".samples: bad " + key);
+    if (value) *value = v;
+    return true;
+  };
   while (std::getline(f, line)) {
-    if (line.empty()) continue;
-    if (line.rfind("wall_seconds ", 0) == 0) {  // the run's wall time so far (absent in older files)
-      const double v = std::strtod(line.c_str() + 13, nullptr);
-      if (!(v >= 0) || !std::isfinite(v)) throw std::runtime_error(path + ".samples: bad wall_seconds");
-      if (wall_s) *wall_s = v;
-      continue;
-    }
-    if (line.rfind("inertial_number ", 0) == 0) {  // the I the run was sheared at (absent in older files)
-      const double v = std::strtod(line.c_str() + 16, nullptr);
-      if (!(v > 0) || !std::isfinite(v)) throw std::runtime_error(path + ".samples: bad inertial_number");
-      if (I) *I = v;
-      continue;
-    }
+    if (line.empty() || keyed("inertial_number", I, false) || keyed("wall_seconds", wall_s, true)) continue;
     std::istringstream is(line);
     Sample s{};
     for (auto field : kSampleFields) {

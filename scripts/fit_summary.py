@@ -26,11 +26,12 @@ import sys
 from generated_block import granular_path, publish, whole_run
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-DATASETS = [  # (folder, N, kappa)
-    ("docs/data/campaign_fits", 1372, 8400.0),
-    ("docs/data/campaign_fits", 4000, 8400.0),
-    ("docs/data/campaign_table3", 4000, 39000.0),
-    ("docs/data/cell", 1372, 39000.0),
+DATASETS = [  # (folder, N, kappa, fitted: False = only in the fluctuation table, Eq. 10)
+    ("docs/data/campaign_fits", 1372, 8400.0, True),
+    ("docs/data/campaign_fits", 4000, 8400.0, True),
+    ("docs/data/campaign_table3", 4000, 39000.0, True),
+    ("docs/data/cell", 1372, 39000.0, True),
+    ("docs/data/campaign_table3", 500, 39000.0, False),  # Table III's four I: too few points below 0.01 for Eqs. 8, 11
 ]
 I_MAX = 0.01
 
@@ -79,12 +80,16 @@ def main(argv):
            "|z| <= 2 agrees):", ""]
     verdicts = []
     groups = {}
-    for folder, N, kappa in DATASETS:
+    fits = {}  # folder -> `granular fit` output (one call per folder)
+    for folder, N, kappa, fitted in DATASETS:
         v, p = paper_row(pv["table_V"], kappa), paper_row(pv["table_VI"], kappa)
         has_runs = any(f.startswith("D_") and f.endswith(".json") for f in os.listdir(os.path.join(HERE, folder)))
-        res = run_fit(g, folder, v, p) if has_runs else {"shear": []}
-        grp = default_group(res, N, kappa)
+        if (folder, kappa) not in fits:
+            fits[(folder, kappa)] = run_fit(g, folder, v, p) if has_runs else {"shear": []}
+        grp = default_group(fits[(folder, kappa)], N, kappa)
         groups[(N, kappa)] = grp
+        if not fitted:
+            continue
         label = f"N = {N}, kappa = {kappa:.3g} (`{folder}`)"
         pts = [q for q in grp["points"] if q["I"] <= I_MAX] if grp else []
         out.append(f"**{label}**: " + (f"{len(pts)} point(s) with I <= {I_MAX:g}" if grp else "no finished run yet") +

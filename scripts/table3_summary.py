@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Table III (the paper's size study, kappa1, zeta = 0.98) against the N = 4000 campaign.
+"""Table III (the paper's size study, kappa1, zeta = 0.98) against the N = 4000 and N = 500 campaign.
 
 Usage: scripts/table3_summary.py [DIR] [--update | --check]
 Reads the paper's Table III from docs/data/paper_values.json (checked against the tabular tab:Nonmu
@@ -74,6 +74,7 @@ def point(rs, key, err_key=None):
     return mean, between, n
 
 
+PAPER_ORDERED = {(3.2e-4, 500)}  # Table III's footnote a: shear-induced ordering (App. C)
 cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", None, 4), ("mu*,100", "mu_top1", None, 4),
         ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", None, 5), ("Phi,100", "phi_top1", None, 5)]
 out = [f"Table III (`docs/data/paper_values.json`, as in the paper's tex) against `{os.path.relpath(d, here)}` "
@@ -95,12 +96,20 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
         cells.append(f"{m:.{dig}f} ± {e:.{dig}f} vs {ref[q]:.{dig}f} (z = {z:+.1f})")
         verdicts.append((I, N, lab, z))
     s22, s22e, _ = point(rs, "sigma22_mean", "sigma22_mean_err")
-    out.append(f"| {I:g} | {N} | {len(rs)} | " + " | ".join(cells) + f" | {s22 - 1:+.5f} ± {s22e:.5f} |")
+    # shear-induced order (paper App. C, Table III's footnote: N = 500, I = 3.2e-4): ours from the runs'
+    # final-state bond order (--bond-order), the paper's from its footnote
+    tags = []
+    if any("ordered" in r for r in rs):
+        tags.append(f"ours ordered: {sum(bool(r.get('ordered')) for r in rs)} of {sum('ordered' in r for r in rs)}")
+    if (I, N) in PAPER_ORDERED:
+        tags.append("paper's run shear-ordered")
+    n_cell = f"{N} ({'; '.join(tags)})" if tags else f"{N}"
+    out.append(f"| {I:g} | {n_cell} | {len(rs)} | " + " | ".join(cells) + f" | {s22 - 1:+.5f} ± {s22e:.5f} |")
 out.append("")
 if verdicts:
     agree = [v for v in verdicts if abs(v[3]) <= 2]
     out.append(f"Verdicts: {len(agree)} of {len(verdicts)} entries agree (|z| <= 2); disagreeing: " +
-               (", ".join(f"I = {I:g} {lab} (z = {z:+.1f})" for I, N, lab, z in verdicts if abs(z) > 2) or "none") +
+               (", ".join(f"I = {I:g} N = {N} {lab} (z = {z:+.1f})" for I, N, lab, z in verdicts if abs(z) > 2) or "none") +
                ". A point with one pack has no between-pack error (its fluctuation columns have no z); with two "
                "packs that error is a one-degree-of-freedom estimate (itself uncertain by ~70 %): read the "
                "fluctuation columns' z as indicative.")
@@ -108,7 +117,7 @@ else:
     out.append("Verdicts: no run of the campaign has finished yet.")
 out.append("")
 out.append("Cost (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
-    f"I {r['_I']:g}/s{r['_seed']}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f}" for r in runs))
+    f"N {r['_N']}/I {r['_I']:g}/s{r['_seed']}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f}" for r in runs))
 text = "\n".join(out) + "\n"
 doc = os.path.join(here, "docs", "validation.md")
 if not check_or_update(doc, "table3_summary.py", text, sys.argv, os.path.relpath(d, here), "scripts/table3_summary.py"):

@@ -115,7 +115,7 @@ granular_cli_fails("a huge zeta is refused, not integrated for ever" "zeta must 
 granular_cli_fails("more threads than the machine can run are refused" "hardware threads"
                    shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 0.01 --threads 100000)
 find_program(MPIRUN mpirun)
-add_test(NAME "granular campaign: a tiny plan finishes, resumes exactly after --stop-after, and gives the same results on 2 MPI ranks"
+add_test(NAME "granular campaign: a tiny plan finishes, resumes exactly after --stop-after, and gives the same results on 2 MPI ranks and as two campaigns sharing it (each task once)"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DSRC=${CMAKE_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_test "-DMPIRUN=${MPIRUN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign.cmake)
 add_test(NAME "granular cli: a CRLF configuration reads as the original"

@@ -1,7 +1,9 @@
 # granular campaign on a tiny plan (tests/data/campaign_tiny.toml): (1) the serial campaign finishes
 # every run; (2) stopped by --stop-after (exit status 3) and started again, it ends with the same
 # results as the uninterrupted one (the runs resume from their checkpoints exactly); (3) on 2 MPI
-# ranks (when mpirun is there) it gives the same results too. Results compared: summary.csv without
+# ranks (when mpirun is there) it gives the same results too; (4) two campaigns started at once on
+# the plan in one folder (two batch jobs) run every task once between them (the log locks) and give
+# the same results. Results compared: summary.csv without
 # its wall-time column.
 set(plan ${SRC}/tests/data/campaign_tiny.toml)
 function(campaign dir)  # runs in ${WORK}/${dir}; extra arguments: a launcher prefix
@@ -58,6 +60,26 @@ endif()
 results(stopped resumed)
 if(NOT resumed STREQUAL ref)
   message(FATAL_ERROR "stopped and resumed:\n${resumed}\nuninterrupted:\n${ref}")
+endif()
+
+# two at once: execute_process runs its COMMANDs concurrently (as a pipeline; the campaign writes
+# nothing to stdout but --dry-run)
+file(REMOVE_RECURSE ${WORK}/twice)
+file(MAKE_DIRECTORY ${WORK}/twice)
+execute_process(COMMAND ${GRANULAR} campaign ${plan} --jobs 1 --cost-table ${SRC}/docs/data/cost_table.csv
+                COMMAND ${GRANULAR} campaign ${plan} --jobs 1 --cost-table ${SRC}/docs/data/cost_table.csv
+                WORKING_DIRECTORY ${WORK}/twice RESULTS_VARIABLE rcs ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rcs STREQUAL "0;0")
+  message(FATAL_ERROR "two campaigns at once: exit statuses ${rcs}: ${err}")
+endif()
+string(REGEX MATCHALL "\\[campaign\\] start " starts "${err}")
+list(LENGTH starts nstarts)
+if(NOT nstarts EQUAL 6)  # 2 packs + 4 runs, each started once
+  message(FATAL_ERROR "two campaigns at once started ${nstarts} tasks, not the plan's 6 once each:\n${err}")
+endif()
+results(twice both)
+if(NOT both STREQUAL ref)
+  message(FATAL_ERROR "two campaigns at once:\n${both}\nserial:\n${ref}")
 endif()
 
 if(MPIRUN)

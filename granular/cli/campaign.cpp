@@ -2,15 +2,20 @@
 // ordinary `granular prepare | shear | static` child process with its checkpoint, --jobs at a
 // time; started again, it skips finished runs and resumes the others from their checkpoints. Under
 // `mpirun -np K` (Open MPI's OMPI_COMM_WORLD_RANK / _SIZE, or PMI_RANK / PMI_SIZE) each rank takes
-// its share of the packs and their runs; ranks share nothing but the output folder.
+// its share of the packs and their runs; ranks share nothing but the output folder. A task holds an
+// exclusive lock (flock) on its log while it runs, shared with its child, so two campaigns started on
+// one plan (two batch jobs, a job and a resubmission) never run one task twice: the second skips it,
+// waits for a pack the first is making, and takes a run over if the first stops.
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -78,23 +83,49 @@ std::string duration(double s) {
 // One child: argv, stdout to `out` (a .tmp, renamed on success), stderr appended to `log`.
 struct Task {
   std::string name;             // run or pack name
-  std::vector<std::string> argv;
+  std::vector<std::string> argv;         // fresh start
+  std::vector<std::string> argv_resume;  // when `checkpoint` exists at the start (another campaign may have made it)
+  std::string checkpoint;
   std::string out, log, json;   // json: the finished result (out renamed)
   std::vector<std::string> remove_on_success;
   std::string needs;            // a pack file that must exist first ("" none)
   double estimate = NAN;
   pid_t pid = 0;
+  int lock = -1;                // the log, open and flock'ed while the task runs
   std::chrono::steady_clock::time_point t0;
-  bool done = false, failed = false;
+  bool done = false, failed = false, elsewhere = false;  // elsewhere: another campaign holds its lock
 };
+
+// The task's lock: its log opened and flock'ed (exclusive, not blocking); false when another
+// campaign holds it. The child gets the same open file as its stderr, so the lock lasts as long as
+// the child even if this campaign dies.
+bool take_lock(Task& t) {
+  if (t.lock >= 0) return true;
+  const int fd = open(t.log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open the log " + t.log + ": " + std::strerror(errno));
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    close(fd);
+    if (e == EWOULDBLOCK) return false;
+    throw std::runtime_error("cannot lock the log " + t.log + ": " + std::strerror(e));
+  }
+  t.lock = fd;
+  return true;
+}
+
+void release_lock(Task& t) {
+  if (t.lock >= 0) close(t.lock);
+  t.lock = -1;
+}
 
 pid_t spawn(const Task& t) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, t.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, t.log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, t.lock, 2);  // the locked log: the child holds the lock too
+  const auto& argv = !t.checkpoint.empty() && nonempty(t.checkpoint) ? t.argv_resume : t.argv;
   std::vector<char*> av;
-  for (const auto& s : t.argv) av.push_back(const_cast<char*>(s.c_str()));
+  for (const auto& s : argv) av.push_back(const_cast<char*>(s.c_str()));
   av.push_back(nullptr);
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, av[0], &fa, nullptr, av.data(), environ);
@@ -176,23 +207,22 @@ int run_campaign(const CampaignArgs& a) {
     t.name = name;
     t.needs = pcfg;
     t.out = json_path + ".tmp"; t.log = c.out + "/" + name + ".log"; t.json = json_path;
-    const bool resume = nonempty(ck);
+    t.checkpoint = ck;  // resumed from it when it exists at the start (decided then, not now)
+    std::vector<std::string> rest;
     if (r.procedure == 'D') {
-      t.argv = {exe, "shear"};
-      if (resume) t.argv.insert(t.argv.end(), {"--resume", ck});
-      else t.argv.insert(t.argv.end(), {"--from", pcfg, "--checkpoint", ck});
-      t.argv.insert(t.argv.end(), {"--I", fmt(r.I), "--strain", fmt(r.strain), "--checkpoint-every", fmt(r.checkpoint_every),
-                                   "--threads", T, "--json"});
-      if (r.series) t.argv.insert(t.argv.end(), {"--series", c.out + "/" + name + ".series.csv"});
+      rest = {"--I", fmt(r.I), "--strain", fmt(r.strain), "--checkpoint-every", fmt(r.checkpoint_every), "--threads", T, "--json"};
+      if (r.series) rest.insert(rest.end(), {"--series", c.out + "/" + name + ".series.csv"});
       t.remove_on_success = {ck, ck + ".samples"};
     } else {
-      t.argv = {exe, "static"};
-      if (resume) t.argv.insert(t.argv.end(), {"--resume", ck});
-      else t.argv.insert(t.argv.end(), {"--from", pcfg, "--checkpoint", ck});
-      t.argv.insert(t.argv.end(), {"--fail-strain", fmt(r.fail_strain), "--threads", T, "--table", c.out + "/" + name + ".csv", "--json"});
+      rest = {"--fail-strain", fmt(r.fail_strain), "--threads", T, "--table", c.out + "/" + name + ".csv", "--json"};
       t.remove_on_success = {ck, ck + ".static", ck + ".at_max"};
     }
-    t.argv.insert(t.argv.end(), r.options.begin(), r.options.end());
+    rest.insert(rest.end(), r.options.begin(), r.options.end());
+    const std::string sub = r.procedure == 'D' ? "shear" : "static";
+    t.argv = {exe, sub, "--from", pcfg, "--checkpoint", ck};
+    t.argv_resume = {exe, sub, "--resume", ck};
+    t.argv.insert(t.argv.end(), rest.begin(), rest.end());
+    t.argv_resume.insert(t.argv_resume.end(), rest.begin(), rest.end());
     t.estimate = cost.seconds(r, c.threads);
     tasks.push_back(t);
   }
@@ -207,8 +237,9 @@ int run_campaign(const CampaignArgs& a) {
                duration(total).c_str(), unknown ? " + unknown" : "", cost.rows.empty() ? "missing" : a.cost_table.c_str());
   if (a.dry_run) {
     for (const auto& t : tasks) {
-      std::printf("%-32s est. %-8s %s", t.name.c_str(), duration(t.estimate).c_str(), t.argv[1].c_str());
-      for (std::size_t k = 2; k < t.argv.size(); ++k) std::printf(" %s", t.argv[k].c_str());
+      const auto& argv = !t.checkpoint.empty() && nonempty(t.checkpoint) ? t.argv_resume : t.argv;
+      std::printf("%-32s est. %-8s %s", t.name.c_str(), duration(t.estimate).c_str(), argv[1].c_str());
+      for (std::size_t k = 2; k < argv.size(); ++k) std::printf(" %s", argv[k].c_str());
       std::printf("\n");
     }
     return 0;
@@ -229,6 +260,20 @@ int run_campaign(const CampaignArgs& a) {
         for (const auto& p : tasks)
           if (p.failed && !t.needs.empty() && t.needs == c.out + "/" + p.name + ".cfg") pack_failed = true;
         if (pack_failed) { t.done = t.failed = true; ++finished; continue; }
+        if (!take_lock(t)) {  // another campaign runs it: look again on the next pass
+          if (!t.elsewhere) std::fprintf(stderr, "[campaign] %s: another campaign runs it (its log %s is locked); not here\n", t.name.c_str(), t.log.c_str());
+          t.elsewhere = true;
+          continue;
+        }
+        if (nonempty(t.json)) {  // finished by another campaign since this one started
+          release_lock(t);
+          t.done = true;
+          ++finished;
+          if (std::isfinite(t.estimate)) left -= t.estimate;
+          std::fprintf(stderr, "[campaign] %s was finished by another campaign\n", t.name.c_str());
+          continue;
+        }
+        t.elsewhere = false;
         t.pid = spawn(t);
         t.t0 = std::chrono::steady_clock::now();
         by_pid[t.pid] = i;
@@ -236,10 +281,31 @@ int run_campaign(const CampaignArgs& a) {
         std::fprintf(stderr, "[campaign] start %s (estimated %s; log %s)\n", t.name.c_str(), duration(t.estimate).c_str(), t.log.c_str());
       }
     if (running == 0) {
-      bool waiting = false;  // runs whose pack another rank... (never: packs are per rank) or a failed pack
-      for (const auto& t : tasks) waiting = waiting || (!t.done && !t.pid);
-      if (!waiting || stopping) break;
-      throw std::runtime_error("campaign: runs wait for packs that no task makes (internal error)");
+      // what is left: runs another campaign holds (theirs to finish), and runs of ours waiting for a
+      // pack another campaign is making (wait for it: it either appears or its lock frees)
+      bool waiting = false, left_elsewhere = false;
+      for (const auto& t : tasks) {
+        if (t.done || t.pid) continue;
+        if (t.elsewhere) left_elsewhere = true;
+        else waiting = true;
+      }
+      if (stopping || (!waiting && !left_elsewhere)) break;
+      if (!waiting) {
+        std::string list;
+        for (const auto& t : tasks)
+          if (!t.done && t.elsewhere) list += " " + t.name;
+        std::fprintf(stderr, "[campaign] left to the other campaign(s) running them:%s\n", list.c_str());
+        break;
+      }
+      bool pack_elsewhere = false;
+      for (const auto& t : tasks)
+        if (!t.done && !t.elsewhere && !t.needs.empty())
+          for (const auto& p : tasks)
+            if (p.elsewhere && !p.done && t.needs == c.out + "/" + p.name + ".cfg") pack_elsewhere = true;
+      if (!pack_elsewhere) throw std::runtime_error("campaign: runs wait for packs that no task makes (internal error)");
+      if (fl::interrupt_signal()) { stopping = true; continue; }
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      continue;
     }
     int st = 0;
     const pid_t pid = waitpid(-1, &st, stopping ? 0 : WNOHANG);
@@ -291,6 +357,7 @@ int run_campaign(const CampaignArgs& a) {
       std::fprintf(stderr, "[campaign] FAILED %s after %s (%s %d): see %s\n", t.name.c_str(), duration(w).c_str(),
                    WIFEXITED(st) ? "exit status" : "signal", WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), t.log.c_str());
     }
+    release_lock(t);  // after the result is in place, so a campaign waiting for the lock sees it
   }
   if (rank == 0) write_summary(c, summary);
   std::vector<std::string> failed;
