@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cerrno>
@@ -30,6 +31,7 @@
 #include "common/interrupt.hpp"
 #include "common/io.hpp"
 #include "granular/campaign.hpp"
+#include "granular/procedure_d.hpp"
 #include "subcommand.hpp"
 
 extern char** environ;
@@ -224,6 +226,15 @@ int run_campaign(const CampaignArgs& a) {
     t.argv.insert(t.argv.end(), rest.begin(), rest.end());
     t.argv_resume.insert(t.argv_resume.end(), rest.begin(), rest.end());
     t.estimate = cost.seconds(r, c.threads);
+    if (r.procedure == 'D' && nonempty(ck + ".samples")) {  // a resumed run costs what is left of its strain
+      try {
+        long start_step = 0;
+        const auto done = read_samples(ck, start_step);
+        if (!done.empty() && r.strain > 0) t.estimate *= std::clamp(1.0 - done.back().strain / r.strain, 0.0, 1.0);
+      } catch (const std::exception&) {
+        // an unreadable checkpoint: the run itself will say so when it starts; keep the whole estimate
+      }
+    }
     tasks.push_back(t);
   }
   double total = 0;
