@@ -272,7 +272,10 @@ int run_campaign(const CampaignArgs& a) {
           if (p.failed && !t.needs.empty() && t.needs == c.out + "/" + p.name + ".cfg") pack_failed = true;
         if (pack_failed) { t.done = t.failed = true; ++finished; continue; }
         if (!take_lock(t)) {  // another campaign runs it: look again on the next pass
-          if (!t.elsewhere) std::fprintf(stderr, "[campaign] %s: another campaign runs it (its log %s is locked); not here\n", t.name.c_str(), t.log.c_str());
+          if (!t.elsewhere) {
+            std::fprintf(stderr, "[campaign] %s: another campaign runs it (its log %s is locked); not here\n", t.name.c_str(), t.log.c_str());
+            if (std::isfinite(t.estimate)) left -= t.estimate;  // not this campaign's time
+          }
           t.elsewhere = true;
           continue;
         }
@@ -280,10 +283,11 @@ int run_campaign(const CampaignArgs& a) {
           release_lock(t);
           t.done = true;
           ++finished;
-          if (std::isfinite(t.estimate)) left -= t.estimate;
+          if (!t.elsewhere && std::isfinite(t.estimate)) left -= t.estimate;
           std::fprintf(stderr, "[campaign] %s was finished by another campaign\n", t.name.c_str());
           continue;
         }
+        if (t.elsewhere && std::isfinite(t.estimate)) left += t.estimate;  // taken over: ours again
         t.elsewhere = false;
         t.pid = spawn(t);
         t.t0 = std::chrono::steady_clock::now();
