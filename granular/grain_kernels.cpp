@@ -7,30 +7,37 @@
 namespace fl::granular {
 
 namespace {
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as flat arrays of doubles");
 template <bool Rows>
 [[gnu::always_inline]] inline double drift_loop(const DriftStage& d, long i0, long i1) {
   const double hdt = 0.5 * d.dt, dt = d.dt, iL1 = d.iL1, iL2 = d.iL2, iL3 = d.iL3, tm = d.tilt_mid;
-  Vec3* __restrict u = d.u;
+  // the component-wise updates over flat arrays of 3n doubles: they vectorise without shuffles
+  double* __restrict u = &d.u[0].x;
+  const double* __restrict a = &d.a[0].x;
+  double* __restrict up = &d.upred[0].x;
+  double* __restrict disp = &d.disp[0].x;
+  for (long k = 3 * i0; k < 3 * i1; ++k) {
+    const double v = u[k] + hdt * a[k];
+    u[k] = v;
+    up[k] = v + hdt * a[k];
+    disp[k] = disp[k] + dt * v;
+  }
+  // the scaled positions (the shear couples x to y), the list's rows and the largest displacement
+  const Vec3* __restrict uv = d.u;
+  const Vec3* __restrict upv = d.upred;
+  const Vec3* __restrict dv = d.disp;
   Vec3* __restrict s = d.s;
-  const Vec3* __restrict a = d.a;
-  Vec3* __restrict up = d.upred;
-  Vec3* __restrict disp = d.disp;
   double dmax2 = 0;
   for (long i = i0; i < i1; ++i) {
-    const double vx = u[i].x + hdt * a[i].x, vy = u[i].y + hdt * a[i].y, vz = u[i].z + hdt * a[i].z;
-    u[i] = {vx, vy, vz};
-    up[i] = {vx + hdt * a[i].x, vy + hdt * a[i].y, vz + hdt * a[i].z};
-    const double sy = vy * iL2;
-    s[i].x += dt * (vx - tm * sy) * iL1;
+    const double sy = uv[i].y * iL2;
+    s[i].x += dt * (uv[i].x - tm * sy) * iL1;
     s[i].y += dt * sy;
-    s[i].z += dt * vz * iL3;
+    s[i].z += dt * uv[i].z * iL3;
     if constexpr (Rows) {
       double* r = d.rows + 8 * i;
-      r[0] = s[i].x; r[1] = s[i].y; r[2] = s[i].z; r[4] = up[i].x; r[5] = up[i].y; r[6] = up[i].z;
+      r[0] = s[i].x; r[1] = s[i].y; r[2] = s[i].z; r[4] = upv[i].x; r[5] = upv[i].y; r[6] = upv[i].z;
     }
-    const double dx = disp[i].x + dt * vx, dy = disp[i].y + dt * vy, dz = disp[i].z + dt * vz;
-    disp[i] = {dx, dy, dz};
-    dmax2 = std::max(dmax2, dx * dx + dy * dy + dz * dz);
+    dmax2 = std::max(dmax2, dv[i].x * dv[i].x + dv[i].y * dv[i].y + dv[i].z * dv[i].z);
   }
   return dmax2;
 }
