@@ -42,17 +42,28 @@ void NeighborList::bin(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, 
   rc_ = rc;
   for (int a = 0; a < 3; ++a) nb_[a] = nb[a];
   const int nbins = nb[0] * nb[1] * nb[2];
-  bin_head_.assign(nbins, -1);
-  bin_next_.resize(n);
+  // a counting sort into bins: each bin's grains (and their positions) contiguous, so the rows'
+  // candidate loops read memory in order instead of chasing a linked list
+  bin_start_.assign(nbins + 1, 0);
   bin_of_.resize(n);
+  bin_xyz_.resize(3 * static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     int bx = std::min(nb[0] - 1, int(wrap01(s[i].x) * nb[0]));
     int by = std::min(nb[1] - 1, int(wrap01(s[i].y) * nb[1]));
     int bz = std::min(nb[2] - 1, int(wrap01(s[i].z) * nb[2]));
     const int b = (bz * nb[1] + by) * nb[0] + bx;
     bin_of_[i] = b;
-    bin_next_[i] = bin_head_[b];
-    bin_head_[b] = i;
+    bin_xyz_[3 * i] = bx; bin_xyz_[3 * i + 1] = by; bin_xyz_[3 * i + 2] = bz;
+    ++bin_start_[b + 1];
+  }
+  for (int b = 0; b < nbins; ++b) bin_start_[b + 1] += bin_start_[b];
+  bin_items_.resize(n);
+  bin_s_.resize(n);
+  std::vector<int> fill(bin_start_.begin(), bin_start_.end() - 1);
+  for (int i = 0; i < n; ++i) {
+    const int q = fill[bin_of_[i]]++;
+    bin_items_[q] = i;
+    bin_s_[q] = s[i];
   }
   start_.assign(n + 1, 0);
   part_j_.resize(parts);
@@ -70,31 +81,52 @@ void NeighborList::rows(int part) {
   const int* nb = nb_;
   const double rc2 = rc_ * rc_;
   const double L1 = cell_.L1, L2 = cell_.L2, L3 = cell_.L3, tilt = cell_.tilt;
+  // a row's candidates are written without branching (the keep test is ~50 % j <= i and ~75 % out
+  // of range among the rest: unpredictable) and kept by advancing the count; each row is sorted, so
+  // the list does not depend on the order the bins are visited in
+  std::vector<int> cand(64);
+  // the periodic neighbour bin along each axis, c = -1 .. nb: a table instead of 39 integer
+  // divisions per grain
+  std::vector<int> wx(nb[0] + 2), wy(nb[1] + 2), wz(nb[2] + 2);
+  for (int c = -1; c <= nb[0]; ++c) wx[c + 1] = (c + nb[0]) % nb[0];
+  for (int c = -1; c <= nb[1]; ++c) wy[c + 1] = (c + nb[1]) % nb[1];
+  for (int c = -1; c <= nb[2]; ++c) wz[c + 1] = (c + nb[2]) % nb[2];
+  // the candidates in bins [q0, q1) of the binned order, each written and kept by advancing the count
+  auto scan = [&](int q0, int q1, int i, const Vec3& si, std::size_t& kept) {
+    if (kept + std::size_t(q1 - q0) > cand.size()) cand.resize(2 * (kept + std::size_t(q1 - q0)));
+    for (int q = q0; q < q1; ++q) {
+      const int j = bin_items_[q];
+      // minimum image without a rounding call, as the force loop: |ds| < 1.5 (positions
+      // wrapped every 500 steps)
+      double dx = bin_s_[q].x - si.x, dy = bin_s_[q].y - si.y, dz = bin_s_[q].z - si.z;
+      dx -= double(dx > 0.5) - double(dx < -0.5);
+      dy -= double(dy > 0.5) - double(dy < -0.5);
+      dz -= double(dz > 0.5) - double(dz < -0.5);
+      const double rx = L1 * dx + tilt * dy, ry = L2 * dy, rz = L3 * dz;
+      cand[kept] = j;
+      kept += std::size_t((j > i) & (rx * rx + ry * ry + rz * rz < rc2));
+    }
+  };
   for (int i = i0; i < i1; ++i) {
     const std::size_t row0 = jl.size();
     const Vec3 si = s[i];
-    const int b = bin_of_[i];
-    const int bx = b % nb[0], by = (b / nb[0]) % nb[1], bz = b / (nb[0] * nb[1]);
+    std::size_t kept = 0;
+    const int bx = bin_xyz_[3 * i], by = bin_xyz_[3 * i + 1], bz = bin_xyz_[3 * i + 2];
     for (int oz = -1; oz <= 1; ++oz) {
-      const int cz = (bz + oz + nb[2]) % nb[2];
+      const int cz = wz[bz + oz + 1];
       for (int oy = -1; oy <= 1; ++oy) {
-        const int cy = (by + oy + nb[1]) % nb[1];
-        for (int ox = -1; ox <= 1; ++ox) {
-          const int cx = (bx + ox + nb[0]) % nb[0];
-          for (int j = bin_head_[(cz * nb[1] + cy) * nb[0] + cx]; j >= 0; j = bin_next_[j]) {
-            if (j <= i) continue;
-            // minimum image without a rounding call, as the force loop: |ds| < 1.5 (positions
-            // wrapped every 500 steps)
-            double dx = s[j].x - si.x, dy = s[j].y - si.y, dz = s[j].z - si.z;
-            dx -= double(dx > 0.5) - double(dx < -0.5);
-            dy -= double(dy > 0.5) - double(dy < -0.5);
-            dz -= double(dz > 0.5) - double(dz < -0.5);
-            const double rx = L1 * dx + tilt * dy, ry = L2 * dy, rz = L3 * dz;
-            if (rx * rx + ry * ry + rz * rz < rc2) jl.push_back(j);
+        const int base = (cz * nb[1] + wy[by + oy + 1]) * nb[0];
+        if (bx >= 1 && bx + 1 < nb[0]) {  // the three bins along x are consecutive: one range (fewer loop exits to mispredict)
+          scan(bin_start_[base + bx - 1], bin_start_[base + bx + 2], i, si, kept);
+        } else {
+          for (int ox = -1; ox <= 1; ++ox) {
+            const int bb = base + wx[bx + ox + 1];
+            scan(bin_start_[bb], bin_start_[bb + 1], i, si, kept);
           }
         }
       }
     }
+    jl.insert(jl.end(), cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(kept));
     std::sort(jl.begin() + static_cast<std::ptrdiff_t>(row0), jl.end());
     start_[i + 1] = jl.size() - row0;
   }
