@@ -270,7 +270,7 @@ void Engine::pair_loop(int i0, int i1, int jsplit, std::vector<ForeignForce>* fo
                        double* S) {
   const PairLoop L{st_.s.data(), u, st_.f.data(), ws_.nl.start().data(), ws_.nl.neighbors().data(),
                    ws_.nl.owners().data(), rows, i0, i1, jsplit, foreign,
-                   frame(), k_, k_.cv != 0.0, model_.contact.clamp};
+                   frame(), k_, k_.cv != 0.0, model_.contact.clamp, ws_.sigma22_only};
   pair_forces(model_.options.kernel, L, S);
 }
 
@@ -438,7 +438,20 @@ void Engine::run(long nsteps) {
   if (nt > 1 && nsteps > 1) { run_team(nsteps); return; }
 #endif
   (void)nt;
-  for (long k = 0; k < nsteps; ++k) step();
+  const bool lean = only_sigma22_controlled();
+  for (long k = 0; k < nsteps; ++k) {
+    ws_.sigma22_only = lean && k + 1 < nsteps;  // the last step sums the whole stress: it is what stress() shows
+    step();
+  }
+  ws_.sigma22_only = false;
+}
+
+// The steps inside run() sum only the stress components the cell law reads when that is sigma_22
+// alone (procedure D): the other five contact sums cost ~15 % of the pair loop, and are needed only
+// where stress() is read, after run() returns.
+bool Engine::only_sigma22_controlled() const {
+  const CellControl& c = st_.control;
+  return !c.stress_axis[0] && c.stress_axis[1] && !c.stress_axis[2] && !c.stress_shear;
 }
 
 void Engine::partition() {
@@ -471,7 +484,10 @@ void Engine::run_team(long nsteps) {
   // worker in turn (solo). Drift and kick split the grains in equal counts, the pair loop in equal
   // pair counts (part); a worker's sums are its own, so both ways give the same bits.
   auto grains = [&](int v) { return std::pair<int, int>(int(nn * v / nt), int(nn * (v + 1) / nt)); };
+  const bool lean = only_sigma22_controlled();
+  long left = nsteps;  // steps after this one, counted by thread 0
   auto begin_step = [&] {
+    ws_.sigma22_only = lean && --left > 0;  // the last step sums the whole stress (stress() shows it)
     canonical_bookkeeping();
     drift = begin_drift(dt);
     stress_now = need_stress();
@@ -583,6 +599,7 @@ void Engine::run_team(long nsteps) {
       }
     }
   }
+  ws_.sigma22_only = false;
 #else
   (void)nsteps;
 #endif

@@ -76,9 +76,11 @@ public:
   double shear_rate() const { return st_.gdot; }
 
   // ---- observables
-  const Mat3& stress() const { return st_.stress; }  // as of the last step (if computed)
+  const Mat3& stress() const { return st_.stress; }  // as of the last step (if computed; whole after run() returns)
   // Whether stress() is updated every step (a stress control needs it).
   bool stress_every_step() const { return need_stress(); }
+  // the cell law reads sigma_22 alone (procedure D): run()'s inner steps sum only that component
+  bool only_sigma22_controlled() const;
   Mat3 compute_stress(Mat3* contact_part = nullptr) const;  // recomputed from the current state
   double kinetic_energy() const;                             // sum m u^2 / 2
   double cell_kinetic_energy() const;                        // inertial law: sum W x'^2 / 2 over controlled dofs
@@ -115,6 +117,7 @@ private:
     std::vector<double> rows_store;                // its packed grain rows (pair_forces.hpp) ...
     double* rows = nullptr;                        // ... 64-byte aligned in rows_store
     bool rows_fresh = false;                       // kick_drift packed them with this step's s, u_pred
+    bool sigma22_only = false;                     // this step sums only sigma_22 of the contact stress (run())
     std::vector<std::vector<ForeignForce>> foreign;  // per thread
     std::vector<int> part;                         // threads > 1: thread t's grains [part[t], part[t+1]), equal pair counts
     TeamSchedule team;                             // threads > 1: together or solo, from their measured times

@@ -41,7 +41,7 @@ inline void add_force(const PairLoop& L, int j, double fx, double fy, double fz)
 }
 
 // ---------------------------------------------------------------- scalar reference
-template <bool Damping, bool Clamp>
+template <bool Damping, bool Clamp, bool Full>
 void scalar_loop(const PairLoop& L, double* S) {
   double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0, ncont = 0;
   for (int i = L.i0; i < L.i1; ++i) {
@@ -56,8 +56,11 @@ void scalar_loop(const PairLoop& L, double* S) {
       fix -= fx; fiy -= fy; fiz -= fz;
       add_force(L, j, fx, fy, fz);
       const double Fd = c.F * c.d;
-      sxx += Fd * c.nx * c.nx; syy += Fd * c.ny * c.ny; szz += Fd * c.nz * c.nz;
-      sxy += Fd * c.nx * c.ny; sxz += Fd * c.nx * c.nz; syz += Fd * c.ny * c.nz;
+      syy += Fd * c.ny * c.ny;
+      if constexpr (Full) {
+        sxx += Fd * c.nx * c.nx; szz += Fd * c.nz * c.nz;
+        sxy += Fd * c.nx * c.ny; sxz += Fd * c.nx * c.nz; syz += Fd * c.ny * c.nz;
+      }
     }
     L.f[i].x += fix; L.f[i].y += fiy; L.f[i].z += fiz;
   }
@@ -180,6 +183,7 @@ FL_TARGET_AVX512 void simd_pass_avx512(const PairLoop& L, int ia, int ib, const 
 // back at once, instead of a pass over the whole list through memory (6 doubles per entry).
 constexpr std::size_t kChunkEntries = 512;
 
+template <bool Full>
 void simd_kernel(const PairLoop& L, double* S, SimdTarget target) {
   using PassFn = void (*)(const PairLoop&, int, int, const ChunkBuffers&, double&);
   PassFn pass = simd_pass_baseline;
@@ -219,8 +223,11 @@ void simd_kernel(const PairLoop& L, double* S, SimdTarget target) {
       for (std::size_t k = start[i]; k < start[i + 1]; ++k) {
         const double cx = bx[k], cy = by[k], cz = bz[k];
         fix -= cx; fiy -= cy; fiz -= cz;
-        txx += cx * rx[k]; tyy += cy * ry[k]; tzz += cz * rz[k];
-        txy += cx * ry[k]; txz += cx * rz[k]; tyz += cy * rz[k];
+        tyy += cy * ry[k];
+        if constexpr (Full) {
+          txx += cx * rx[k]; tzz += cz * rz[k];
+          txy += cx * ry[k]; txz += cx * rz[k]; tyz += cy * rz[k];
+        }
         const int j = nb[k];
         if (j < jsplit) {
           f[j].x += cx; f[j].y += cy; f[j].z += cz;
@@ -236,18 +243,27 @@ void simd_kernel(const PairLoop& L, double* S, SimdTarget target) {
   S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz; S[6] += ncont;
 }
 
-}  // namespace
 
-void pair_forces(PairKernel kernel, const PairLoop& L, double* S) { pair_forces(kernel, L, S, simd_target()); }
-
-void pair_forces(PairKernel kernel, const PairLoop& L, double* S, SimdTarget target) {
-  if (kernel == PairKernel::Simd) { simd_kernel(L, S, target); return; }
+template <bool Full>
+void scalar_kernel(const PairLoop& L, double* S) {
   if (L.damping) {
-    if (L.clamp) scalar_loop<true, true>(L, S); else scalar_loop<true, false>(L, S);
+    if (L.clamp) scalar_loop<true, true, Full>(L, S); else scalar_loop<true, false, Full>(L, S);
   } else {
-    if (L.clamp) scalar_loop<false, true>(L, S); else scalar_loop<false, false>(L, S);
+    if (L.clamp) scalar_loop<false, true, Full>(L, S); else scalar_loop<false, false, Full>(L, S);
   }
 }
+
+}  // namespace
+
+void pair_forces(PairKernel kernel, const PairLoop& L, double* S, SimdTarget target) {
+  if (kernel == PairKernel::Simd) {
+    if (L.sigma22_only) simd_kernel<false>(L, S, target); else simd_kernel<true>(L, S, target);
+  } else {
+    if (L.sigma22_only) scalar_kernel<false>(L, S); else scalar_kernel<true>(L, S);
+  }
+}
+
+void pair_forces(PairKernel kernel, const PairLoop& L, double* S) { pair_forces(kernel, L, S, simd_target()); }
 
 
 }  // namespace fl::granular

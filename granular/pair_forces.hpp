@@ -43,10 +43,12 @@ struct PairLoop {
   CellFrame frame;
   ContactCoeffs coeffs;
   bool damping, clamp;
+  bool sigma22_only = false;  // sum only S[1] (yy): a step whose stress only the sigma_22 law reads
 };
 
 // Accumulates forces into loop.f and sum F d n (x) n into S[0..5] (xx yy zz xy xz yz), the number of
-// overlapping pairs into S[6].
+// overlapping pairs into S[6]; with loop.sigma22_only only S[1] and S[6] (the same bits as in a full
+// sum: each component is its own sum).
 void pair_forces(PairKernel kernel, const PairLoop& loop, double* S);
 // The same on a given instruction set (tests: every path this CPU can run).
 void pair_forces(PairKernel kernel, const PairLoop& loop, double* S, SimdTarget target);

@@ -456,6 +456,38 @@ TEST_CASE("a two-thread run gives the same bits whether its threads run together
   unsetenv("FRICTIONLESS_TEAM");
 }
 
+TEST_CASE("sigma_22-controlled steps that sum only sigma_22 give the same trajectory and stress as steps that sum all six") {
+  // run(n) sums the whole contact stress on its last step only (the cell law reads sigma_22 alone);
+  // step() sums all six every time. Both ways must give the same bits, on one thread and on a team.
+  const Configuration c = agitated_packing(9);
+  CellControl ctl;
+  ctl.shear_rate = 0.5;  // list builds within the run
+  ctl.stress_axis[1] = true;
+  for (int threads : {1, 2}) {
+    EngineOptions o;
+    o.threads = threads;
+    Engine lean(c.contact, c.cell, c.s, c.u, ctl, o), full(c.contact, c.cell, c.s, c.u, ctl, o);
+    REQUIRE(lean.only_sigma22_controlled());
+    lean.run(800);
+    for (int k = 0; k < 800; ++k) full.step();
+    INFO("threads " << threads << ", list builds " << lean.neighbor_builds());
+    REQUIRE(lean.neighbor_builds() > 2);
+    long differ = 0;
+    for (std::size_t i = 0; i < lean.size(); ++i)
+      differ += lean.scaled()[i].x != full.scaled()[i].x || lean.scaled()[i].y != full.scaled()[i].y ||
+                lean.scaled()[i].z != full.scaled()[i].z || lean.velocities()[i].x != full.velocities()[i].x;
+    CHECK(differ == 0);
+    CHECK(lean.cell().L2 == full.cell().L2);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) CHECK(lean.stress()(a, b) == full.stress()(a, b));
+    CHECK(lean.stress()(0, 1) != 0.0);  // the whole tensor, not only sigma_22
+  }
+  CellControl iso;  // procedure O: three axes, every step sums the whole tensor
+  for (int a = 0; a < 3; ++a) iso.stress_axis[a] = true;
+  Engine o3(c.contact, c.cell, c.s, c.u, iso, EngineOptions{});
+  CHECK_FALSE(o3.only_sigma22_controlled());
+}
+
 TEST_CASE("the neighbour list built in parts (one per thread) is the list built at once") {
   const Engine& e = packing256();
   NeighborList whole, parts;
