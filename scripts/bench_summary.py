@@ -14,7 +14,7 @@ import os
 import statistics
 import sys
 
-from generated_block import check_or_update
+from generated_block import publish
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 bench = os.path.join(here, "docs", "data", "granular_bench.txt")
@@ -144,7 +144,5 @@ if os.path.exists(dts):
         k, dt, steps, mu, mue, phi, phie, w = line.split()
         p(f"| {k} | {float(dt):g} | {float(mu):.4f} +- {float(mue):.4f} | {float(phi):.5f} +- {float(phie):.5f} | {float(w):.1f} |")
 text = "\n".join(out)
-doc = os.path.join(here, "docs", "performance.md")
-if not check_or_update(doc, "bench_summary.py", text + "\n", sys.argv, "docs/data/granular_bench.txt and cost_table.csv",
-                       "scripts/bench_summary.py"):
-    print(text)
+publish("bench_summary.py", text + "\n", sys.argv, "docs/data/granular_bench.txt and cost_table.csv",
+        "scripts/bench_summary.py", doc="docs/performance.md")

@@ -19,7 +19,7 @@ import os
 import re
 import sys
 
-from generated_block import check_or_update, whole_run
+from generated_block import publish, whole_run
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
@@ -119,6 +119,4 @@ out.append("")
 out.append("Cost (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
     f"N {r['_N']}/I {r['_I']:g}/s{r['_seed']}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f}" for r in runs))
 text = "\n".join(out) + "\n"
-doc = os.path.join(here, "docs", "validation.md")
-if not check_or_update(doc, "table3_summary.py", text, sys.argv, os.path.relpath(d, here), "scripts/table3_summary.py"):
-    print(text, end="")
+publish("table3_summary.py", text, sys.argv, os.path.relpath(d, here), "scripts/table3_summary.py")
