@@ -17,11 +17,14 @@ namespace fl::granular {
 
 namespace {
 
-// The fields of a Sample in checkpoint order (named, not the struct read as an array).
+// The fields of a Sample in checkpoint order (named, not the struct read as an array); the names
+// go into the file's `fields` line, so a reader (ours, scripts/plot_paper_figures.py) takes the
+// order from the file and a file of another order is refused, not misread.
 constexpr double Sample::*kSampleFields[] = {
     &Sample::strain, &Sample::t,   &Sample::s11, &Sample::s22, &Sample::s33,     &Sample::s12,
     &Sample::s13,    &Sample::s23, &Sample::phi, &Sample::z,   &Sample::de,      &Sample::F12,
     &Sample::F11_F22, &Sample::F33, &Sample::F13, &Sample::F23, &Sample::rattlers, &Sample::p0};
+constexpr const char* kSampleNames = "strain t s11 s22 s33 s12 s13 s23 phi z de F12 F11_F22 F33 F13 F23 rattlers p0";
 
 Sample take_sample(const Engine& e, double strain, int profile_slices, std::vector<double>* profile, int force_bins,
                    std::vector<double>* hist) {
@@ -92,6 +95,7 @@ void write_checkpoint(const std::string& path, const Engine& e, unsigned long lo
   o << "# frictionless shear samples v1\nstart_step " << start_step << "\ninertial_number " << b << "\n";
   std::snprintf(b, sizeof b, "%a", wall_s);
   o << "wall_seconds " << b << "\n";
+  o << "fields " << kSampleNames << "\n";
   for (const auto& s : samples) {
     for (auto field : kSampleFields) {
       std::snprintf(b, sizeof b, "%a", s.*field);
@@ -123,6 +127,12 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   };
   while (std::getline(f, line)) {
     if (line.empty() || keyed("inertial_number", I, false) || keyed("wall_seconds", wall_s, true)) continue;
+    if (line.rfind("fields ", 0) == 0) {  // absent in older files, which have this order
+      if (line.substr(7) != kSampleNames)
+        throw std::runtime_error(path + ".samples: its fields '" + line.substr(7) + "' are not this version's '" +
+                                 kSampleNames + "'");
+      continue;
+    }
     std::istringstream is(line);
     Sample s{};
     for (auto field : kSampleFields) {

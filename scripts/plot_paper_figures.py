@@ -149,17 +149,21 @@ def profiles(sweep_dir, out_dir):
 
 
 def checkpoint_series(path):
-    """strain, s22, s12 of a procedure-D checkpoint's samples (FILE.cfg.samples: hex floats, the
-    fields of granular/procedure_d.hpp's Sample in order), and the strain the run was sheared to."""
+    """strain, s22, s12 of a procedure-D checkpoint's samples (FILE.cfg.samples: hex floats in the
+    order of its `fields` line; files written before that line existed have the first six of them
+    in this order: strain t s11 s22 s33 s12)."""
     fields = ["strain", "t", "s11", "s22", "s33", "s12"]
-    c = {k: [] for k in fields}
+    c = {k: [] for k in ("strain", "s22", "s12")}
     with open(path) as f:
         for line in f:
+            if line.startswith("fields "):
+                fields = line.split()[1:]
+                continue
             if not line.strip() or line.startswith("#") or line[0].isalpha():  # header and key lines (start_step, ...)
                 continue
-            v = line.split()
-            for k, x in zip(fields, v):
-                c[k].append(float.fromhex(x))
+            v = dict(zip(fields, line.split()))
+            for k in c:
+                c[k].append(float.fromhex(v[k]))
     return {"strain": c["strain"], "sigma22": c["s22"], "sigma12": c["s12"]}
 
 
