@@ -9,10 +9,13 @@ Reads the variants docs/data/campaign_control/D_N1372_k8400_s<seed>_I<I>_<tag>.j
 docs/data/campaign_control/plan.toml) and, for each, the default run of the same pack and I in
 docs/data/campaign_fits (the runs the Eq. 8 and 11 fits use). Per pack the difference
 d = x(variant) - x(default) has the error sqrt(e_v^2 + e_d^2) (blocking errors of the two runs, taken
-as independent: both start from the same pack, so they are correlated over the first ~0.1 strain and
-this error is, if anything, too large); over the packs, the mean difference has the larger of the
-combined blocking error and the between-pack standard error of d. Verdict: |z| < 2 -> "does not move".
-Fluctuations (Delta mu/mu*, Delta Phi/Phi) carry no blocking error: their packs' scatter only.
+as independent); over the packs, the mean difference has the larger of that combined blocking error,
+the between-pack standard error of d, and the run-to-run scatter measured by the null variant
+(dt x (1 + 1e-9): no physical change, another chaotic trajectory of the same pack): rms of its
+differences over the packs, / sqrt(packs). The null variant's own row is judged by the blocking error
+alone, which says whether the blocking errors of a run are trustworthy here. Verdict: |z| < 2 ->
+"does not move". Fluctuations (Delta mu/mu*, Delta Phi/Phi) carry no blocking error: the packs' and
+the null runs' scatter only.
 sigma_22's own fluctuation is the controller's (it is set by c_W by design) and is shown, not judged.
 """
 import glob
@@ -32,6 +35,7 @@ TAGS = {  # tag -> what it changes (the plan's options)
     "m0.1": "c_W 0.01 -> 0.1",
     "cap0.01": "rate cap 1e-3 -> 1e-2",
     "dt0.5": "dt -> dt/2",
+    "null": "none (dt x (1 + 1e-9))",
 }
 KEYS = [("mu", "mu_err", "mu*", 4), ("phi", "phi_err", "Phi", 5), ("mu_rel_fluct", None, "Delta mu/mu*", 3),
         ("phi_rel_fluct", None, "Delta Phi/Phi", 4)]
@@ -50,16 +54,22 @@ for f in sorted(glob.glob(os.path.join(CTRL, "D_N1372_k8400_s*_I*_*.json"))):
     variants.setdefault((I, tag), []).append((seed, json.load(open(f)), json.load(open(ref))))
 
 
-def difference(pairs, key, ek):
-    """mean over packs of x(variant) - x(default), its error, relative to the default's mean"""
+def null_scatter(I, key):
+    """the run-to-run scatter of one pack's difference: rms of the null variant's differences at I"""
+    ds = [v[key] - r[key] for _, v, r in variants.get((I, "null"), [])]
+    return math.sqrt(sum(d * d for d in ds) / len(ds)) if ds else float("nan")
+
+
+def difference(pairs, key, ek, scatter=float("nan")):
+    """mean over packs of x(variant) - x(default), its error (see the header), the default's mean"""
     ds = [v[key] - r[key] for _, v, r in pairs]
     n = len(ds)
     mean = sum(ds) / n
     within = math.sqrt(sum(v[ek] ** 2 + r[ek] ** 2 for _, v, r in pairs)) / n if ek else float("nan")
     between = math.sqrt(sum((d - mean) ** 2 for d in ds) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
-    err = max(x for x in (within, between) if math.isfinite(x)) if math.isfinite(within) or math.isfinite(between) else float("nan")
+    errs = [x for x in (within, between, scatter / math.sqrt(n)) if math.isfinite(x)]
     base = sum(r[key] for _, _, r in pairs) / n
-    return mean, err, base
+    return mean, (max(errs) if errs else float("nan")), base
 
 
 out = []
@@ -71,7 +81,8 @@ for (I, tag) in sorted(variants, key=lambda k: (-k[0], list(TAGS).index(k[1]) if
     pairs = variants[(I, tag)]
     cells = []
     for key, ek, lab, dg in KEYS:
-        d, e, base = difference(pairs, key, ek)
+        # the null variant against blocking errors only; the others also against its scatter
+        d, e, base = difference(pairs, key, ek, float("nan") if tag == "null" else null_scatter(I, key))
         var = base + d
         if math.isfinite(e) and e > 0:
             z = d / e
@@ -91,7 +102,8 @@ for I in sorted({k[0] for k in variants}, reverse=True):
     mv = [x for x in moved if x[0] == I]
     if mv:
         p(f"- I = {I:g}: MOVES beyond 2 errors: " + "; ".join(f"{lab} under {TAGS.get(t, t)} (z = {z:+.1f})" for _, t, lab, z, _ in mv)
-          + (f"; the other {len(h)} comparisons do not move" if h else ""))
+          + (f"; the other {len(h)} comparisons do not move" if h else "")
+          + f" ({len(mv)} of {len(mv) + len(h)} beyond |z| = 2, where chance alone gives ~{0.0455 * (len(mv) + len(h)):.1f})")
     elif h:
         res = ", ".join(f"{lab} {100 * max(r for _, _, l2, _, r in h if l2 == lab):.2g} %" for lab in dict.fromkeys(x[2] for x in h))
         p(f"- I = {I:g}: no result moves beyond 2 errors under {', '.join(dict.fromkeys(TAGS.get(x[1], x[1]) for x in h))}"
