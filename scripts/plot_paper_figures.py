@@ -199,8 +199,8 @@ def transient_series(out_dir):
 def campaign_groups(g):
     """{(N, kappa): default-protocol group of `granular fit`} over the current-protocol folders."""
     out = {}
-    for folder, N, kappa in fit_summary.DATASETS:
-        if not any(f.startswith("D_") and f.endswith(".json") for f in os.listdir(os.path.join(HERE, folder))):
+    for folder, N, kappa, fitted in fit_summary.DATASETS:
+        if not fitted or not any(f.startswith("D_") and f.endswith(".json") for f in os.listdir(os.path.join(HERE, folder))):
             continue
         v, p = fit_summary.paper_row(PV["table_V"], kappa), fit_summary.paper_row(PV["table_VI"], kappa)
         grp = fit_summary.default_group(fit_summary.run_fit(g, folder, v, p), N, kappa)

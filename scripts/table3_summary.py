@@ -81,14 +81,23 @@ out = [f"Table III (`docs/data/paper_values.json`, as in the paper's tex) agains
        f"(kappa1 = 3.9e4; mean of the packs, error = larger of blocking and between-pack; |z| <= 2 agrees):", ""]
 out.append("| I | N | packs | " + " | ".join(c[0] for c in cols) + " | <sigma22>/P - 1 |")
 out.append("|---|---|---|" + "---|" * (len(cols) + 1))
-verdicts = []
+verdicts, not_compared = [], []
 for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
     rs = [r for r in runs if r["_I"] == I and r["_N"] == N and abs(r["kappa"] - 3.9e4) < 1]
     key = min(paper, key=lambda k: abs(math.log(k[0] / I)) + abs(k[1] - N)) if paper else None
     ref = paper.get(key) if key and abs(math.log(key[0] / I)) < 1e-6 and key[1] == N else None
     cells = []
+    # an ordered and a disordered state are different materials: no z between them (App. C)
+    ours_ordered = any(r.get("ordered") for r in rs)
+    known = all("ordered" in r for r in rs)
+    unlike = ref is not None and known and ours_ordered != ((I, N) in PAPER_ORDERED)
+    if unlike:
+        not_compared.append((I, N, "ours shear-ordered, the paper's not" if ours_ordered else "the paper's run shear-ordered, ours not"))
     for q, (lab, k, ek, dig) in enumerate(cols):
         m, e, n = point(rs, k, ek)
+        if unlike:
+            cells.append(f"{m:.{dig}f} ± {e:.{dig}f} (paper {ref[q]:.{dig}f}: not compared)")
+            continue
         if ref is None or not (e > 0):
             cells.append(f"{m:.{dig}f} ± {e:.{dig}f}" if e == e else f"{m:.{dig}f}")
             continue
@@ -115,6 +124,10 @@ if verdicts:
                "fluctuation columns' z as indicative.")
 else:
     out.append("Verdicts: no run of the campaign has finished yet.")
+if not_compared:
+    out.append("")
+    out.append("Not compared (one state shear-ordered, the other not: different materials, paper App. C): " +
+               "; ".join(f"I = {I:g}, N = {N} ({why})" for I, N, why in not_compared) + ".")
 out.append("")
 out.append("Cost (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
     f"N {r['_N']}/I {r['_I']:g}/s{r['_seed']}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f}" for r in runs))
