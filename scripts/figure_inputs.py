@@ -18,7 +18,7 @@ MANIFEST = os.path.join(HERE, "docs", "figures", "inputs.json")
 INPUTS = {
     "docs/data/paper_values.json": ["."],
     "docs/data/campaign_fits": ["D_*.json"],
-    "docs/data/campaign_table3": ["D_*.json", "D_*.series.csv", "ck_D_*_I3.2e-05.cfg.samples"],
+    "docs/data/campaign_table3": ["D_*.json", "D_*.series.csv", "ck_D_N4000_k39000_s*_I3.2e-05.cfg.samples"],  # Fig. 1 in progress: the N = 4000 kappa1 checkpoints
     "docs/data/cell": ["D_*.json"],
     "docs/data/static_creep": ["S_*.json", "S_*.csv"],
     "docs/data/sweep": ["sweep_*.json", "profiles_I*.csv"],
