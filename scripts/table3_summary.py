@@ -129,7 +129,9 @@ if not_compared:
     out.append("Not compared (one state shear-ordered, the other not: different materials, paper App. C): " +
                "; ".join(f"I = {I:g}, N = {N} ({why})" for I, N, why in not_compared) + ".")
 out.append("")
-out.append("Cost (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
-    f"N {r['_N']}/I {r['_I']:g}/s{r['_seed']}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f}" for r in runs))
+out.append("Cost (wall s / particle-steps / threads, as run beside other jobs on this 2-core machine; >= where resumed "
+           "from a checkpoint that did not keep the earlier time): " + ", ".join(
+    f"N {r['_N']}/I {r['_I']:g}/s{r['_seed']}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f} s / "
+    f"{r['steps'] * r['N']:.3g} / {r.get('threads', 1)}" for r in runs))
 text = "\n".join(out) + "\n"
 publish("table3_summary.py", text, sys.argv, os.path.relpath(d, here), "scripts/table3_summary.py")
