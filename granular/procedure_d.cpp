@@ -118,10 +118,10 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   if (I) *I = NAN;
   if (wall_s) *wall_s = NAN;
   // a keyed line (each absent in older files): the I the run was sheared at, its wall time so far
-  auto keyed = [&](const std::string& key, double* value, bool zero_allowed) {
-    if (line.rfind(key + " ", 0) != 0) return false;
-    const double v = std::strtod(line.c_str() + key.size() + 1, nullptr);
-    if (!std::isfinite(v) || !(zero_allowed ? v >= 0 : v > 0)) throw std::runtime_error(path + ".samples: bad " + key);
+  auto keyed = [&](const std::string& name, double* value, bool zero_allowed) {
+    if (line.rfind(name + " ", 0) != 0) return false;
+    const double v = std::strtod(line.c_str() + name.size() + 1, nullptr);
+    if (!std::isfinite(v) || !(zero_allowed ? v >= 0 : v > 0)) throw std::runtime_error(path + ".samples: bad " + name);
     if (value) *value = v;
     return true;
   };
