@@ -415,7 +415,8 @@ void Engine::kick_and_measure(double dt) {
 }
 
 KickStage Engine::kick_stage(double dt) {
-  return {ws_.upred.data(), st_.f.data(), st_.u.data(), st_.a.data(), dt, st_.erate[0], st_.erate[1], st_.erate[2], st_.gdot};
+  return {ws_.upred.data(), st_.f.data(), st_.u.data(), st_.a.data(), dt, st_.erate[0], st_.erate[1], st_.erate[2], st_.gdot,
+          ws_.sigma22_only};
 }
 
 // sigma = (sum F d n n + sum m u u) / V from the force loop's sums and the kick's k6 (xx yy zz xy xz yz)

@@ -67,7 +67,8 @@ double kick_drift(const DriftStage& d, long i0, long i1) {
 }
 
 namespace {
-template <bool Stress>
+// Stress: 0 none, 1 yy only (a sigma_22-only step), 2 the six sums
+template <int Stress>
 [[gnu::always_inline]] inline void kick_loop(const KickStage& k, long i0, long i1, double* K) {
   const double hdt = 0.5 * k.dt, e1 = k.e1, e2 = k.e2, e3 = k.e3, gd = k.gd;
   const Vec3* __restrict up = k.upred;
@@ -82,24 +83,25 @@ template <bool Stress>
     const double vz = u[i].z + hdt * (f[i].z - e3 * p.z);
     u[i] = {vx, vy, vz};
     a[i] = {f[i].x - (e1 * vx + gd * vy), f[i].y - e2 * vy, f[i].z - e3 * vz};
-    if constexpr (Stress) {
-      kxx += vx * vx; kyy += vy * vy; kzz += vz * vz;
+    if constexpr (Stress >= 1) kyy += vy * vy;
+    if constexpr (Stress == 2) {
+      kxx += vx * vx; kzz += vz * vz;
       kxy += vx * vy; kxz += vx * vz; kyz += vy * vz;
     }
   }
-  if constexpr (Stress) { K[0] += kxx; K[1] += kyy; K[2] += kzz; K[3] += kxy; K[4] += kxz; K[5] += kyz; }
+  if constexpr (Stress >= 1) K[1] += kyy;
+  if constexpr (Stress == 2) { K[0] += kxx; K[2] += kzz; K[3] += kxy; K[4] += kxz; K[5] += kyz; }
 }
 
-void kick_baseline(const KickStage& k, long i0, long i1, double* K) {
-  if (K) kick_loop<true>(k, i0, i1, K); else kick_loop<false>(k, i0, i1, nullptr);
+[[gnu::always_inline]] inline void kick_any(const KickStage& k, long i0, long i1, double* K) {
+  if (!K) kick_loop<0>(k, i0, i1, nullptr);
+  else if (k.yy_only) kick_loop<1>(k, i0, i1, K);
+  else kick_loop<2>(k, i0, i1, K);
 }
+void kick_baseline(const KickStage& k, long i0, long i1, double* K) { kick_any(k, i0, i1, K); }
 #if defined(FL_MULTI_TARGET)
-FL_TARGET_AVX2 void kick_avx2(const KickStage& k, long i0, long i1, double* K) {
-  if (K) kick_loop<true>(k, i0, i1, K); else kick_loop<false>(k, i0, i1, nullptr);
-}
-FL_TARGET_AVX512 void kick_avx512(const KickStage& k, long i0, long i1, double* K) {
-  if (K) kick_loop<true>(k, i0, i1, K); else kick_loop<false>(k, i0, i1, nullptr);
-}
+FL_TARGET_AVX2 void kick_avx2(const KickStage& k, long i0, long i1, double* K) { kick_any(k, i0, i1, K); }
+FL_TARGET_AVX512 void kick_avx512(const KickStage& k, long i0, long i1, double* K) { kick_any(k, i0, i1, K); }
 #endif
 }  // namespace
 

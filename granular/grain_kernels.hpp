@@ -14,10 +14,12 @@ struct DriftStage {
 };
 double kick_drift(const DriftStage& d, long i0, long i1);
 
-// u += dt/2 (f - G u_pred);  a = f - G u;  K += u (x) u (xx yy zz xy xz yz) when K.
+// u += dt/2 (f - G u_pred);  a = f - G u;  K += u (x) u (xx yy zz xy xz yz) when K (K[1] only when
+// yy_only: a step whose stress only the sigma_22 law reads).
 struct KickStage {
   const Vec3* upred; const Vec3* f; Vec3* u; Vec3* a;
   double dt, e1, e2, e3, gd;
+  bool yy_only = false;
 };
 void kick(const KickStage& k, long i0, long i1, double* K);
 
