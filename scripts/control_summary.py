@@ -76,7 +76,7 @@ out = []
 p = out.append
 p("| I | change | packs | " + " | ".join(f"{lab}: default → variant (Δ, z)" for _, _, lab, _ in KEYS) + " | Δσ22/σ22 default → variant |")
 p("|---|---|---|" + "---|" * len(KEYS) + "---|")
-moved, held, unjudged = [], [], []
+moved, held, unjudged, nulls = [], [], [], []
 for (I, tag) in sorted(variants, key=lambda k: (-k[0], list(TAGS).index(k[1]) if k[1] in TAGS else 99, k[1])):
     pairs = variants[(I, tag)]
     cells = []
@@ -87,7 +87,10 @@ for (I, tag) in sorted(variants, key=lambda k: (-k[0], list(TAGS).index(k[1]) if
         if math.isfinite(e) and e > 0:
             z = d / e
             cells.append(f"{base:.{dg}f} → {var:.{dg}f} ({d:+.{dg}f} ± {e:.{dg}f}, z = {z:+.1f})")
-            (moved if abs(z) >= 2 else held).append((I, tag, lab, z, e / abs(base)))
+            if tag == "null":
+                nulls.append((I, lab, z))
+            else:
+                (moved if abs(z) >= 2 else held).append((I, tag, lab, z, e / abs(base)))
         else:
             cells.append(f"{base:.{dg}f} → {var:.{dg}f} ({d:+.{dg}f}, 1 pack: no error)")
             unjudged.append((I, tag, lab))
@@ -98,6 +101,15 @@ p("")
 if not variants:
     p("No variant has finished yet (docs/data/campaign_control/plan.toml).")
 for I in sorted({k[0] for k in variants}, reverse=True):
+    nz = [x for x in nulls if x[0] == I]
+    if nz:
+        worst = max(abs(x[2]) for x in nz)
+        p(f"- I = {I:g}: the null run (no physical change) differs from the default by " +
+          ", ".join(f"{lab} z = {z:+.1f}" for _, lab, z in nz) + " in units of the two runs' blocking errors: " +
+          ("consistent with them" if worst < 2 else
+           f"one run's blocking error understates the run-to-run scatter (|z| up to {worst:.1f} from {len(variants[(I, 'null')])}"
+           f" pair(s) of runs: an indication, not a measured factor)") +
+          "; the variants below are judged against that scatter too")
     h = [x for x in held if x[0] == I]
     mv = [x for x in moved if x[0] == I]
     if mv:
