@@ -209,7 +209,7 @@ int run_campaign(const CampaignArgs& a) {
     t.name = name;
     t.needs = pcfg;
     t.out = json_path + ".tmp"; t.log = c.out + "/" + name + ".log"; t.json = json_path;
-    t.checkpoint = ck;  // resumed from it when it exists at the start (decided then, not now)
+    t.checkpoint = ck;  // resumed from it if it exists when the task starts (another campaign may have made it)
     std::vector<std::string> rest;
     if (r.procedure == 'D') {
       rest = {"--I", fmt(r.I), "--strain", fmt(r.strain), "--checkpoint-every", fmt(r.checkpoint_every), "--threads", T, "--json"};
