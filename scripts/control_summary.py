@@ -76,7 +76,7 @@ out = []
 p = out.append
 p("| I | change | packs | " + " | ".join(f"{lab}: default → variant (Δ, z)" for _, _, lab, _ in KEYS) + " | Δσ22/σ22 default → variant |")
 p("|---|---|---|" + "---|" * len(KEYS) + "---|")
-moved, held, unjudged, nulls = [], [], [], []
+moved, held, unjudged, nulls, identical = [], [], [], [], []
 for (I, tag) in sorted(variants, key=lambda k: (-k[0], list(TAGS).index(k[1]) if k[1] in TAGS else 99, k[1])):
     pairs = variants[(I, tag)]
     cells = []
@@ -94,6 +94,8 @@ for (I, tag) in sorted(variants, key=lambda k: (-k[0], list(TAGS).index(k[1]) if
         else:
             cells.append(f"{base:.{dg}f} → {var:.{dg}f} ({d:+.{dg}f}, 1 pack: no error)")
             unjudged.append((I, tag, lab))
+    if all(v[k] == r[k] for _, v, r in pairs for k, _, _, _ in KEYS):
+        identical.append((I, tag))
     s0 = sum(r["sigma22_rel_fluct"] for _, _, r in pairs) / len(pairs)
     s1 = sum(v["sigma22_rel_fluct"] for _, v, _ in pairs) / len(pairs)
     p(f"| {I:g} | {TAGS.get(tag, tag)} | {len(pairs)} | " + " | ".join(cells) + f" | {s0:.2e} → {s1:.2e} |")
@@ -101,15 +103,18 @@ p("")
 if not variants:
     p("No variant has finished yet (docs/data/campaign_control/plan.toml).")
 for I in sorted({k[0] for k in variants}, reverse=True):
-    nz = [x for x in nulls if x[0] == I]
-    if nz:
-        worst = max(abs(x[2]) for x in nz)
-        p(f"- I = {I:g}: the null run (no physical change) differs from the default by " +
-          ", ".join(f"{lab} z = {z:+.1f}" for _, lab, z in nz) + " in units of the two runs' blocking errors: " +
+    if (I, "null") in variants:
+        # each pack's null difference in units of its two runs' blocking errors (the errors a single run reports)
+        zs = {lab: [(v[key] - r[key]) / math.hypot(v[ek], r[ek]) for _, v, r in variants[(I, "null")]]
+              for key, ek, lab, _ in KEYS if ek}
+        worst = max(abs(z) for v in zs.values() for z in v)
+        p(f"- I = {I:g}: the null run (no physical change) differs from the default, pack by pack, by " +
+          "; ".join(f"{lab} z = " + ", ".join(f"{z:+.1f}" for z in v) for lab, v in zs.items()) +
+          " in units of the two runs' blocking errors: " +
           ("consistent with them" if worst < 2 else
-           f"one run's blocking error understates the run-to-run scatter (|z| up to {worst:.1f} from {len(variants[(I, 'null')])}"
-           f" pair(s) of runs: an indication, not a measured factor)") +
-          "; the variants below are judged against that scatter too")
+           f"one run's blocking error understates the run-to-run scatter (|z| up to {worst:.1f}; "
+           f"{len(variants[(I, 'null')])} pair(s) of runs: an indication, not a measured factor)") +
+          "; the variants are judged against the null runs' scatter too")
     h = [x for x in held if x[0] == I]
     mv = [x for x in moved if x[0] == I]
     if mv:
@@ -121,6 +126,10 @@ for I in sorted({k[0] for k in variants}, reverse=True):
         p(f"- I = {I:g}: no result moves beyond 2 errors under {', '.join(dict.fromkeys(TAGS.get(x[1], x[1]) for x in h))}"
           f" ({len(h)} comparisons, |z| ≤ {max(abs(x[3]) for x in h):.1f}); resolution (largest error of a difference,"
           f" relative): {res}")
+    same = [t for J, t in identical if J == I]
+    if same:
+        p(f"- I = {I:g}: identical to the default to the last digit under " + ", ".join(TAGS.get(t, t) for t in same) +
+          " (the change never acts at this I: e.g. a rate cap the cell never reaches)")
     u = [x for x in unjudged if x[0] == I]
     if u:
         p(f"- I = {I:g}: not judged (one pack, no error bar): " + ", ".join(f"{lab} under {TAGS.get(t, t)}" for _, t, lab in u))
