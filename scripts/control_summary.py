@@ -117,6 +117,9 @@ for I in sorted({k[0] for k in variants}, reverse=True):
           "; the variants are judged against the null runs' scatter too")
     h = [x for x in held if x[0] == I]
     mv = [x for x in moved if x[0] == I]
+    if (h or mv) and (I, "null") not in variants:
+        p(f"- I = {I:g}: no null run here yet: the differences below are judged against the blocking errors (and the "
+          f"packs' scatter) only, which the null runs at other I show can be too small")
     if mv:
         p(f"- I = {I:g}: MOVES beyond 2 errors: " + "; ".join(f"{lab} under {TAGS.get(t, t)} (z = {z:+.1f})" for _, t, lab, z, _ in mv)
           + (f"; the other {len(h)} comparisons do not move" if h else "")
