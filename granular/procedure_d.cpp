@@ -20,11 +20,22 @@ namespace {
 // The fields of a Sample in checkpoint order (named, not the struct read as an array); the names
 // go into the file's `fields` line, so a reader (ours, scripts/plot_paper_figures.py) takes the
 // order from the file and a file of another order is refused, not misread.
-constexpr double Sample::*kSampleFields[] = {
-    &Sample::strain, &Sample::t,   &Sample::s11, &Sample::s22, &Sample::s33,     &Sample::s12,
-    &Sample::s13,    &Sample::s23, &Sample::phi, &Sample::z,   &Sample::de,      &Sample::F12,
-    &Sample::F11_F22, &Sample::F33, &Sample::F13, &Sample::F23, &Sample::rattlers, &Sample::p0};
-constexpr const char* kSampleNames = "strain t s11 s22 s33 s12 s13 s23 phi z de F12 F11_F22 F33 F13 F23 rattlers p0";
+struct SampleField { const char* name; double Sample::*member; };
+constexpr SampleField kSampleFields[] = {
+    {"strain", &Sample::strain}, {"t", &Sample::t},     {"s11", &Sample::s11},         {"s22", &Sample::s22},
+    {"s33", &Sample::s33},       {"s12", &Sample::s12}, {"s13", &Sample::s13},         {"s23", &Sample::s23},
+    {"phi", &Sample::phi},       {"z", &Sample::z},     {"de", &Sample::de},           {"F12", &Sample::F12},
+    {"F11_F22", &Sample::F11_F22}, {"F33", &Sample::F33}, {"F13", &Sample::F13},       {"F23", &Sample::F23},
+    {"rattlers", &Sample::rattlers}, {"p0", &Sample::p0}};
+// the `fields` line's names, "strain t s11 ..."
+std::string sample_names() {
+  std::string n;
+  for (const auto& f : kSampleFields) {
+    if (!n.empty()) n += ' ';
+    n += f.name;
+  }
+  return n;
+}
 
 Sample take_sample(const Engine& e, double strain, int profile_slices, std::vector<double>* profile, int force_bins,
                    std::vector<double>* hist) {
@@ -95,11 +106,11 @@ void write_checkpoint(const std::string& path, const Engine& e, unsigned long lo
   o << "# frictionless shear samples v1\nstart_step " << start_step << "\ninertial_number " << b << "\n";
   std::snprintf(b, sizeof b, "%a", wall_s);
   o << "wall_seconds " << b << "\n";
-  o << "fields " << kSampleNames << "\n";
+  o << "fields " << sample_names() << "\n";
   for (const auto& s : samples) {
-    for (auto field : kSampleFields) {
-      std::snprintf(b, sizeof b, "%a", s.*field);
-      o << (field == kSampleFields[0] ? "" : " ") << b;
+    for (const auto& field : kSampleFields) {
+      std::snprintf(b, sizeof b, "%a", s.*field.member);
+      o << (&field == kSampleFields ? "" : " ") << b;
     }
     o << "\n";
   }
@@ -117,6 +128,7 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   std::vector<Sample> out;
   if (I) *I = NAN;
   if (wall_s) *wall_s = NAN;
+  const std::string names = sample_names();
   // a keyed line (each absent in older files): the I the run was sheared at, its wall time so far
   auto keyed = [&](const std::string& name, double* value, bool zero_allowed) {
     if (line.rfind(name + " ", 0) != 0) return false;
@@ -128,19 +140,18 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   while (std::getline(f, line)) {
     if (line.empty() || keyed("inertial_number", I, false) || keyed("wall_seconds", wall_s, true)) continue;
     if (line.rfind("fields ", 0) == 0) {  // absent in older files, which have this order
-      if (line.substr(7) != kSampleNames)
-        throw std::runtime_error(path + ".samples: its fields '" + line.substr(7) + "' are not this version's '" +
-                                 kSampleNames + "'");
+      if (line.substr(7) != names)
+        throw std::runtime_error(path + ".samples: its fields '" + line.substr(7) + "' are not this version's '" + names + "'");
       continue;
     }
     std::istringstream is(line);
     Sample s{};
-    for (auto field : kSampleFields) {
+    for (const auto& field : kSampleFields) {
       std::string t;
       if (!(is >> t)) throw std::runtime_error(path + ".samples: short line");
       char* end = nullptr;
-      s.*field = std::strtod(t.c_str(), &end);
-      if (end == t.c_str() || *end != '\0' || !std::isfinite(s.*field))
+      s.*field.member = std::strtod(t.c_str(), &end);
+      if (end == t.c_str() || *end != '\0' || !std::isfinite(s.*field.member))
         throw std::runtime_error(path + ".samples: not a finite number: '" + t + "'");
     }
     out.push_back(s);
