@@ -95,7 +95,10 @@ struct Task {
   pid_t pid = 0;
   int lock = -1;                // the log, open and flock'ed while the task runs
   std::chrono::steady_clock::time_point t0;
+  int pack_task = -1;           // the index of the task that prepares `needs` (-1: the pack was there already)
   bool done = false, failed = false, elsewhere = false;  // elsewhere: another campaign holds its lock
+  // fresh start, or resumed from the checkpoint if it exists when the task starts (another campaign may have made it)
+  const std::vector<std::string>& command() const { return !checkpoint.empty() && nonempty(checkpoint) ? argv_resume : argv; }
 };
 
 // The task's lock: its log opened and flock'ed (exclusive, not blocking); false when another
@@ -125,7 +128,7 @@ pid_t spawn(const Task& t) {
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, t.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, t.lock, 2);  // the locked log: the child holds the lock too
-  const auto& argv = !t.checkpoint.empty() && nonempty(t.checkpoint) ? t.argv_resume : t.argv;
+  const auto& argv = t.command();
   std::vector<char*> av;
   for (const auto& s : argv) av.push_back(const_cast<char*>(s.c_str()));
   av.push_back(nullptr);
@@ -187,6 +190,7 @@ int run_campaign(const CampaignArgs& a) {
   // the tasks of this rank: packs first (each once), then the runs on them
   std::vector<Task> tasks;
   std::set<std::string> packs;
+  std::map<std::string, int> pack_tasks;  // pack -> the index of the task that prepares it
   for (std::size_t i : runs_of_rank(c, rank, size)) {
     const CampaignRun& r = c.runs[i];
     const std::string pcfg = c.out + "/" + r.pack() + ".cfg", pjson = c.out + "/" + r.pack() + ".json";
@@ -200,6 +204,7 @@ int run_campaign(const CampaignArgs& a) {
       CampaignRun o = r;
       o.procedure = 'O';
       p.estimate = cost.seconds(o, c.threads);
+      pack_tasks[r.pack()] = static_cast<int>(tasks.size());
       tasks.push_back(p);
     }
     if (r.procedure == 'O') continue;
@@ -208,8 +213,9 @@ int run_campaign(const CampaignArgs& a) {
     Task t;
     t.name = name;
     t.needs = pcfg;
+    if (const auto it = pack_tasks.find(r.pack()); it != pack_tasks.end()) t.pack_task = it->second;
     t.out = json_path + ".tmp"; t.log = c.out + "/" + name + ".log"; t.json = json_path;
-    t.checkpoint = ck;  // resumed from it if it exists when the task starts (another campaign may have made it)
+    t.checkpoint = ck;
     std::vector<std::string> rest;
     if (r.procedure == 'D') {
       rest = {"--I", fmt(r.I), "--strain", fmt(r.strain), "--checkpoint-every", fmt(r.checkpoint_every), "--threads", T, "--json"};
@@ -248,7 +254,7 @@ int run_campaign(const CampaignArgs& a) {
                duration(total).c_str(), unknown ? " + unknown" : "", cost.rows.empty() ? "missing" : a.cost_table.c_str());
   if (a.dry_run) {
     for (const auto& t : tasks) {
-      const auto& argv = !t.checkpoint.empty() && nonempty(t.checkpoint) ? t.argv_resume : t.argv;
+      const auto& argv = t.command();
       std::printf("%-32s est. %-8s %s", t.name.c_str(), duration(t.estimate).c_str(), argv[1].c_str());
       for (std::size_t k = 2; k < argv.size(); ++k) std::printf(" %s", argv[k].c_str());
       std::printf("\n");
@@ -267,10 +273,7 @@ int run_campaign(const CampaignArgs& a) {
       for (std::size_t i = 0; i < tasks.size() && running < c.jobs; ++i) {
         Task& t = tasks[i];
         if (t.done || t.pid || (!t.needs.empty() && !nonempty(t.needs))) continue;
-        bool pack_failed = false;  // a run whose pack failed cannot start
-        for (const auto& p : tasks)
-          if (p.failed && !t.needs.empty() && t.needs == c.out + "/" + p.name + ".cfg") pack_failed = true;
-        if (pack_failed) { t.done = t.failed = true; ++finished; continue; }
+        if (t.pack_task >= 0 && tasks[t.pack_task].failed) { t.done = t.failed = true; ++finished; continue; }  // its pack failed
         if (!take_lock(t)) {  // another campaign runs it: look again on the next pass
           if (!t.elsewhere) {
             std::fprintf(stderr, "[campaign] %s: another campaign runs it (its log %s is locked); not here\n", t.name.c_str(), t.log.c_str());
@@ -314,9 +317,8 @@ int run_campaign(const CampaignArgs& a) {
       }
       bool pack_elsewhere = false;
       for (const auto& t : tasks)
-        if (!t.done && !t.elsewhere && !t.needs.empty())
-          for (const auto& p : tasks)
-            if (p.elsewhere && !p.done && t.needs == c.out + "/" + p.name + ".cfg") pack_elsewhere = true;
+        if (!t.done && !t.elsewhere && t.pack_task >= 0 && tasks[t.pack_task].elsewhere && !tasks[t.pack_task].done)
+          pack_elsewhere = true;
       if (!pack_elsewhere) throw std::runtime_error("campaign: runs wait for packs that no task makes (internal error)");
       if (fl::interrupt_signal()) { stopping = true; continue; }
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
