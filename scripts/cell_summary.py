@@ -21,7 +21,7 @@ import os
 import re
 import sys
 
-from generated_block import check_or_update, whole_run
+from generated_block import check_or_update, wall_text
 
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
@@ -197,7 +197,7 @@ for I in (1e-3, 0.1, 0.32):
           f" Phi by {100 * pvar:.2f} % -> {v}")
 p("")
 p("Cost of each run (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
-    f"{r['_kappa']}/s{r['_seed']}/I{r['_I']:g}{('/' + r['_tag']) if r['_tag'] else ''}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f}" for r in runs))
+    f"{r['_kappa']}/s{r['_seed']}/I{r['_I']:g}{('/' + r['_tag']) if r['_tag'] else ''}: {wall_text(r)}" for r in runs))
 text = "\n".join(out)
 doc = os.path.join(here, "docs", "validation.md")
 if check_or_update(doc, "cell_summary.py", text.split("\n", 1)[1].strip() + "\n", sys.argv, "docs/data/cell",

@@ -12,8 +12,9 @@ d = x(variant) - x(default) has the error sqrt(e_v^2 + e_d^2) (blocking errors o
 as independent); over the packs, the mean difference has the larger of that combined blocking error,
 the between-pack standard error of d, and the run-to-run scatter measured by the null variant
 (dt x (1 + 1e-9): no physical change, another chaotic trajectory of the same pack): rms of its
-differences over the packs, / sqrt(packs). The null variant's own row is judged by the blocking error
-alone, which says whether the blocking errors of a run are trustworthy here. Verdict: |z| < 2 ->
+differences over the packs, / sqrt(packs). The null variant's own verdict compares each pack's
+difference with that pack's two blocking errors alone, which says whether one run's blocking errors
+are trustworthy here. Verdict: |z| < 2 ->
 "does not move". Fluctuations (Delta mu/mu*, Delta Phi/Phi) carry no blocking error: the packs' and
 the null runs' scatter only.
 sigma_22's own fluctuation is the controller's (it is set by c_W by design) and is shown, not judged.
@@ -25,7 +26,7 @@ import os
 import re
 import sys
 
-from generated_block import publish, whole_run
+from generated_block import publish, wall_text
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 CTRL = os.path.join(here, "docs", "data", "campaign_control")
@@ -76,7 +77,7 @@ out = []
 p = out.append
 p("| I | change | packs | " + " | ".join(f"{lab}: default → variant (Δ, z)" for _, _, lab, _ in KEYS) + " | Δσ22/σ22 default → variant |")
 p("|---|---|---|" + "---|" * len(KEYS) + "---|")
-moved, held, unjudged, nulls, identical = [], [], [], [], []
+moved, held, unjudged, identical = [], [], [], []
 for (I, tag) in sorted(variants, key=lambda k: (-k[0], list(TAGS).index(k[1]) if k[1] in TAGS else 99, k[1])):
     pairs = variants[(I, tag)]
     cells = []
@@ -87,9 +88,7 @@ for (I, tag) in sorted(variants, key=lambda k: (-k[0], list(TAGS).index(k[1]) if
         if math.isfinite(e) and e > 0:
             z = d / e
             cells.append(f"{base:.{dg}f} → {var:.{dg}f} ({d:+.{dg}f} ± {e:.{dg}f}, z = {z:+.1f})")
-            if tag == "null":
-                nulls.append((I, lab, z))
-            else:
+            if tag != "null":  # the null run's own verdict is per pack, below
                 (moved if abs(z) >= 2 else held).append((I, tag, lab, z, e / abs(base)))
         else:
             cells.append(f"{base:.{dg}f} → {var:.{dg}f} ({d:+.{dg}f}, 1 pack: no error)")
@@ -140,7 +139,7 @@ if missing:
     p("- default runs missing for: " + ", ".join(sorted(set(missing))))
 p("")
 p("Cost of each variant (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
-    f"s{s}/I{I:g}/{t}: {'' if whole_run(v) else '>= '}{v['wall_s']:.0f} ({v['steps']:.2e} steps)"
+    f"s{s}/I{I:g}/{t}: {wall_text(v)} ({v['steps']:.2e} steps)"
     for (I, t), prs in sorted(variants.items(), key=lambda k: (-k[0][0], k[0][1])) for s, v, _ in prs))
 publish("control_summary.py", "\n".join(out) + "\n", sys.argv, "docs/data/campaign_control and docs/data/campaign_fits",
         "scripts/control_summary.py")

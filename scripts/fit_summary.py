@@ -23,6 +23,7 @@ import os
 import subprocess
 import sys
 
+import generated_block
 from generated_block import granular_path, publish, whole_run
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
@@ -39,7 +40,7 @@ I_MAX = 0.01
 def wall_text(j):
     """A run's wall time: the whole run's, or '>= X s' where it was resumed from a checkpoint that did
     not keep the earlier invocations' time (wall_s_whole_run false, or absent in a resumed run's JSON)."""
-    return f"{j['wall_s']:.0f} s" if whole_run(j) else f">= {j['wall_s']:.0f} s (resumed; the last invocation's)"
+    return f"{generated_block.wall_text(j)} s" + ("" if whole_run(j) else " (resumed; the last invocation's)")
 
 
 def paper_row(table, kappa):
@@ -80,7 +81,7 @@ def main(argv):
            "|z| <= 2 agrees):", ""]
     verdicts = []
     groups = {}
-    fits = {}  # folder -> `granular fit` output (one call per folder)
+    fits = {}  # (folder, kappa) -> `granular fit` output (one call per folder and paper row)
     for folder, N, kappa, fitted in DATASETS:
         v, p = paper_row(pv["table_V"], kappa), paper_row(pv["table_VI"], kappa)
         has_runs = any(f.startswith("D_") and f.endswith(".json") for f in os.listdir(os.path.join(HERE, folder)))

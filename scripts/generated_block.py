@@ -49,3 +49,8 @@ def whole_run(j):
     """Whether a result's wall_s is its whole run's (not only the last invocation of a run resumed from a
     checkpoint that did not keep the earlier time)."""
     return j.get("wall_s_whole_run", "--resume" not in j.get("provenance", {}).get("command", ""))
+
+
+def wall_text(j):
+    """A result's wall seconds as the cost lines print them: ">= X" where whole_run(j) is false."""
+    return f"{'' if whole_run(j) else '>= '}{j['wall_s']:.0f}"

@@ -19,7 +19,7 @@ import os
 import re
 import sys
 
-from generated_block import publish, whole_run
+from generated_block import publish, wall_text
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
@@ -131,7 +131,7 @@ if not_compared:
 out.append("")
 out.append("Cost (wall s / particle-steps / threads, as run beside other jobs on this 2-core machine; >= where resumed "
            "from a checkpoint that did not keep the earlier time): " + ", ".join(
-    f"N {r['_N']}/I {r['_I']:g}/s{r['_seed']}: {'' if whole_run(r) else '>= '}{r['wall_s']:.0f} s / "
+    f"N {r['_N']}/I {r['_I']:g}/s{r['_seed']}: {wall_text(r)} s / "
     f"{r['steps'] * r['N']:.3g} / {r.get('threads', 1)}" for r in runs))
 text = "\n".join(out) + "\n"
 publish("table3_summary.py", text, sys.argv, os.path.relpath(d, here), "scripts/table3_summary.py")
