@@ -272,8 +272,10 @@ int run_campaign(const CampaignArgs& a) {
     if (!stopping)
       for (std::size_t i = 0; i < tasks.size() && running < c.jobs; ++i) {
         Task& t = tasks[i];
-        if (t.done || t.pid || (!t.needs.empty() && !nonempty(t.needs))) continue;
-        if (t.pack_task >= 0 && tasks[t.pack_task].failed) { t.done = t.failed = true; ++finished; continue; }  // its pack failed
+        if (t.done || t.pid) continue;
+        // its pack failed (checked before waiting for the pack file, which a failed pack never writes)
+        if (t.pack_task >= 0 && tasks[t.pack_task].failed) { t.done = t.failed = true; ++finished; continue; }
+        if (!t.needs.empty() && !nonempty(t.needs)) continue;
         if (!take_lock(t)) {  // another campaign runs it: look again on the next pass
           if (!t.elsewhere) {
             std::fprintf(stderr, "[campaign] %s: another campaign runs it (its log %s is locked); not here\n", t.name.c_str(), t.log.c_str());
