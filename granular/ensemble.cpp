@@ -77,9 +77,26 @@ SweepFits fit_sweep(std::span<const ShearPoint> points, double I_max) {
   return f;
 }
 
-PackMean pack_mean(std::span<const double> values, std::span<const double> blocking_errors) {
+void ScatterRatio::add(std::span<const double> values, std::span<const double> blocking_errors) {
+  if (values.size() != blocking_errors.size()) throw std::invalid_argument("ScatterRatio: one blocking error per value");
+  if (values.size() < 2) return;  // one pack: no scatter to compare
+  double sw = 0, swx = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!(blocking_errors[i] > 0) || !std::isfinite(values[i]))
+      throw std::invalid_argument("ScatterRatio: a pack without a positive blocking error or a finite value");
+    const double w = 1.0 / (blocking_errors[i] * blocking_errors[i]);
+    sw += w;
+    swx += w * values[i];
+  }
+  const double m = swx / sw;
+  for (std::size_t i = 0; i < values.size(); ++i) chi2 += (values[i] - m) * (values[i] - m) / (blocking_errors[i] * blocking_errors[i]);
+  dof += static_cast<int>(values.size()) - 1;
+}
+
+PackMean pack_mean(std::span<const double> values, std::span<const double> blocking_errors, double scatter_factor) {
   if (values.empty() || values.size() != blocking_errors.size())
     throw std::invalid_argument("pack_mean: one blocking error per value, at least one value");
+  if (!(scatter_factor >= 1.0)) throw std::invalid_argument("pack_mean: the scatter factor must be >= 1");
   PackMean m;
   RunningStats s;
   double e2 = 0;
@@ -91,7 +108,8 @@ PackMean pack_mean(std::span<const double> values, std::span<const double> block
   m.mean = s.mean();
   m.err_blocking = std::sqrt(e2) / double(values.size());
   if (m.packs > 1) m.err_between = s.stddev() / std::sqrt(double(m.packs));
-  m.err = m.packs > 1 ? std::max(m.err_blocking, m.err_between) : m.err_blocking;
+  const double scaled = scatter_factor * m.err_blocking;
+  m.err = m.packs > 1 ? std::max(scaled, m.err_between) : scaled;
   return m;
 }
 

@@ -51,16 +51,32 @@ struct SweepFits {
 };
 SweepFits fit_sweep(std::span<const ShearPoint> points, double I_max = 0.01);
 
-// ---- one point of a campaign: the mean over its independent packs (seeds). Single-run blocking
-// errors have been ~2x optimistic here, so the error is the larger of the runs' blocking errors
-// combined, sqrt(sum e_i^2) / n, and the packs' standard error (the brief's "honest error bars").
+// ---- how far the runs' blocking errors understate the scatter between independent packs, measured
+// on the points of one group that have >= 2 packs: chi2 = sum over points and packs of
+// (x_i - xbar_w)^2 / e_i^2 about each point's weighted mean, n - 1 degrees of freedom per point,
+// pooled over the points (one material and protocol). ratio = sqrt(chi2 / dof), the Birge ratio:
+// ~1 when the blocking errors describe the packs' scatter, > 1 when they are optimistic (Phi at
+// strain 2 here: ~2-3, docs/validation.md). factor: what the blocking errors are multiplied by,
+// max(1, ratio) (never shrunk), 1 without a point of two packs.
+struct ScatterRatio {
+  double chi2 = 0;
+  int dof = 0;
+  void add(std::span<const double> values, std::span<const double> blocking_errors);
+  double ratio() const { return dof > 0 ? std::sqrt(chi2 / dof) : NAN; }
+  double factor() const { return dof > 0 && chi2 > dof ? ratio() : 1.0; }
+};
+
+// ---- one point of a campaign: the mean over its independent packs (seeds). Its error is the larger
+// of the runs' blocking errors combined, sqrt(sum e_i^2) / n, times the group's scatter factor
+// (ScatterRatio: a point with one pack gets an error that includes the run-to-run scatter measured on
+// the others), and the packs' own standard error (the brief's "honest error bars").
 struct PackMean {
   int packs = 0;
   double mean = 0, err = 0;
-  double err_blocking = 0;
-  double err_between = NAN;  // NaN with one pack: err is then the blocking error alone
+  double err_blocking = 0;   // sqrt(sum e_i^2) / n, as the runs report it
+  double err_between = NAN;  // NaN with one pack: err is then the scaled blocking error alone
 };
-PackMean pack_mean(std::span<const double> values, std::span<const double> blocking_errors);
+PackMean pack_mean(std::span<const double> values, std::span<const double> blocking_errors, double scatter_factor = 1.0);
 
 // ---- Eq. 8, mu* = mu*_0 + c I^alpha, and Eq. 11, 1/Phi = 1/Phi_0 + e I^nu, on the points with
 // I <= I_max, weighted by their errors (absolute: chi2 / dof says whether they are right). Free: all

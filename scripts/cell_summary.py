@@ -10,9 +10,10 @@ Reads docs/data/cell/D_*.json (or the folder given) and prints, with every numbe
   3. kappa1 against kappa2 (mu* ratio within 2 %, fluctuations within 10 % at I = 3.2e-2),
   4. Table III's N = 1372 columns against the paper,
   5. the zeta study (Sec. III.F.2).
-A point averages its packs; its error is the larger of the mean blocking error (sqrt(sum e_i^2)/n)
-and the between-pack standard error (std/sqrt(n)); fluctuation columns use the between-pack
-standard error only. z = (ours - paper) / our error (the paper gives no error bars in Table III).
+A point averages its packs; mu* and Phi and their errors are `granular fit`'s (docs/granular.md: the
+larger of the mean blocking error sqrt(sum e_i^2)/n, scaled by the group's scatter ratio, and the
+between-pack standard error std/sqrt(n)); <sigma_22> takes the larger of its unscaled blocking error
+and the between-pack error; fluctuation columns use the between-pack standard error only. z = (ours - paper) / our error (the paper gives no error bars in Table III).
 """
 import glob
 import json
@@ -21,7 +22,7 @@ import os
 import re
 import sys
 
-from generated_block import check_or_update, wall_text
+from generated_block import check_or_update, fit_point, granular_fit, granular_path, wall_text
 
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
@@ -32,7 +33,7 @@ for f in sorted(glob.glob(os.path.join(d, "D_*.json"))):
     if not m:
         continue
     j = json.load(open(f))
-    j["_kappa"], j["_seed"], j["_I"], j["_tag"] = m.group(1), int(m.group(2)), float(m.group(3)), m.group(4) or ""
+    j["_kappa"], j["_seed"], j["_I"], j["_tag"], j["_path"] = m.group(1), int(m.group(2)), float(m.group(3)), m.group(4) or "", f
     runs.append(j)
 
 K2, K1 = "8.4e3", "3.9e4"
@@ -47,8 +48,15 @@ def pick(kappa, I, tag):
     return [r for r in runs if r["_kappa"] == kappa and abs(r["_I"] - I) < 1e-12 and r["_tag"] == tag]
 
 
+fit = granular_fit(granular_path(sys.argv), [d]) if runs else {"shear": []}
+
+
 def point(rs, key, err_key=None):
-    """mean over packs, error (larger of within and between), number of packs"""
+    """mean over packs, error (larger of within and between), number of packs; mu* and Phi are
+    `granular fit`'s points (their blocking errors scaled by the group's scatter ratio)"""
+    if key in ("mu", "phi") and err_key:
+        q = fit_point(fit, [r["_path"] for r in rs])[1]
+        return q[key], q[key + "_err"], q["packs"]
     xs = [r[key] for r in rs if isinstance(r.get(key), (int, float))]
     n = len(xs)
     if n == 0:

@@ -20,11 +20,10 @@ fit_summary.py markers of docs/validation.md; --check (ctest label docs) fails w
 import json
 import math
 import os
-import subprocess
 import sys
 
 import generated_block
-from generated_block import granular_path, publish, whole_run
+from generated_block import default_group, granular_fit, granular_path, publish, scatter_text, whole_run
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 DATASETS = [  # (folder, N, kappa, fitted: False = only in the fluctuation table, Eq. 10)
@@ -48,21 +47,8 @@ def paper_row(table, kappa):
 
 
 def run_fit(g, folder, v, p):
-    args = [g, "fit", os.path.join(HERE, folder), "--I-max", str(I_MAX), "--alpha", str(v["alpha"]), "--nu", str(p["nu"]),
-            "--mu-curve", f"{v['mu0']},{v['c']},{v['alpha']}", "--phi-curve", f"{p['phi0']},{p['e']},{p['nu']}", "--json"]
-    r = subprocess.run(args, capture_output=True, text=True, timeout=300)
-    if r.returncode != 0:
-        sys.exit(f"{' '.join(args)} exited {r.returncode}: {r.stderr[-600:]}")
-    return json.loads(r.stdout)
-
-
-def default_group(out, N, kappa):
-    """The dataset's group with the default protocol (inertial cell law, default mass and rate cap)."""
-    gs = [g for g in out["shear"] if g["N"] == N and abs(g["kappa"] - kappa) < 1 and abs(g["zeta"] - 0.98) < 1e-9
-          and g.get("cell_law") == "inertial" and abs(g.get("cell_mass", 0) - 0.01) < 1e-12 and "max_rate=default" in g["group"]]
-    if len(gs) > 1:
-        sys.exit(f"more than one default-protocol group for N = {N}, kappa = {kappa}")
-    return gs[0] if gs else None
+    return granular_fit(g, [os.path.join(HERE, folder), "--I-max", str(I_MAX), "--alpha", str(v["alpha"]), "--nu", str(p["nu"]),
+                            "--mu-curve", f"{v['mu0']},{v['c']},{v['alpha']}", "--phi-curve", f"{p['phi0']},{p['e']},{p['nu']}"])
 
 
 def z(ours, err, paper, perr):
@@ -104,6 +90,8 @@ def main(argv):
             js = [json.load(open(f)) for f in q["files"]]
             cost.append(f"I = {q['I']:g}: " + ", ".join(f"{wall_text(j)} / {j['steps'] * j['N'] / 1e9:.3g}e9 particle-steps"
                                                       f" ({j.get('threads', 1)} thread{'s' if j.get('threads', 1) > 1 else ''})" for j in js))
+        out.append("")
+        out.append(scatter_text(grp))
         out.append("")
         out.append("Cost per pack (wall time as run, beside other jobs on this 2-core machine): " + "; ".join(cost) + ".")
         e8, e11 = grp["eq8"], grp["eq11"]

@@ -4,7 +4,9 @@ of a Markdown file is what a summary script computes from the committed data.
     replaced(doc, name, text) -> (old body, new body)
     check_or_update(doc, name, text, argv, data, command) -> True when --check handled it (exits 1 if stale)
 """
+import json
 import os
+import subprocess
 import sys
 
 
@@ -54,3 +56,47 @@ def whole_run(j):
 def wall_text(j):
     """A result's wall seconds as the cost lines print them: ">= X" where whole_run(j) is false."""
     return f"{'' if whole_run(j) else '>= '}{j['wall_s']:.0f}"
+
+
+def granular_fit(g, args):
+    """`granular fit ARGS --json` (docs/granular.md): the merged points, their errors and the fits."""
+    cmd = [g, "fit"] + list(args) + ["--json"]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    if r.returncode != 0:
+        sys.exit(f"{' '.join(cmd)} exited {r.returncode}: {r.stderr[-600:]}")
+    return json.loads(r.stdout)
+
+
+def default_group(out, N, kappa):
+    """The `granular fit` group of N, kappa with the default protocol (zeta 0.98, inertial cell law,
+    default mass and rate cap); None when there is none."""
+    gs = [g for g in out["shear"] if g["N"] == N and abs(g["kappa"] - kappa) < 1 and abs(g["zeta"] - 0.98) < 1e-9
+          and g.get("cell_law") == "inertial" and abs(g.get("cell_mass", 0) - 0.01) < 1e-12 and "max_rate=default" in g["group"]]
+    if len(gs) > 1:
+        sys.exit(f"more than one default-protocol group for N = {N}, kappa = {kappa}")
+    return gs[0] if gs else None
+
+
+def scatter_text(grp):
+    """One line on how a `granular fit` group's blocking errors compare with its packs' scatter (the
+    Birge ratio pooled over its points with >= 2 packs) and the factor its points' errors carry."""
+    parts = []
+    for k, name in (("mu", "mu*"), ("phi", "Phi")):
+        s = grp["blocking_scatter"][k]
+        if s["dof"] == 0:
+            parts.append(f"{name}: no point with two packs, blocking errors unscaled")
+        else:
+            parts.append(f"{name}: chi2/dof = {s['chi2']:.1f}/{s['dof']}, ratio {s['ratio']:.2f}, errors x {s['factor']:.2f}")
+    return ("Packs' scatter against their blocking errors (pooled over the points with two or more packs; a "
+            "ratio above 1 scales every point's blocking error, one-pack points included): " + "; ".join(parts) + ".")
+
+
+def fit_point(out, paths):
+    """The (group, point) of `granular fit` output OUT whose runs are exactly the result files PATHS (a
+    point's packs); exits when none is (the runs were split over groups, or one was left out)."""
+    want = sorted(os.path.realpath(p) for p in paths)
+    for grp in out["shear"]:
+        for q in grp["points"]:
+            if sorted(os.path.realpath(f) for f in q["files"]) == want:
+                return grp, q
+    sys.exit(f"granular fit has no point of exactly these runs: {', '.join(os.path.basename(p) for p in paths)}")

@@ -6,9 +6,10 @@ Reads the paper's Table III from docs/data/paper_values.json (checked against th
 of ../shared/paper/peyneau-roux-2008.tex when the paper is there: I, N, mu*, dmu/mu*, mu*100, Phi,
 dPhi/Phi, Phi100) and the procedure-D results of the
 campaign in DIR (default docs/data/campaign_table3: D_N<N>_k<kappa>_s<seed>_I<I>.json, from
-`granular campaign docs/data/campaign_table3/plan.toml`). A point averages its packs; the error of a
-mean is the larger of the mean blocking error and the between-pack standard error (fluctuation
-columns: the between-pack standard error only); z = (ours - paper) / our error (the paper gives no
+`granular campaign docs/data/campaign_table3/plan.toml`). mu* and Phi are `granular fit`'s points
+(docs/granular.md: the packs' mean; its error the larger of the blocking errors scaled by the group's
+scatter ratio and the between-pack standard error); the fluctuation columns average the packs, with
+the between-pack standard error only; z = (ours - paper) / our error (the paper gives no
 error bars in Table III); |z| <= 2 agrees. --update writes the block between the table3_summary.py
 markers of docs/validation.md; --check (ctest label docs) fails when it is stale.
 """
@@ -19,7 +20,7 @@ import os
 import re
 import sys
 
-from generated_block import publish, wall_text
+from generated_block import fit_point, granular_fit, granular_path, publish, scatter_text, wall_text
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 args = [a for a in sys.argv[1:] if not a.startswith("--")]
@@ -59,8 +60,11 @@ for f in sorted(glob.glob(os.path.join(d, "D_*.json"))):
     m = re.match(r"D_N(\d+)_k([0-9.e+]+)_s(\d+)(?:_z[0-9.e]+)?_I([0-9.e-]+)\.json", os.path.basename(f))
     if m:
         j = json.load(open(f))
-        j["_N"], j["_seed"], j["_I"] = int(m.group(1)), int(m.group(3)), float(m.group(4))
+        j["_N"], j["_seed"], j["_I"], j["_path"] = int(m.group(1)), int(m.group(3)), float(m.group(4)), f
         runs.append(j)
+
+
+fit = granular_fit(granular_path(sys.argv), [d]) if runs else {"shear": []}
 
 
 def point(rs, key, err_key=None):
@@ -78,10 +82,12 @@ PAPER_ORDERED = {(3.2e-4, 500)}  # Table III's footnote a: shear-induced orderin
 cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", None, 4), ("mu*,100", "mu_top1", None, 4),
         ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", None, 5), ("Phi,100", "phi_top1", None, 5)]
 out = [f"Table III (`docs/data/paper_values.json`, as in the paper's tex) against `{os.path.relpath(d, here)}` "
-       f"(kappa1 = 3.9e4; mean of the packs, error = larger of blocking and between-pack; |z| <= 2 agrees):", ""]
+       f"(kappa1 = 3.9e4; mean of the packs; mu*, Phi errors from `granular fit`: the larger of the scaled blocking "
+       f"error and the between-pack error; |z| <= 2 agrees):", ""]
 out.append("| I | N | packs | " + " | ".join(c[0] for c in cols) + " | <sigma22>/P - 1 |")
 out.append("|---|---|---|" + "---|" * (len(cols) + 1))
 verdicts, not_compared = [], []
+groups = {}  # N -> its `granular fit` group
 for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
     rs = [r for r in runs if r["_I"] == I and r["_N"] == N and abs(r["kappa"] - 3.9e4) < 1]
     key = min(paper, key=lambda k: abs(math.log(k[0] / I)) + abs(k[1] - N)) if paper else None
@@ -93,8 +99,10 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
     unlike = ref is not None and known and ours_ordered != ((I, N) in PAPER_ORDERED)
     if unlike:
         not_compared.append((I, N, "ours shear-ordered, the paper's not" if ours_ordered else "the paper's run shear-ordered, ours not"))
+    groups.setdefault(N, fit_point(fit, [r["_path"] for r in rs])[0])
+    fp = fit_point(fit, [r["_path"] for r in rs])[1]
     for q, (lab, k, ek, dig) in enumerate(cols):
-        m, e, n = point(rs, k, ek)
+        m, e = (fp[k], fp[k + "_err"]) if ek else point(rs, k)[:2]
         if unlike:
             cells.append(f"{m:.{dig}f} ± {e:.{dig}f} (paper {ref[q]:.{dig}f}: not compared)")
             continue
@@ -115,6 +123,9 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
     n_cell = f"{N} ({'; '.join(tags)})" if tags else f"{N}"
     out.append(f"| {I:g} | {n_cell} | {len(rs)} | " + " | ".join(cells) + f" | {s22 - 1:+.5f} ± {s22e:.5f} |")
 out.append("")
+for N, grp in sorted(groups.items(), reverse=True):
+    out.append(f"N = {N}: " + scatter_text(grp))
+    out.append("")
 if verdicts:
     agree = [v for v in verdicts if abs(v[3]) <= 2]
     out.append(f"Verdicts: {len(agree)} of {len(verdicts)} entries agree (|z| <= 2); disagreeing: " +

@@ -235,7 +235,7 @@ add_test(NAME "physics: two kappa1 packs of 500 grains follow the paper's Phi_is
 set_tests_properties("physics: two kappa1 packs of 500 grains follow the paper's Phi_iso(N) law and, sheared at I = 3.2e-2, give Table III's mu* and Phi, within 3 combined errors"
                      PROPERTIES LABELS slow)
 # granular fit: the merge of runs into points (pack means, errors) and Eq. 13, recomputed independently
-add_test(NAME "granular fit: points are pack means with the larger of blocking and between-pack errors, never pooling protocols; Eq. 13 is the weighted line in N^-1/2"
+add_test(NAME "granular fit: points are pack means with the larger of scatter-scaled blocking and between-pack errors, never pooling protocols; Eq. 13 is the weighted line in N^-1/2"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fit.py $<TARGET_FILE:granular>)
 add_test(NAME "docs: the figures of docs/figures were drawn from the committed data (digests of their inputs)"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/figure_inputs.py --check)

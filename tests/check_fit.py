@@ -3,8 +3,10 @@
 independent computation from the same committed JSON files:
 - procedure D (docs/data/campaign_table3, docs/data/cell): runs of one material and cell control at
   one I are the packs of a point; its mean is the packs' mean and its error the larger of
-  sqrt(sum blocking^2)/n and the packs' standard error; runs that differ in the cell mass or the cell
-  law are never pooled; runs whose sigma_22 control failed are left out;
+  f sqrt(sum blocking^2)/n and the packs' standard error, f = max(1, Birge ratio) of the group: the
+  chi2 of its multi-pack points' packs about their weighted means over their n - 1 dof, pooled; runs
+  that differ in the cell mass or the cell law are never pooled; runs whose sigma_22 control failed are
+  left out;
 - procedure S (docs/data/static_creep, the default protocol): mu_stat at a smaller fail strain is
   the run's own replay (mu_stat_by_fail_strain), the per-N mean pools both kappa, and Eq. 13 is the
   weighted straight line in N^-1/2 (closed form here) through the sizes N >= 500.
@@ -37,10 +39,22 @@ def close(a, b, what, tol=1e-12):
 
 def check_shear(g):
     out = fit(g, [os.path.join(DATA, "campaign_table3"), os.path.join(DATA, "cell")])
-    seen = 0
+    seen = scaled = 0
     for grp in out["shear"]:
-        for p in grp["points"]:
-            js = [json.load(open(f)) for f in p["files"]]
+        runs = [[json.load(open(f)) for f in p["files"]] for p in grp["points"]]
+        factor = {}
+        for k in ("mu", "phi"):
+            chi2, dof = 0.0, 0
+            for js in runs:
+                if len(js) < 2:
+                    continue
+                w = [1 / j[k + "_err"] ** 2 for j in js]
+                mw = sum(wi * j[k] for wi, j in zip(w, js)) / sum(w)
+                chi2 += sum((j[k] - mw) ** 2 * wi for wi, j in zip(w, js))
+                dof += len(js) - 1
+            factor[k] = math.sqrt(chi2 / dof) if dof and chi2 > dof else 1.0
+            close(grp["blocking_scatter"][k]["factor"], factor[k], f"{k} scatter factor ({grp['group']})", 1e-9)
+        for p, js in zip(grp["points"], runs):
             if any(j.get("control_ok") is False for j in js):
                 sys.exit(f"{p['files']}: a run whose sigma_22 control failed was pooled")
             keys = {(j["N"], j["kappa"], j["zeta"], j.get("cell_law"), j.get("cell_mass"), j.get("relax_time")) for j in js}
@@ -50,12 +64,13 @@ def check_shear(g):
             for k in ("mu", "phi"):
                 xs = [j[k] for j in js]
                 m = sum(xs) / n
-                blocking = math.sqrt(sum(j[k + "_err"] ** 2 for j in js)) / n
+                blocking = factor[k] * math.sqrt(sum(j[k + "_err"] ** 2 for j in js)) / n
                 between = math.sqrt(sum((x - m) ** 2 for x in xs) / (n - 1) / n) if n > 1 else None
                 close(p[k], m, f"{k} at I = {p['I']} ({grp['group']})")
                 close(p[k + "_err"], max(blocking, between) if between is not None else blocking,
-                      f"{k}_err at I = {p['I']} ({grp['group']})")
+                      f"{k}_err at I = {p['I']} ({grp['group']})", 1e-9)
             seen += 1
+        scaled += sum(f > 1 for f in factor.values())
     # every controlled run of the two folders is in exactly one point
     files = [f for d in ("campaign_table3", "cell") for f in glob.glob(os.path.join(DATA, d, "D_*.json"))]
     controlled = [f for f in files if json.load(open(f)).get("control_ok", True)]
@@ -64,7 +79,9 @@ def check_shear(g):
         sys.exit(f"{len(pooled)} runs pooled, {len(controlled)} controlled runs in the folders")
     if out["left_out_failed_control"] != len(files) - len(controlled):
         sys.exit("the count of runs left out for a failed control is wrong")
-    print(f"procedure D: {seen} points of {len(pooled)} runs merged as documented")
+    if not scaled:
+        sys.exit("no group's blocking errors were scaled: the data no longer exercise the scatter factor")
+    print(f"procedure D: {seen} points of {len(pooled)} runs merged as documented ({scaled} scatter factors > 1)")
 
 
 def check_static(g):

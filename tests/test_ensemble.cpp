@@ -101,6 +101,46 @@ TEST_CASE("a point's error over packs is the larger of the combined blocking err
   CHECK(std::isnan(pack_mean(v1, e1).err_between));
 }
 
+TEST_CASE("packs that scatter three times their blocking errors give a pooled scatter ratio of three, and a one-pack point's error is scaled by it") {
+  // 400 points of 2-4 packs each, each pack's value drawn with an sd 3x the blocking error it reports
+  // (errors that differ between packs): the Birge ratio pooled over 799 dof is 3 within ~2.5 % (1 sd)
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_real_distribution<double> u(0.5, 2.0);
+  ScatterRatio r;
+  for (int k = 0; k < 400; ++k) {
+    const int n = 2 + k % 3;
+    std::vector<double> v, e;
+    for (int i = 0; i < n; ++i) {
+      e.push_back(1e-4 * u(rng));
+      v.push_back(0.64 + 3.0 * e.back() * g(rng));
+    }
+    r.add(v, e);
+  }
+  CHECK(r.dof == 134 * 1 + 133 * 2 + 133 * 3);  // n - 1 per point
+  CHECK(r.ratio() == Approx(3.0).epsilon(0.05));
+  CHECK(r.factor() == r.ratio());
+  // packs that agree better than their errors say: the factor stays 1 (errors are never shrunk)
+  ScatterRatio tight;
+  const std::vector<double> v2{0.6400, 0.6400001}, e2{1e-4, 1e-4};
+  tight.add(v2, e2);
+  CHECK(tight.ratio() < 0.01);
+  CHECK(tight.factor() == 1.0);
+  // no point with two packs: nothing measured, factor 1
+  ScatterRatio none;
+  const std::vector<double> v1{0.3}, e1{0.01};
+  none.add(v1, e1);
+  CHECK(none.dof == 0);
+  CHECK(std::isnan(none.ratio()));
+  CHECK(none.factor() == 1.0);
+  // a one-pack point takes the scaled blocking error; a two-pack point the larger of that and its scatter
+  CHECK(pack_mean(v1, e1, 3.0).err == Approx(0.03));
+  const std::vector<double> v3{0.120, 0.124}, e3{0.0005, 0.0005};
+  CHECK(pack_mean(v3, e3, 8.0).err == Approx(8.0 * std::sqrt(2 * 0.0005 * 0.0005) / 2));  // 0.0028 > the scatter 0.002
+  CHECK(pack_mean(v3, e3, 1.5).err == Approx(0.002));
+  CHECK_THROWS(pack_mean(v1, e1, 0.5));
+}
+
 namespace {
 // Eq. 8 and Eq. 11 points at the paper's seven I <= 0.01 with Gaussian noise of the given errors
 std::vector<ShearPoint> noisy_points(std::mt19937_64& rng, double mu_err, double phi_err) {

@@ -161,31 +161,52 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
     g["group"] = key;
     for (const char* k : {"N", "kappa", "zeta", "damping_convention", "cell_law", "cell_mass", "cell_damping", "relax_time", "dt", "fixed_volume"})
       if (j0.contains(k)) g[k] = j0[k];
-    json pts = json::array();
-    std::vector<ShearPoint> fit_pts;
-    for (const auto& [I, rs] : by_I) {
-      std::set<long> seeds;
+    // the packs of each I, then the group's scatter ratio from the points with >= 2 packs, then the points
+    struct Packs {
+      double I;
       std::vector<double> mu, mu_e, phi, phi_e;
-      json files = json::array(), seed_list = json::array();
+      json files = json::array(), seeds = json::array();
+    };
+    std::vector<Packs> by_point;
+    ScatterRatio mu_scatter, phi_scatter;
+    for (const auto& [I, rs] : by_I) {
+      Packs pk{I, {}, {}, {}, {}};
+      std::set<long> seeds;
       for (const auto* r : rs) {
         const long s = r->j.value("seed", -1L);
         if (!seeds.insert(s).second)
           throw std::runtime_error(r->path + ": seed " + std::to_string(s) + " at I = " + std::to_string(I) +
                                    " appears twice in one group (the same pack twice is not two packs)");
-        mu.push_back(num(r->j, "mu"));
-        mu_e.push_back(num(r->j, "mu_err"));
-        phi.push_back(num(r->j, "phi"));
-        phi_e.push_back(num(r->j, "phi_err"));
-        files.push_back(r->path);
-        seed_list.push_back(s);
+        pk.mu.push_back(num(r->j, "mu"));
+        pk.mu_e.push_back(num(r->j, "mu_err"));
+        pk.phi.push_back(num(r->j, "phi"));
+        pk.phi_e.push_back(num(r->j, "phi_err"));
+        pk.files.push_back(r->path);
+        pk.seeds.push_back(s);
       }
-      for (double v : mu) if (!std::isfinite(v)) throw std::runtime_error(rs.front()->path + ": mu is not a number");
-      const PackMean m = pack_mean(mu, mu_e), p = pack_mean(phi, phi_e);
-      pts.push_back({{"I", I}, {"packs", m.packs}, {"seeds", seed_list},
+      for (double v : pk.mu) if (!std::isfinite(v)) throw std::runtime_error(rs.front()->path + ": mu is not a number");
+      try {
+        mu_scatter.add(pk.mu, pk.mu_e);
+        phi_scatter.add(pk.phi, pk.phi_e);
+      } catch (const std::invalid_argument&) {
+        throw std::runtime_error(rs.front()->path + " (I = " + std::to_string(I) +
+                                 "): a run without a finite mu, phi or a positive blocking error mu_err, phi_err");
+      }
+      by_point.push_back(std::move(pk));
+    }
+    auto scatter_json = [](const ScatterRatio& r) {
+      return json{{"chi2", r.chi2}, {"dof", r.dof}, {"ratio", number_or_null(r.ratio())}, {"factor", r.factor()}};
+    };
+    g["blocking_scatter"] = {{"mu", scatter_json(mu_scatter)}, {"phi", scatter_json(phi_scatter)}};
+    json pts = json::array();
+    std::vector<ShearPoint> fit_pts;
+    for (const auto& pk : by_point) {
+      const PackMean m = pack_mean(pk.mu, pk.mu_e, mu_scatter.factor()), p = pack_mean(pk.phi, pk.phi_e, phi_scatter.factor());
+      pts.push_back({{"I", pk.I}, {"packs", m.packs}, {"seeds", pk.seeds},
                      {"mu", m.mean}, {"mu_err", m.err}, {"mu_err_blocking", m.err_blocking}, {"mu_err_between", number_or_null(m.err_between)},
                      {"phi", p.mean}, {"phi_err", p.err}, {"phi_err_blocking", p.err_blocking}, {"phi_err_between", number_or_null(p.err_between)},
-                     {"files", files}});
-      fit_pts.push_back({I, m.mean, m.err, p.mean, p.err});
+                     {"files", pk.files}});
+      fit_pts.push_back({pk.I, m.mean, m.err, p.mean, p.err});
     }
     g["points"] = pts;
     json e8{{"free", fit_json(fit_eq8(fit_pts, a.I_max), mu_names)}};
