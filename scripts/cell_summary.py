@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Verdicts of the inertial sigma_22 law from the procedure-D runs of scripts/validate_cell.sh.
 
-Usage: scripts/cell_summary.py [DIR] [--update]   (--update writes DIR/summary.md and the generated
+Usage: scripts/cell_summary.py [DIR] [--granular PATH] [--update]   (--update writes DIR/summary.md and the generated
 block of docs/validation.md)
 
 Reads docs/data/cell/D_*.json (or the folder given) and prints, with every number computed here:
@@ -22,9 +22,9 @@ import os
 import re
 import sys
 
-from generated_block import check_or_update, fit_point, granular_fit, granular_path, wall_text
+from generated_block import positional, check_or_update, fit_point, granular_fit, granular_path, wall_text
 
-args = [a for a in sys.argv[1:] if not a.startswith("--")]
+args = positional(sys.argv[1:])
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 d = args[0] if args else os.path.join(here, "docs", "data", "cell")
 runs = []

@@ -38,6 +38,19 @@ def publish(name, text, argv, data, command, doc="docs/validation.md"):
         print(text, end="")
 
 
+def positional(argv):
+    """The arguments that are not options: --flags, and --granular with its value, left out."""
+    out, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+        elif a == "--granular":
+            skip = True
+        elif not a.startswith("--"):
+            out.append(a)
+    return out
+
+
 def granular_path(argv):
     """The granular binary the generators run `granular fit` with: --granular PATH, $FRICTIONLESS_GRANULAR,
     or build/granular/granular."""

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Table III (the paper's size study, kappa1, zeta = 0.98) against the N = 4000 and N = 500 campaign.
 
-Usage: scripts/table3_summary.py [DIR] [--update | --check]
+Usage: scripts/table3_summary.py [DIR] [--granular PATH] [--update | --check]
 Reads the paper's Table III from docs/data/paper_values.json (checked against the tabular tab:Nonmu
 of ../shared/paper/peyneau-roux-2008.tex when the paper is there: I, N, mu*, dmu/mu*, mu*100, Phi,
 dPhi/Phi, Phi100) and the procedure-D results of the
@@ -20,10 +20,10 @@ import os
 import re
 import sys
 
-from generated_block import fit_point, granular_fit, granular_path, publish, scatter_text, wall_text
+from generated_block import positional, fit_point, granular_fit, granular_path, publish, scatter_text, wall_text
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-args = [a for a in sys.argv[1:] if not a.startswith("--")]
+args = positional(sys.argv[1:])
 d = args[0] if args else os.path.join(here, "docs", "data", "campaign_table3")
 tex = os.path.join(here, "..", "shared", "paper", "peyneau-roux-2008.tex")
 

@@ -115,7 +115,7 @@ granular_cli_fails("a huge zeta is refused, not integrated for ever" "zeta must 
 granular_cli_fails("more threads than the machine can run are refused" "hardware threads"
                    shear --from ${FIXTURE_DIR}/pack_N64_s4.cfg --I 0.01 --threads 100000)
 find_program(MPIRUN mpirun)
-add_test(NAME "granular campaign: a tiny plan finishes, resumes exactly after --stop-after, and gives the same results on 2 MPI ranks and as two campaigns sharing it (each task once)"
+add_test(NAME "granular campaign: a tiny plan finishes, resumes exactly after --stop-after, and gives the same results on 2 MPI ranks and as two campaigns sharing it (each task once), and never shears a pack whose procedure O failed"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DSRC=${CMAKE_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_test "-DMPIRUN=${MPIRUN}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign.cmake)
 add_test(NAME "granular cli: a CRLF configuration reads as the original"
@@ -150,7 +150,7 @@ set_tests_properties("granular cli: a sigma_22 control failure is an error" PROP
 # data give (scripts/*.py --check; regenerate with --update).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME "docs: the sigma_22-law verdicts in validation.md are up to date with docs/data/cell"
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/cell_summary.py ${CMAKE_SOURCE_DIR}/docs/data/cell --check)
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/cell_summary.py ${CMAKE_SOURCE_DIR}/docs/data/cell --granular $<TARGET_FILE:granular> --check)
 add_test(NAME "docs: the control-parameter verdicts of the slow regime in validation.md are up to date with docs/data/campaign_control"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/control_summary.py --check)
 add_test(NAME "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
@@ -158,7 +158,7 @@ add_test(NAME "docs: the procedure-S calibration in validation.md is up to date 
 add_test(NAME "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/bench_summary.py --check)
 add_test(NAME "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/table3_summary.py --check)
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/table3_summary.py --granular $<TARGET_FILE:granular> --check)
 add_test(NAME "docs: the procedure-O verdicts in validation.md are up to date with the packs in docs/data"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/procedure_o_summary.py --check)
 add_test(NAME "docs: the Eq. 8 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"

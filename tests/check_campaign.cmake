@@ -3,7 +3,7 @@
 # results as the uninterrupted one (the runs resume from their checkpoints exactly); (3) on 2 MPI
 # ranks (when mpirun is there) it gives the same results too; (4) two campaigns started at once on
 # the plan in one folder (two batch jobs) run every task once between them (the log locks) and give
-# the same results. Results compared: summary.csv without
+# the same results; (5) a run on a pack whose prepare failed is never started. Results compared: summary.csv without
 # its wall-time column.
 set(plan ${SRC}/tests/data/campaign_tiny.toml)
 function(campaign dir)  # runs in ${WORK}/${dir}; extra arguments: a launcher prefix
@@ -90,4 +90,21 @@ if(MPIRUN)
   endif()
 else()
   message(STATUS "mpirun not found: the 2-rank part is skipped")
+endif()
+
+# a pack that fails (procedure O out of steps, its .cfg written anyway): the run on it is not started,
+# and the campaign ends with a non-zero status naming both tasks, not an internal error
+file(REMOVE_RECURSE ${WORK}/failing)
+file(MAKE_DIRECTORY ${WORK}/failing)
+execute_process(COMMAND ${GRANULAR} campaign ${SRC}/tests/data/campaign_failing_pack.toml --cost-table ${SRC}/docs/data/cost_table.csv
+                WORKING_DIRECTORY ${WORK}/failing RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+set(fdir ${WORK}/failing/campaign_failing_pack)
+if(rc EQUAL 0 OR NOT err MATCHES "2 task\\(s\\) failed: O_N64_k8400_s4 D_N64_k8400_s4_I0.1")
+  message(FATAL_ERROR "a campaign whose pack failed: exit status ${rc}, expected non-zero and both tasks named failed:\n${err}")
+endif()
+if(NOT EXISTS ${fdir}/O_N64_k8400_s4.cfg)
+  message(FATAL_ERROR "the failing prepare wrote no .cfg: the test no longer checks that a failed pack's file is not used")
+endif()
+if(err MATCHES "start D_N64" OR EXISTS ${fdir}/D_N64_k8400_s4_I0.1.log OR EXISTS ${fdir}/D_N64_k8400_s4_I0.1.json)
+  message(FATAL_ERROR "the run on the failed pack was started:\n${err}")
 endif()

@@ -90,7 +90,7 @@ struct Task {
   std::string checkpoint;
   std::string out, log, json;   // json: the finished result (out renamed)
   std::vector<std::string> remove_on_success;
-  std::string needs;            // a pack file that must exist first ("" none)
+  std::string needs;            // a pack's JSON that must exist first: its prepare succeeded ("" none)
   double estimate = NAN;
   pid_t pid = 0;
   int lock = -1;                // the log, open and flock'ed while the task runs
@@ -212,7 +212,7 @@ int run_campaign(const CampaignArgs& a) {
     if (nonempty(json_path)) continue;
     Task t;
     t.name = name;
-    t.needs = pcfg;
+    t.needs = pjson;  // the pack's JSON appears only when its prepare succeeded (a failed one may leave its .cfg)
     if (const auto it = pack_tasks.find(r.pack()); it != pack_tasks.end()) t.pack_task = it->second;
     t.out = json_path + ".tmp"; t.log = c.out + "/" + name + ".log"; t.json = json_path;
     t.checkpoint = ck;
@@ -273,7 +273,7 @@ int run_campaign(const CampaignArgs& a) {
       for (std::size_t i = 0; i < tasks.size() && running < c.jobs; ++i) {
         Task& t = tasks[i];
         if (t.done || t.pid) continue;
-        // its pack failed (checked before waiting for the pack file, which a failed pack never writes)
+        // its pack failed (checked before waiting for the pack's JSON, which a failed pack never gets)
         if (t.pack_task >= 0 && tasks[t.pack_task].failed) { t.done = t.failed = true; ++finished; continue; }
         if (!t.needs.empty() && !nonempty(t.needs)) continue;
         if (!take_lock(t)) {  // another campaign runs it: look again on the next pass
