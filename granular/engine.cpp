@@ -433,6 +433,12 @@ void Engine::set_stress(const double* k6) {
 // five barriers a step (TeamBarrier: brief spin, then sleep). Forces on another thread's grains
 // go through its foreign list, applied in thread order, so a run is deterministic for a given
 // thread count, and the same whether the team runs together or solo (team_schedule.hpp).
+namespace {
+// The rule of run() and run_team(): a step sums sigma_22 alone when that is all the cell law reads,
+// except the run's last step, whose whole stress is what stress() shows after run().
+bool lean_step(bool only_sigma22, long steps_after) { return only_sigma22 && steps_after > 0; }
+}  // namespace
+
 void Engine::run(long nsteps) {
   const int nt = model_.options.threads;
 #ifdef _OPENMP
@@ -441,7 +447,7 @@ void Engine::run(long nsteps) {
   (void)nt;
   const bool lean = only_sigma22_controlled();
   for (long k = 0; k < nsteps; ++k) {
-    ws_.sigma22_only = lean && k + 1 < nsteps;  // the last step sums the whole stress: it is what stress() shows
+    ws_.sigma22_only = lean_step(lean, nsteps - 1 - k);
     step();
   }
   ws_.sigma22_only = false;
@@ -488,7 +494,7 @@ void Engine::run_team(long nsteps) {
   const bool lean = only_sigma22_controlled();
   long left = nsteps;  // steps after this one, counted by thread 0
   auto begin_step = [&] {
-    ws_.sigma22_only = lean && --left > 0;  // the last step sums the whole stress (stress() shows it)
+    ws_.sigma22_only = lean_step(lean, --left);
     canonical_bookkeeping();
     drift = begin_drift(dt);
     stress_now = need_stress();
