@@ -84,6 +84,20 @@ BlockingResult blocking_error(std::span<const double> x) {
   return r;
 }
 
+FluctuationResult fluctuation_error(std::span<const double> x) {
+  if (x.size() < 2) throw std::invalid_argument("fluctuation_error: need at least 2 samples");
+  RunningStats r;
+  for (double v : x) r.add(v);
+  std::vector<double> d(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) d[i] = (x[i] - r.mean()) * (x[i] - r.mean());
+  const BlockingResult b = blocking_error(d);
+  FluctuationResult f;
+  f.sd = r.stddev();
+  f.error = f.sd > 0 ? b.error / (2.0 * f.sd) : 0.0;
+  f.plateau = b.plateau;
+  return f;
+}
+
 std::size_t transient_end(std::span<const double> x, std::size_t batch) {
   if (batch == 0) batch = 1;
   const std::size_t nb = x.size() / batch;

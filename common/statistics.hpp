@@ -45,6 +45,15 @@ struct BlockingResult {
 // Blocking analysis. Requires at least 2 samples.
 BlockingResult blocking_error(std::span<const double> x);
 
+// The standard deviation of a correlated series and its error (Table III's Delta x, Eq. 10): the
+// blocking error of the mean of the squared deviations d_i = (x_i - xbar)^2 is the error of the
+// variance, and d(sd) = d(var) / (2 sd). Requires at least 2 samples.
+struct FluctuationResult {
+  double sd = 0, error = 0;
+  bool plateau = false;  // the blocking of d_i found its plateau (false: the error is a lower bound)
+};
+FluctuationResult fluctuation_error(std::span<const double> x);
+
 // Index at which the initial transient ends (MSER-m: minimise the marginal standard error of the
 // mean of the remaining batch means over truncation points in the first half of the series).
 std::size_t transient_end(std::span<const double> x, std::size_t batch = 5);

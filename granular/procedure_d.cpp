@@ -85,12 +85,12 @@ SeriesStats series_stats(const std::vector<double>& x) {
   SeriesStats st;
   if (x.size() < 2) return st;
   const BlockingResult b = blocking_error(x);
-  RunningStats r;
-  for (double v : x) r.add(v);
+  const FluctuationResult f = fluctuation_error(x);
   st.mean = b.mean;
   st.err = b.error;
   st.plateau = b.plateau;
-  st.rel_fluct = b.mean != 0 ? r.stddev() / std::abs(b.mean) : 0.0;
+  st.rel_fluct = b.mean != 0 ? f.sd / std::abs(b.mean) : 0.0;
+  st.rel_fluct_err = b.mean != 0 ? f.error / std::abs(b.mean) : NAN;
   st.top1 = top_fraction_mean(x, 0.01);
   return st;
 }

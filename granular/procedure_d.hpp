@@ -43,6 +43,7 @@ struct Sample {
 struct SeriesStats {
   double mean = NAN, err = NAN;   // blocking error of the mean
   double rel_fluct = NAN;         // standard deviation / |mean| (Table III's Delta x / x)
+  double rel_fluct_err = NAN;     // its blocking error (fluctuation_error: of the squared deviations)
   double top1 = NAN;              // mean of the top percentile (Table III's x^{,100})
   bool plateau = false;           // the blocking analysis found its plateau
 };

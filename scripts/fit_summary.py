@@ -4,14 +4,16 @@ the size effect between N = 1372 and 4000 that decides whether N = 1372 may stan
 
 Usage: scripts/fit_summary.py [--granular PATH] [--update | --check]
 Each dataset (a folder of run results and one N, kappa) goes through `granular fit` (docs/granular.md:
-points are pack means, errors the larger of the combined blocking errors and the packs' standard
-error), with the paper's exponents fixed (--alpha, --nu) and its curves (--mu-curve, --phi-curve) from
+points are pack means, errors the larger of the combined blocking errors, scaled by the group's
+measured pack scatter, and the packs' standard error), with the paper's exponents fixed (--alpha, --nu) and its curves (--mu-curve, --phi-curve) from
 docs/data/paper_values.json (table_V, table_VI, the row of the dataset's kappa). Verdicts:
 z = (ours - paper) / sqrt(err_ours^2 + err_paper^2), |z| <= 2 agrees, for mu*_0 and alpha (free fit),
 mu*_0 (alpha fixed), Phi_0 and nu (free), Phi_0 (nu fixed); and chi2 / points of our points against
 the paper's curve. The paper fits N = 4000; a Phi_0 from N = 1372 is moved to N = 4000 by the paper's
 size law (eq_fitphiN: Phi(N) = Phi_1 - k_1 N^-1/2, measured at kappa1, I = 3.2e-5, its smallest I)
-before the comparison; the size table compares our N = 4000 - 1372 differences with Table III's.
+before the comparison; the size table compares our N = 4000 - 1372 differences with Table III's; the
+Eq. 10 table takes the relative fluctuations at I = 3.2e-5 times sqrt(N), with the larger of the runs'
+blocking errors of the fluctuation (`*_rel_fluct_err`, where the results have it) and the packs' scatter.
 Errors of fits are absolute (from the points' errors); when 1 < chi2/dof <= 4 they are scaled by
 sqrt(chi2/dof) for the verdicts (said in the table); above 4 the form does not describe our points
 and the fit counts as a disagreement, with no verdict on its parameters. --update writes the block between the
@@ -169,7 +171,7 @@ def main(argv):
     else:
         out.append("no I with both sizes at one kappa yet.")
     # Eq. 10 (and its Phi analogue) at I = 3.2e-5: the relative fluctuations times sqrt(N) against the
-    # paper's prefactors (kappa1); our packs' scatter is the error of the mean
+    # paper's prefactors (kappa1); the error is the larger of the runs' blocking errors and the packs' scatter
     out.append("")
     out.append("Fluctuations at I = 3.2e-5 (Eq. 10: Delta mu / mu* = B N^-1/2, B = %g ± %g; eq_flucrelphi: "
                "Delta Phi / Phi = A N^-1/2, A = %g ± %g; kappa1 in the paper):" % (
@@ -185,12 +187,21 @@ def main(argv):
             for key, law, name in (("mu_rel_fluct", pv["eq_flucrelmu"], "B"), ("phi_rel_fluct", pv["eq_flucrelphi"], "A")):
                 xs = [j[key] * math.sqrt(N) for j in js]
                 m = sum(xs) / len(xs)
-                se = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) if len(xs) > 1 else None
-                if se is None:
-                    fl_rows.append(f"| {N} | {kappa:.3g} | {name} | {m:.3f} (one pack) | {law[name]} ± {law[name + '_err']} | no error, no verdict |")
+                # the runs' own blocking errors of the fluctuation (results since `*_rel_fluct_err`), combined
+                # as a mean's; the packs' standard error; the point takes the larger
+                within = (math.sqrt(sum((j[key + "_err"] * math.sqrt(N)) ** 2 for j in js)) / len(js)
+                          if all(isinstance(j.get(key + "_err"), (int, float)) for j in js) else None)
+                between = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) if len(xs) > 1 else None
+                errs = [e for e in (within, between) if e is not None]
+                packs = f"{len(xs)} packs" if len(xs) > 1 else "one pack"
+                if not errs:
+                    fl_rows.append(f"| {N} | {kappa:.3g} | {name} | {m:.3f} (one pack, no blocking error in its result) | "
+                                   f"{law[name]} ± {law[name + '_err']} | no error, no verdict |")
                     continue
+                se = max(errs)
+                how = "between packs" if se == between else "blocking"
                 zv = (m - law[name]) / math.hypot(se, law[name + "_err"])
-                fl_rows.append(f"| {N} | {kappa:.3g} | {name} | {m:.3f} ± {se:.3f} ({len(xs)} packs) | {law[name]} ± {law[name + '_err']} | {verdict(zv)} |")
+                fl_rows.append(f"| {N} | {kappa:.3g} | {name} | {m:.3f} ± {se:.3f} ({packs}; {how}) | {law[name]} ± {law[name + '_err']} | {verdict(zv)} |")
                 verdicts.append((f"N = {N}, kappa = {kappa:.3g}", "I = 3.2e-5", f"{name} sqrt(N)", zv))
     if fl_rows:
         out += ["", "| N | kappa | prefactor | ours: (relative fluctuation) sqrt(N) | paper | verdict |", "|---|---|---|---|---|---|"] + fl_rows

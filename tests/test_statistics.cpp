@@ -52,6 +52,22 @@ TEST_CASE("blocking error of i.i.d. data equals sigma / sqrt(n) within 10%") {
   CHECK(b.mean == Approx(3.0).margin(4 * b.error));
 }
 
+TEST_CASE("the error of an AR(1) series' standard deviation equals the analytic one within 15% (the fluctuations of Table III and Eq. 10)") {
+  for (double phi : {0.0, 0.9}) {
+    const std::size_t n = 1 << 19;
+    auto x = ar1(phi, n, 11);
+    const FluctuationResult f = fluctuation_error(x);
+    // Gaussian AR(1): Var(s^2) = 2 sigma^4 / n (1 + phi^2) / (1 - phi^2), so d(sd) = sigma sqrt((1 + phi^2) / (2 n (1 - phi^2)))
+    const double sigma = std::sqrt(1.0 / (1 - phi * phi));
+    const double exact = sigma * std::sqrt((1 + phi * phi) / (2.0 * n * (1 - phi * phi)));
+    INFO("phi=" << phi << " sd=" << f.sd << " error=" << f.error << " exact=" << exact);
+    CHECK(f.plateau);
+    CHECK(f.sd == Approx(sigma).margin(4 * exact));
+    CHECK(f.error == Approx(exact).epsilon(0.15));
+  }
+  CHECK_THROWS(fluctuation_error(std::vector<double>{1.0}));
+}
+
 TEST_CASE("blocking flags a series too short for its correlation time") {
   auto x = ar1(0.999, 2000, 3);
   BlockingResult b = blocking_error(x);
