@@ -9,7 +9,8 @@ campaign in DIR (default docs/data/campaign_table3: D_N<N>_k<kappa>_s<seed>_I<I>
 `granular campaign docs/data/campaign_table3/plan.toml`). mu* and Phi are `granular fit`'s points
 (docs/granular.md: the packs' mean; its error the larger of the blocking errors scaled by the group's
 scatter ratio and the between-pack standard error); the fluctuation columns average the packs, with
-the between-pack standard error only; z = (ours - paper) / our error (the paper gives no
+the larger of the runs' blocking errors (where every run has one) and the between-pack standard
+error, the top-percentile columns with the between-pack standard error only; z = (ours - paper) / our error (the paper gives no
 error bars in Table III); |z| <= 2 agrees. --update writes the block between the table3_summary.py
 markers of docs/validation.md; --check (ctest label docs) fails when it is stale.
 """
@@ -79,8 +80,8 @@ def point(rs, key, err_key=None):
 
 
 PAPER_ORDERED = {(3.2e-4, 500)}  # Table III's footnote a: shear-induced ordering (App. C)
-cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", None, 4), ("mu*,100", "mu_top1", None, 4),
-        ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", None, 5), ("Phi,100", "phi_top1", None, 5)]
+cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", "mu_rel_fluct_err", 4), ("mu*,100", "mu_top1", None, 4),
+        ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", "phi_rel_fluct_err", 5), ("Phi,100", "phi_top1", None, 5)]
 out = [f"Table III (`docs/data/paper_values.json`, as in the paper's tex) against `{os.path.relpath(d, here)}` "
        f"(kappa1 = 3.9e4; mean of the packs; mu*, Phi errors from `granular fit`: the larger of the scaled blocking "
        f"error and the between-pack error; |z| <= 2 agrees):", ""]
@@ -102,7 +103,10 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
     groups.setdefault(N, fit_point(fit, [r["_path"] for r in rs])[0])
     fp = fit_point(fit, [r["_path"] for r in rs])[1]
     for q, (lab, k, ek, dig) in enumerate(cols):
-        m, e = (fp[k], fp[k + "_err"]) if ek else point(rs, k)[:2]
+        if k in ("mu", "phi"):
+            m, e = fp[k], fp[k + "_err"]
+        else:  # fluctuations: with their blocking errors where every run has one (results since *_rel_fluct_err)
+            m, e = point(rs, k, ek if ek and all(isinstance(r.get(ek), (int, float)) for r in rs) else None)[:2]
         if unlike:
             cells.append(f"{m:.{dig}f} ± {e:.{dig}f} (paper {ref[q]:.{dig}f}: not compared)")
             continue
@@ -130,9 +134,9 @@ if verdicts:
     agree = [v for v in verdicts if abs(v[3]) <= 2]
     out.append(f"Verdicts: {len(agree)} of {len(verdicts)} entries agree (|z| <= 2); disagreeing: " +
                (", ".join(f"I = {I:g} N = {N} {lab} (z = {z:+.1f})" for I, N, lab, z in verdicts if abs(z) > 2) or "none") +
-               ". A point with one pack has no between-pack error (its fluctuation columns have no z); with two "
-               "packs that error is a one-degree-of-freedom estimate (itself uncertain by ~70 %): read the "
-               "fluctuation columns' z as indicative.")
+               ". A fluctuation or top-percentile entry of one pack whose result has no blocking error of it has no z; "
+               "with two packs the between-pack error is a one-degree-of-freedom estimate (itself uncertain by ~70 %): "
+               "read those columns' z as indicative.")
 else:
     out.append("Verdicts: no run of the campaign has finished yet.")
 if not_compared:
