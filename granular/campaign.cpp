@@ -175,11 +175,13 @@ double CostTable::seconds(const CampaignRun& run, int threads) const {
   }
   const double per_step = best->ns_per_particle_step * 1e-9 * double(run.N);
   double dt = best->dt * std::sqrt(best->kappa / run.kappa);  // the material's default, scaled to kappa
-  for (std::size_t i = 0; i + 1 < run.options.size(); ++i)    // a run's own --dt (a dt study) costs what it asks
-    if (run.options[i] == "--dt") {
-      const double v = std::strtod(run.options[i + 1].c_str(), nullptr);
-      if (v > 0) dt = v;
-    }
+  for (std::size_t i = 0; i < run.options.size(); ++i) {  // a run's own --dt (a dt study) costs what it asks
+    const std::string& o = run.options[i];                  // "--dt X" or "--dt=X", as CLI11 takes them
+    const char* v = o == "--dt" && i + 1 < run.options.size() ? run.options[i + 1].c_str()
+                    : o.rfind("--dt=", 0) == 0                ? o.c_str() + 5
+                                                              : nullptr;
+    if (v && std::strtod(v, nullptr) > 0) dt = std::strtod(v, nullptr);
+  }
   if (run.procedure == 'D') return per_step * run.strain / (run.I * dt);
   if (run.procedure == 'O') return per_step * 1.5e6;
   return per_step * 1e7;

@@ -234,6 +234,9 @@ add_test(NAME "physics: two kappa1 packs of 500 grains follow the paper's Phi_is
                  ${CMAKE_CURRENT_BINARY_DIR}/table3_small)
 set_tests_properties("physics: two kappa1 packs of 500 grains follow the paper's Phi_iso(N) law and, sheared at I = 3.2e-2, give Table III's mu* and Phi, within 3 combined errors"
                      PROPERTIES LABELS slow)
+add_test(NAME "granular campaign --dry-run: a run at half the default dt is estimated to cost twice as much, whether its option reads --dt X or --dt=X"
+         COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign_estimate.cmake)
 # granular fit: the merge of runs into points (pack means, errors) and Eq. 13, recomputed independently
 add_test(NAME "granular fit: points are pack means with the larger of scatter-scaled blocking and between-pack errors, never pooling protocols; Eq. 13 is the weighted line in N^-1/2"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fit.py $<TARGET_FILE:granular>)
