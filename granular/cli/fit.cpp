@@ -177,6 +177,13 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
         if (!seeds.insert(s).second)
           throw std::runtime_error(r->path + ": seed " + std::to_string(s) + " at I = " + std::to_string(I) +
                                    " appears twice in one group (the same pack twice is not two packs)");
+        for (const char* k : {"mu", "phi"})  // a point weighs its packs by these: none may be missing, infinite or zero
+          if (!std::isfinite(num(r->j, k)) || !(num(r->j, (std::string(k) + "_err").c_str()) > 0) ||
+              !std::isfinite(num(r->j, (std::string(k) + "_err").c_str())))
+            throw std::runtime_error(r->path + ": '" + k + "' and a positive, finite blocking error '" + k +
+                                     "_err' are needed to merge it into a point (got " +
+                                     (r->j.contains(k) ? r->j[k].dump() : "none") + " ± " +
+                                     (r->j.contains(std::string(k) + "_err") ? r->j[std::string(k) + "_err"].dump() : "none") + ")");
         pk.mu.push_back(num(r->j, "mu"));
         pk.mu_e.push_back(num(r->j, "mu_err"));
         pk.phi.push_back(num(r->j, "phi"));
@@ -184,14 +191,8 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
         pk.files.push_back(r->path);
         pk.seeds.push_back(s);
       }
-      for (double v : pk.mu) if (!std::isfinite(v)) throw std::runtime_error(rs.front()->path + ": mu is not a number");
-      try {
-        mu_scatter.add(pk.mu, pk.mu_e);
-        phi_scatter.add(pk.phi, pk.phi_e);
-      } catch (const std::invalid_argument&) {
-        throw std::runtime_error(rs.front()->path + " (I = " + std::to_string(I) +
-                                 "): a run without a finite mu, phi or a positive blocking error mu_err, phi_err");
-      }
+      mu_scatter.add(pk.mu, pk.mu_e);
+      phi_scatter.add(pk.phi, pk.phi_e);
       by_point.push_back(std::move(pk));
     }
     auto scatter_json = [](const ScatterRatio& r) {
