@@ -55,8 +55,8 @@ SweepFits fit_sweep(std::span<const ShearPoint> points, double I_max = 0.01);
 // on the points of one group that have >= 2 packs: chi2 = sum over points and packs of
 // (x_i - xbar_w)^2 / e_i^2 about each point's weighted mean, n - 1 degrees of freedom per point,
 // pooled over the points (one material and protocol). ratio = sqrt(chi2 / dof), the Birge ratio:
-// ~1 when the blocking errors describe the packs' scatter, > 1 when they are optimistic (Phi at
-// strain 2 here: ~2-3, docs/validation.md). factor: what the blocking errors are multiplied by,
+// ~1 when the blocking errors describe the packs' scatter, > 1 when they are optimistic (Phi here:
+// docs/validation.md, "Why the Phi errors are scaled"). factor: what the blocking errors are multiplied by,
 // max(1, ratio) (never shrunk), 1 without a point of two packs.
 struct ScatterRatio {
   double chi2 = 0;

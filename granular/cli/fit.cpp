@@ -177,13 +177,14 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
         if (!seeds.insert(s).second)
           throw std::runtime_error(r->path + ": seed " + std::to_string(s) + " at I = " + std::to_string(I) +
                                    " appears twice in one group (the same pack twice is not two packs)");
-        for (const char* k : {"mu", "phi"})  // a point weighs its packs by these: none may be missing, infinite or zero
-          if (!std::isfinite(num(r->j, k)) || !(num(r->j, (std::string(k) + "_err").c_str()) > 0) ||
-              !std::isfinite(num(r->j, (std::string(k) + "_err").c_str())))
-            throw std::runtime_error(r->path + ": '" + k + "' and a positive, finite blocking error '" + k +
-                                     "_err' are needed to merge it into a point (got " +
-                                     (r->j.contains(k) ? r->j[k].dump() : "none") + " ± " +
-                                     (r->j.contains(std::string(k) + "_err") ? r->j[std::string(k) + "_err"].dump() : "none") + ")");
+        for (const std::string k : {"mu", "phi"}) {  // a point weighs its packs by these: none missing, infinite or zero
+          const std::string ek = k + "_err";
+          const double v = num(r->j, k.c_str()), e = num(r->j, ek.c_str());
+          if (std::isfinite(v) && e > 0 && std::isfinite(e)) continue;
+          auto text = [&](const std::string& key) { return r->j.contains(key) ? r->j[key].dump() : std::string("none"); };
+          throw std::runtime_error(r->path + ": '" + k + "' and a positive, finite blocking error '" + ek +
+                                   "' are needed to merge it into a point (got " + text(k) + " ± " + text(ek) + ")");
+        }
         pk.mu.push_back(num(r->j, "mu"));
         pk.mu_e.push_back(num(r->j, "mu_err"));
         pk.phi.push_back(num(r->j, "phi"));
