@@ -99,7 +99,9 @@ def scatter_text(grp):
         if s["dof"] == 0:
             parts.append(f"{name}: no point with two packs, blocking errors unscaled")
         else:
-            parts.append(f"{name}: chi2/dof = {s['chi2']:.1f}/{s['dof']}, ratio {s['ratio']:.2f}, errors x {s['factor']:.2f}")
+            top = max(grp["points"], key=lambda q: q[k + "_scatter_chi2"])
+            parts.append(f"{name}: chi2/dof = {s['chi2']:.1f}/{s['dof']}, ratio {s['ratio']:.2f}, errors x {s['factor']:.2f} "
+                         f"(largest share: I = {top['I']:g}, chi2 {top[k + '_scatter_chi2']:.1f})")
     return ("Packs' scatter against their blocking errors (pooled over the points with two or more packs; a "
             "ratio above 1 scales every point's blocking error, one-pack points included): " + "; ".join(parts) + ".")
 

@@ -53,6 +53,7 @@ def check_shear(g):
                 chi2 += sum((j[k] - mw) ** 2 * wi for wi, j in zip(w, js))
                 dof += len(js) - 1
             factor[k] = math.sqrt(chi2 / dof) if dof and chi2 > dof else 1.0
+            close(sum(p[k + "_scatter_chi2"] for p in grp["points"]), chi2, f"{k} points' chi2 shares ({grp['group']})", 1e-9)
             close(grp["blocking_scatter"][k]["factor"], factor[k], f"{k} scatter factor ({grp['group']})", 1e-9)
         for p, js in zip(grp["points"], runs):
             if any(j.get("control_ok") is False for j in js):

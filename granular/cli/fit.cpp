@@ -166,11 +166,12 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
       double I;
       std::vector<double> mu, mu_e, phi, phi_e;
       json files = json::array(), seeds = json::array();
+      double mu_chi2 = 0, phi_chi2 = 0;
     };
     std::vector<Packs> by_point;
     ScatterRatio mu_scatter, phi_scatter;
     for (const auto& [I, rs] : by_I) {
-      Packs pk{I, {}, {}, {}, {}};
+      Packs pk{I, {}, {}, {}, {}, json::array(), json::array(), 0, 0};
       std::set<long> seeds;
       for (const auto* r : rs) {
         const long s = r->j.value("seed", -1L);
@@ -192,6 +193,11 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
         pk.files.push_back(r->path);
         pk.seeds.push_back(s);
       }
+      ScatterRatio mu_here, phi_here;  // this point's share of the group's chi2 (which point dominates it)
+      mu_here.add(pk.mu, pk.mu_e);
+      phi_here.add(pk.phi, pk.phi_e);
+      pk.mu_chi2 = mu_here.chi2;
+      pk.phi_chi2 = phi_here.chi2;
       mu_scatter.add(pk.mu, pk.mu_e);
       phi_scatter.add(pk.phi, pk.phi_e);
       by_point.push_back(std::move(pk));
@@ -207,7 +213,7 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
       pts.push_back({{"I", pk.I}, {"packs", m.packs}, {"seeds", pk.seeds},
                      {"mu", m.mean}, {"mu_err", m.err}, {"mu_err_blocking", m.err_blocking}, {"mu_err_between", number_or_null(m.err_between)},
                      {"phi", p.mean}, {"phi_err", p.err}, {"phi_err_blocking", p.err_blocking}, {"phi_err_between", number_or_null(p.err_between)},
-                     {"files", pk.files}});
+                     {"mu_scatter_chi2", pk.mu_chi2}, {"phi_scatter_chi2", pk.phi_chi2}, {"files", pk.files}});
       fit_pts.push_back({pk.I, m.mean, m.err, p.mean, p.err});
     }
     g["points"] = pts;
