@@ -12,8 +12,10 @@ Reads docs/data/cell/D_*.json (or the folder given) and prints, with every numbe
   5. the zeta study (Sec. III.F.2).
 A point averages its packs; mu* and Phi and their errors are `granular fit`'s (docs/granular.md: the
 larger of the mean blocking error sqrt(sum e_i^2)/n, scaled by the group's scatter ratio, and the
-between-pack standard error std/sqrt(n)); <sigma_22> takes the larger of its unscaled blocking error
-and the between-pack error; fluctuation columns use the between-pack standard error only. z = (ours - paper) / our error (the paper gives no error bars in Table III).
+between-pack standard error std/sqrt(n)); <sigma_22> and the relative fluctuations take the larger
+of their unscaled blocking errors (fluctuations: where every run has one) and the between-pack error
+(generated_block.pack_point); the top-percentile columns the between-pack error only.
+z = (ours - paper) / our error (the paper gives no error bars in Table III).
 """
 import glob
 import json
@@ -22,7 +24,7 @@ import os
 import re
 import sys
 
-from generated_block import positional, check_or_update, fit_point, granular_fit, granular_path, wall_text
+from generated_block import positional, check_or_update, pack_point, fit_point, granular_fit, granular_path, wall_text
 
 args = positional(sys.argv[1:])
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
@@ -57,18 +59,7 @@ def point(rs, key, err_key=None):
     if key in ("mu", "phi") and err_key:
         q = fit_point(fit, [r["_path"] for r in rs])[1]
         return q[key], q[key + "_err"], q["packs"]
-    xs = [r[key] for r in rs if isinstance(r.get(key), (int, float))]
-    n = len(xs)
-    if n == 0:
-        return float("nan"), float("nan"), 0
-    mean = sum(xs) / n
-    between = (math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1)) / math.sqrt(n)) if n > 1 else float("nan")
-    if err_key:
-        within = math.sqrt(sum(r[err_key] ** 2 for r in rs)) / n
-        err = within if n == 1 else max(within, between)
-    else:
-        err = between
-    return mean, err, n
+    return pack_point(rs, key, err_key)
 
 
 def fmt(m, e, digits=4):
@@ -88,8 +79,8 @@ for k in (K2, K1):
         if not rs:
             continue
         mu, phi = point(rs, "mu", "mu_err"), point(rs, "phi", "phi_err")
-        dmu, ds12 = point(rs, "mu_rel_fluct"), point(rs, "sigma12_abs_rel_fluct")
-        s22, f22 = point(rs, "sigma22_mean", "sigma22_mean_err"), point(rs, "sigma22_rel_fluct")
+        dmu, ds12 = point(rs, "mu_rel_fluct", "mu_rel_fluct_err"), point(rs, "sigma12_abs_rel_fluct", "sigma12_abs_rel_fluct_err")
+        s22, f22 = point(rs, "sigma22_mean", "sigma22_mean_err"), point(rs, "sigma22_rel_fluct", "sigma22_rel_fluct_err")
         p(f"| {k} | {tag[1:] if tag.startswith('m') else tag} | {mu[2]} | {fmt(*mu[:2])} | {fmt(*phi[:2], 5)} | "
           f"{fmt(*dmu[:2], 3)} | {fmt(*ds12[:2], 3)} | {fmt(*s22[:2], 5)} | {fmt(*f22[:2], 3)} |")
 def shift(k, key, ek, tags):
@@ -162,8 +153,8 @@ for k in (K1, K2):
             continue
         pp = PAPER_1372[I]
         cells = []
-        for (key, ek), ref in zip((("mu", "mu_err"), ("mu_rel_fluct", None), ("mu_top1", None), ("phi", "phi_err"),
-                                    ("phi_rel_fluct", None), ("phi_top1", None)), pp):
+        for (key, ek), ref in zip((("mu", "mu_err"), ("mu_rel_fluct", "mu_rel_fluct_err"), ("mu_top1", None), ("phi", "phi_err"),
+                                    ("phi_rel_fluct", "phi_rel_fluct_err"), ("phi_top1", None)), pp):
             m, e, n = point(rs, key, ek)
             z = (m - ref) / e if math.isfinite(e) and e > 0 else float("nan")
             cells.append(f"{m:.4f} ({ref}; z = {z:+.1f})" if math.isfinite(z) else f"{m:.4f} ({ref})")

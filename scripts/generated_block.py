@@ -5,6 +5,7 @@ of a Markdown file is what a summary script computes from the committed data.
     check_or_update(doc, name, text, argv, data, command) -> True when --check handled it (exits 1 if stale)
 """
 import json
+import math
 import os
 import subprocess
 import sys
@@ -115,3 +116,20 @@ def fit_point(out, paths):
             if sorted(os.path.realpath(f) for f in q["files"]) == want:
                 return grp, q
     sys.exit(f"granular fit has no point of exactly these runs: {', '.join(os.path.basename(p) for p in paths)}")
+
+
+def pack_point(rs, key, err_key=None):
+    """(mean, error, packs) of KEY over the runs RS (the packs of a point): the error is the larger of
+    the runs' blocking errors ERR_KEY combined, sqrt(sum e^2)/n, and the between-pack standard error;
+    ERR_KEY is used only where every run has it (older results lack *_rel_fluct_err), else the
+    between-pack error alone (NaN with one pack). Runs without a number for KEY are left out."""
+    rs = [r for r in rs if isinstance(r.get(key), (int, float))]
+    n = len(rs)
+    if n == 0:
+        return float("nan"), float("nan"), 0
+    mean = sum(r[key] for r in rs) / n
+    between = math.sqrt(sum((r[key] - mean) ** 2 for r in rs) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
+    if err_key and all(isinstance(r.get(err_key), (int, float)) for r in rs):
+        within = math.sqrt(sum(r[err_key] ** 2 for r in rs)) / n
+        return mean, (max(within, between) if n > 1 else within), n
+    return mean, between, n

@@ -21,7 +21,7 @@ import os
 import re
 import sys
 
-from generated_block import positional, fit_point, granular_fit, granular_path, publish, scatter_text, wall_text
+from generated_block import positional, fit_point, pack_point, granular_fit, granular_path, publish, scatter_text, wall_text
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 args = positional(sys.argv[1:])
@@ -68,17 +68,6 @@ for f in sorted(glob.glob(os.path.join(d, "D_*.json"))):
 fit = granular_fit(granular_path(sys.argv), [d]) if runs else {"shear": []}
 
 
-def point(rs, key, err_key=None):
-    xs = [r[key] for r in rs]
-    n = len(xs)
-    mean = sum(xs) / n
-    between = math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
-    if err_key:
-        within = math.sqrt(sum(r[err_key] ** 2 for r in rs)) / n
-        return mean, (max(within, between) if n > 1 else within), n
-    return mean, between, n
-
-
 PAPER_ORDERED = {(3.2e-4, 500)}  # Table III's footnote a: shear-induced ordering (App. C)
 cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", "mu_rel_fluct_err", 4), ("mu*,100", "mu_top1", None, 4),
         ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", "phi_rel_fluct_err", 5), ("Phi,100", "phi_top1", None, 5)]
@@ -106,7 +95,7 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
         if k in ("mu", "phi"):
             m, e = fp[k], fp[k + "_err"]
         else:  # fluctuations: with their blocking errors where every run has one (results since *_rel_fluct_err)
-            m, e = point(rs, k, ek if ek and all(isinstance(r.get(ek), (int, float)) for r in rs) else None)[:2]
+            m, e = pack_point(rs, k, ek)[:2]
         if unlike:
             cells.append(f"{m:.{dig}f} ± {e:.{dig}f} (paper {ref[q]:.{dig}f}: not compared)")
             continue
@@ -116,7 +105,7 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
         z = (m - ref[q]) / e
         cells.append(f"{m:.{dig}f} ± {e:.{dig}f} vs {ref[q]:.{dig}f} (z = {z:+.1f})")
         verdicts.append((I, N, lab, z))
-    s22, s22e, _ = point(rs, "sigma22_mean", "sigma22_mean_err")
+    s22, s22e, _ = pack_point(rs, "sigma22_mean", "sigma22_mean_err")
     # shear-induced order (paper App. C, Table III's footnote: N = 500, I = 3.2e-4): ours from the runs'
     # final-state bond order (--bond-order), the paper's from its footnote
     tags = []

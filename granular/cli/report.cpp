@@ -81,8 +81,10 @@ json to_json(const ShearResult& r) {
   j["sigma22_mean"] = number_or_null(r.sigma22.mean);
   j["sigma22_mean_err"] = number_or_null(r.sigma22.err);  // (the historical key names: not put_stats')
   j["sigma22_rel_fluct"] = number_or_null(r.sigma22.rel_fluct);
+  j["sigma22_rel_fluct_err"] = number_or_null(r.sigma22.rel_fluct_err);
   j["sigma12_abs_mean"] = number_or_null(r.sigma12_abs.mean);
   j["sigma12_abs_rel_fluct"] = number_or_null(r.sigma12_abs.rel_fluct);
+  j["sigma12_abs_rel_fluct_err"] = number_or_null(r.sigma12_abs.rel_fluct_err);
   j["control_tol"] = o.control_tol;
   j["control_ok"] = r.control_ok;
   j["sigma11_rel"] = r.sigma11_rel;
