@@ -182,7 +182,7 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
           const std::string ek = k + "_err";
           const double v = num(r->j, k.c_str()), e = num(r->j, ek.c_str());
           if (std::isfinite(v) && e > 0 && std::isfinite(e)) continue;
-          auto text = [&](const std::string& key) { return r->j.contains(key) ? r->j[key].dump() : std::string("none"); };
+          auto text = [&](const std::string& field) { return r->j.contains(field) ? r->j[field].dump() : std::string("none"); };
           throw std::runtime_error(r->path + ": '" + k + "' and a positive, finite blocking error '" + ek +
                                    "' are needed to merge it into a point (got " + text(k) + " ± " + text(ek) + ")");
         }
