@@ -90,12 +90,11 @@ struct Task {
   std::string checkpoint;
   std::string out, log, json;   // json: the finished result (out renamed)
   std::vector<std::string> remove_on_success;
-  std::string needs;            // a pack's JSON that must exist first: its prepare succeeded ("" none)
   double estimate = NAN;
   pid_t pid = 0;
   int lock = -1;                // the log, open and flock'ed while the task runs
   std::chrono::steady_clock::time_point t0;
-  int pack_task = -1;           // the index of the task that prepares `needs` (-1: the pack was there already)
+  int pack_task = -1;           // the task that prepares its pack (-1: the pack was there already)
   bool done = false, failed = false, elsewhere = false;  // elsewhere: another campaign holds its lock
   // fresh start, or resumed from the checkpoint if it exists when the task starts (another campaign may have made it)
   const std::vector<std::string>& command() const { return !checkpoint.empty() && nonempty(checkpoint) ? argv_resume : argv; }
@@ -212,7 +211,6 @@ int run_campaign(const CampaignArgs& a) {
     if (nonempty(json_path)) continue;
     Task t;
     t.name = name;
-    t.needs = pjson;  // the pack's JSON appears only when its prepare succeeded (a failed one may leave its .cfg)
     if (const auto it = pack_tasks.find(r.pack()); it != pack_tasks.end()) t.pack_task = it->second;
     t.out = json_path + ".tmp"; t.log = c.out + "/" + name + ".log"; t.json = json_path;
     t.checkpoint = ck;
@@ -275,7 +273,8 @@ int run_campaign(const CampaignArgs& a) {
         if (t.done || t.pid) continue;
         // its pack failed (checked before waiting for the pack's JSON, which a failed pack never gets)
         if (t.pack_task >= 0 && tasks[t.pack_task].failed) { t.done = t.failed = true; ++finished; continue; }
-        if (!t.needs.empty() && !nonempty(t.needs)) continue;
+        // a pack is ready when its JSON exists: only a successful prepare gets one (a failed one may leave its .cfg)
+        if (t.pack_task >= 0 && !nonempty(tasks[t.pack_task].json)) continue;
         if (!take_lock(t)) {  // another campaign runs it: look again on the next pass
           if (!t.elsewhere) {
             std::fprintf(stderr, "[campaign] %s: another campaign runs it (its log %s is locked); not here\n", t.name.c_str(), t.log.c_str());
