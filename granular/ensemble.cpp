@@ -77,9 +77,9 @@ SweepFits fit_sweep(std::span<const ShearPoint> points, double I_max) {
   return f;
 }
 
-void ScatterRatio::add(std::span<const double> values, std::span<const double> blocking_errors) {
+double ScatterRatio::add(std::span<const double> values, std::span<const double> blocking_errors) {
   if (values.size() != blocking_errors.size()) throw std::invalid_argument("ScatterRatio: one blocking error per value");
-  if (values.size() < 2) return;  // one pack: no scatter to compare
+  if (values.size() < 2) return 0.0;  // one pack: no scatter to compare
   double sw = 0, swx = 0;
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!(blocking_errors[i] > 0) || !std::isfinite(values[i]))
@@ -89,8 +89,11 @@ void ScatterRatio::add(std::span<const double> values, std::span<const double> b
     swx += w * values[i];
   }
   const double m = swx / sw;
-  for (std::size_t i = 0; i < values.size(); ++i) chi2 += (values[i] - m) * (values[i] - m) / (blocking_errors[i] * blocking_errors[i]);
+  double here = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) here += (values[i] - m) * (values[i] - m) / (blocking_errors[i] * blocking_errors[i]);
+  chi2 += here;
   dof += static_cast<int>(values.size()) - 1;
+  return here;
 }
 
 PackMean pack_mean(std::span<const double> values, std::span<const double> blocking_errors, double scatter_factor) {

@@ -61,7 +61,8 @@ SweepFits fit_sweep(std::span<const ShearPoint> points, double I_max = 0.01);
 struct ScatterRatio {
   double chi2 = 0;
   int dof = 0;
-  void add(std::span<const double> values, std::span<const double> blocking_errors);
+  // one point's packs; returns the chi2 it added (the point's share)
+  double add(std::span<const double> values, std::span<const double> blocking_errors);
   double ratio() const { return dof > 0 ? std::sqrt(chi2 / dof) : NAN; }
   double factor() const { return dof > 0 && chi2 > dof ? ratio() : 1.0; }
 };

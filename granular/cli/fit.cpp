@@ -193,13 +193,8 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
         pk.files.push_back(r->path);
         pk.seeds.push_back(s);
       }
-      ScatterRatio mu_here, phi_here;  // this point's share of the group's chi2 (which point dominates it)
-      mu_here.add(pk.mu, pk.mu_e);
-      phi_here.add(pk.phi, pk.phi_e);
-      pk.mu_chi2 = mu_here.chi2;
-      pk.phi_chi2 = phi_here.chi2;
-      mu_scatter.add(pk.mu, pk.mu_e);
-      phi_scatter.add(pk.phi, pk.phi_e);
+      pk.mu_chi2 = mu_scatter.add(pk.mu, pk.mu_e);  // this point's share of the group's chi2 (which point dominates it)
+      pk.phi_chi2 = phi_scatter.add(pk.phi, pk.phi_e);
       by_point.push_back(std::move(pk));
     }
     auto scatter_json = [](const ScatterRatio& r) {
