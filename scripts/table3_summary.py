@@ -89,8 +89,8 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
     unlike = ref is not None and known and ours_ordered != ((I, N) in PAPER_ORDERED)
     if unlike:
         not_compared.append((I, N, "ours shear-ordered, the paper's not" if ours_ordered else "the paper's run shear-ordered, ours not"))
-    groups.setdefault(N, fit_point(fit, [r["_path"] for r in rs])[0])
-    fp = fit_point(fit, [r["_path"] for r in rs])[1]
+    grp, fp = fit_point(fit, [r["_path"] for r in rs])
+    groups.setdefault(N, grp)
     for q, (lab, k, ek, dig) in enumerate(cols):
         if k in ("mu", "phi"):
             m, e = fp[k], fp[k + "_err"]
