@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace fl {
 
@@ -122,13 +123,38 @@ std::size_t transient_end(std::span<const double> x, std::size_t batch) {
   return best_d * batch;
 }
 
+namespace {
+// How many values the top fraction holds: k = max(1, round(fraction n)).
+std::size_t top_count(std::span<const double> x, double fraction, const char* who) {
+  if (x.empty()) throw std::invalid_argument(std::string(who) + ": empty series");
+  if (!(fraction > 0 && fraction <= 1)) throw std::invalid_argument(std::string(who) + ": fraction must be in (0, 1]");
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(fraction * static_cast<double>(x.size()))));
+}
+}  // namespace
+
 double top_fraction_mean(std::span<const double> x, double fraction) {
-  if (x.empty()) throw std::invalid_argument("top_fraction_mean: empty series");
-  if (!(fraction > 0 && fraction <= 1)) throw std::invalid_argument("top_fraction_mean: fraction must be in (0, 1]");
+  const std::size_t k = top_count(x, fraction, "top_fraction_mean");
   std::vector<double> v(x.begin(), x.end());
-  const std::size_t k = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(fraction * static_cast<double>(v.size()))));
   std::nth_element(v.begin(), v.begin() + (v.size() - k), v.end());
   return std::accumulate(v.end() - static_cast<std::ptrdiff_t>(k), v.end(), 0.0) / static_cast<double>(k);
+}
+
+TopFractionResult top_fraction_error(std::span<const double> x, double fraction) {
+  if (x.size() < 2) throw std::invalid_argument("top_fraction_error: need at least 2 samples");
+  const std::size_t k = top_count(x, fraction, "top_fraction_error");
+  std::vector<double> v(x.begin(), x.end());
+  std::nth_element(v.begin(), v.begin() + (v.size() - k), v.end());
+  const double q = v[v.size() - k];
+  // ties at q: (x_i - q)_+ is 0 for them, so psi's mean is the top-k mean whichever of them is "in"
+  const double scale = static_cast<double>(x.size()) / static_cast<double>(k);
+  std::vector<double> psi(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) psi[i] = q + scale * std::max(0.0, x[i] - q);
+  const BlockingResult b = blocking_error(psi);
+  TopFractionResult t;
+  t.mean = std::accumulate(v.end() - static_cast<std::ptrdiff_t>(k), v.end(), 0.0) / static_cast<double>(k);
+  t.error = b.error;
+  t.plateau = b.plateau;
+  return t;
 }
 
 namespace {

@@ -61,6 +61,17 @@ std::size_t transient_end(std::span<const double> x, std::size_t batch = 5);
 // Mean of the values at or above the (1 - fraction) quantile (fraction = 0.01: top percentile).
 double top_fraction_mean(std::span<const double> x, double fraction = 0.01);
 
+// The top-fraction mean and its error for a correlated series (Table III's x^{,100}). With q the
+// smallest of the k = fraction n largest values, the mean is T = q + sum_i (x_i - q)_+ / k (Rockafellar
+// & Uryasev 2000); q is a minimiser of that expression, so to first order T's fluctuations are those
+// of the mean of psi_i = q + (n / k) (x_i - q)_+, and the blocking error of psi's mean is T's error.
+// Requires at least 2 samples.
+struct TopFractionResult {
+  double mean = 0, error = 0;
+  bool plateau = false;  // the blocking of psi found its plateau (false: the error is a lower bound)
+};
+TopFractionResult top_fraction_error(std::span<const double> x, double fraction = 0.01);
+
 struct FitResult {
   std::vector<double> params;
   std::vector<double> errors;               // one standard deviation

@@ -91,7 +91,9 @@ SeriesStats series_stats(const std::vector<double>& x) {
   st.plateau = b.plateau;
   st.rel_fluct = b.mean != 0 ? f.sd / std::abs(b.mean) : 0.0;
   st.rel_fluct_err = b.mean != 0 ? f.error / std::abs(b.mean) : NAN;
-  st.top1 = top_fraction_mean(x, 0.01);
+  const TopFractionResult t = top_fraction_error(x, 0.01);
+  st.top1 = t.mean;
+  st.top1_err = t.error;
   return st;
 }
 

@@ -45,6 +45,7 @@ struct SeriesStats {
   double rel_fluct = NAN;         // standard deviation / |mean| (Table III's Delta x / x)
   double rel_fluct_err = NAN;     // its blocking error (fluctuation_error: of the squared deviations)
   double top1 = NAN;              // mean of the top percentile (Table III's x^{,100})
+  double top1_err = NAN;          // its error (top_fraction_error: a lower bound for short correlated series)
   bool plateau = false;           // the blocking analysis found its plateau
 };
 

@@ -153,8 +153,8 @@ for k in (K1, K2):
             continue
         pp = PAPER_1372[I]
         cells = []
-        for (key, ek), ref in zip((("mu", "mu_err"), ("mu_rel_fluct", "mu_rel_fluct_err"), ("mu_top1", None), ("phi", "phi_err"),
-                                    ("phi_rel_fluct", "phi_rel_fluct_err"), ("phi_top1", None)), pp):
+        for (key, ek), ref in zip((("mu", "mu_err"), ("mu_rel_fluct", "mu_rel_fluct_err"), ("mu_top1", "mu_top1_err"), ("phi", "phi_err"),
+                                    ("phi_rel_fluct", "phi_rel_fluct_err"), ("phi_top1", "phi_top1_err")), pp):
             m, e, n = point(rs, key, ek)
             z = (m - ref) / e if math.isfinite(e) and e > 0 else float("nan")
             cells.append(f"{m:.4f} ({ref}; z = {z:+.1f})" if math.isfinite(z) else f"{m:.4f} ({ref})")

@@ -25,7 +25,7 @@ import os
 import sys
 
 import generated_block
-from generated_block import default_group, granular_fit, granular_path, publish, scatter_text, whole_run
+from generated_block import default_group, granular_fit, granular_path, pack_point, publish, scatter_text, whole_run
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 DATASETS = [  # (folder, N, kappa, fitted: False = only in the fluctuation table, Eq. 10)
@@ -185,21 +185,15 @@ def main(argv):
                 continue
             js = [json.load(open(f)) for f in q["files"]]
             for key, law, name in (("mu_rel_fluct", pv["eq_flucrelmu"], "B"), ("phi_rel_fluct", pv["eq_flucrelphi"], "A")):
-                xs = [j[key] * math.sqrt(N) for j in js]
-                m = sum(xs) / len(xs)
-                # the runs' own blocking errors of the fluctuation (results since `*_rel_fluct_err`), combined
-                # as a mean's; the packs' standard error; the point takes the larger
-                within = (math.sqrt(sum((j[key + "_err"] * math.sqrt(N)) ** 2 for j in js)) / len(js)
-                          if all(isinstance(j.get(key + "_err"), (int, float)) for j in js) else None)
-                between = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) if len(xs) > 1 else None
-                errs = [e for e in (within, between) if e is not None]
-                packs = f"{len(xs)} packs" if len(xs) > 1 else "one pack"
-                if not errs:
+                # the larger of the runs' own blocking errors of the fluctuation (combined as a mean's) and
+                # the packs' standard error, both times sqrt(N)
+                m, se, n, how = pack_point(js, key, key + "_err", source=True)
+                m, se = m * math.sqrt(N), se * math.sqrt(N)
+                packs = f"{n} packs" if n > 1 else "one pack"
+                if how is None:
                     fl_rows.append(f"| {N} | {kappa:.3g} | {name} | {m:.3f} (one pack, no blocking error in its result) | "
                                    f"{law[name]} ± {law[name + '_err']} | no error, no verdict |")
                     continue
-                se = max(errs)
-                how = "between packs" if se == between else "blocking"
                 zv = (m - law[name]) / math.hypot(se, law[name + "_err"])
                 fl_rows.append(f"| {N} | {kappa:.3g} | {name} | {m:.3f} ± {se:.3f} ({packs}; {how}) | {law[name]} ± {law[name + '_err']} | {verdict(zv)} |")
                 verdicts.append((f"N = {N}, kappa = {kappa:.3g}", "I = 3.2e-5", f"{name} sqrt(N)", zv))

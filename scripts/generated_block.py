@@ -118,18 +118,21 @@ def fit_point(out, paths):
     sys.exit(f"granular fit has no point of exactly these runs: {', '.join(os.path.basename(p) for p in paths)}")
 
 
-def pack_point(rs, key, err_key=None):
+def pack_point(rs, key, err_key=None, source=False):
     """(mean, error, packs) of KEY over the runs RS (the packs of a point): the error is the larger of
     the runs' blocking errors ERR_KEY combined, sqrt(sum e^2)/n, and the between-pack standard error;
-    ERR_KEY is used only where every run has it (older results lack *_rel_fluct_err), else the
-    between-pack error alone (NaN with one pack). Runs without a number for KEY are left out."""
+    ERR_KEY is used only where every run has it (older results lack *_rel_fluct_err, *_top1_err), else the
+    between-pack error alone (NaN with one pack). Runs without a number for KEY are left out. SOURCE: a
+    fourth item says which error the point took ("blocking", "between packs" or None where it has none)."""
     rs = [r for r in rs if isinstance(r.get(key), (int, float))]
     n = len(rs)
     if n == 0:
-        return float("nan"), float("nan"), 0
+        return (float("nan"), float("nan"), 0) + ((None,) if source else ())
     mean = sum(r[key] for r in rs) / n
     between = math.sqrt(sum((r[key] - mean) ** 2 for r in rs) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
     if err_key and all(isinstance(r.get(err_key), (int, float)) for r in rs):
         within = math.sqrt(sum(r[err_key] ** 2 for r in rs)) / n
-        return mean, (max(within, between) if n > 1 else within), n
-    return mean, between, n
+        err, how = (between, "between packs") if n > 1 and between > within else (within, "blocking")
+    else:
+        err, how = between, ("between packs" if n > 1 else None)
+    return (mean, err, n) + ((how,) if source else ())

@@ -69,8 +69,8 @@ fit = granular_fit(granular_path(sys.argv), [d]) if runs else {"shear": []}
 
 
 PAPER_ORDERED = {(3.2e-4, 500)}  # Table III's footnote a: shear-induced ordering (App. C)
-cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", "mu_rel_fluct_err", 4), ("mu*,100", "mu_top1", None, 4),
-        ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", "phi_rel_fluct_err", 5), ("Phi,100", "phi_top1", None, 5)]
+cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", "mu_rel_fluct_err", 4), ("mu*,100", "mu_top1", "mu_top1_err", 4),
+        ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", "phi_rel_fluct_err", 5), ("Phi,100", "phi_top1", "phi_top1_err", 5)]
 out = [f"Table III (`docs/data/paper_values.json`, as in the paper's tex) against `{os.path.relpath(d, here)}` "
        f"(kappa1 = 3.9e4; mean of the packs; mu*, Phi errors from `granular fit`: the larger of the scaled blocking "
        f"error and the between-pack error; |z| <= 2 agrees):", ""]
@@ -94,7 +94,7 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
     for q, (lab, k, ek, dig) in enumerate(cols):
         if k in ("mu", "phi"):
             m, e = fp[k], fp[k + "_err"]
-        else:  # fluctuations: with their blocking errors where every run has one (results since *_rel_fluct_err)
+        else:  # fluctuations, top percentiles: with their runs' errors where every run has one (results since *_rel_fluct_err, *_top1_err)
             m, e = pack_point(rs, k, ek)[:2]
         if unlike:
             cells.append(f"{m:.{dig}f} ± {e:.{dig}f} (paper {ref[q]:.{dig}f}: not compared)")

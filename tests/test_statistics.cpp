@@ -102,6 +102,41 @@ TEST_CASE("top-percentile mean") {
   CHECK(top_fraction_mean(v, 0.01) == Approx((991 + 1000) / 2.0));
   CHECK(top_fraction_mean(v, 1.0) == Approx(500.5));
   CHECK_THROWS(top_fraction_mean(v, 0.0));
+  CHECK(top_fraction_error(v, 0.01).mean == top_fraction_mean(v, 0.01));
+  CHECK_THROWS(top_fraction_error(std::vector<double>{1.0}, 0.01));
+}
+
+namespace {
+// Over R independent AR(1) series of length n: the scatter of their top-percentile means and the rms
+// of the errors each series reports (the scatter is itself known to 1 / sqrt(2 R) = 3.5 % at R = 400).
+struct TopScatter { double scatter, estimate; };
+TopScatter top_percentile_scatter(double phi, std::size_t n, std::size_t R = 400) {
+  RunningStats t, e2;
+  for (std::size_t r = 0; r < R; ++r) {
+    const TopFractionResult f = top_fraction_error(ar1(phi, n, static_cast<unsigned>(1000 + r)), 0.01);
+    t.add(f.mean);
+    e2.add(f.error * f.error);
+  }
+  return {t.stddev(), std::sqrt(e2.mean())};
+}
+}  // namespace
+
+TEST_CASE("the error of a top-percentile mean equals its scatter over independent series within 15% (Table III's x^{,100})") {
+  // uncorrelated at a run's length (2000 samples), and correlated (phi = 0.9: ~19 samples per
+  // independent value) when the series holds many independent excursions into its top percentile
+  for (auto [phi, n] : {std::pair{0.0, std::size_t{2000}}, std::pair{0.0, std::size_t{1} << 15}, std::pair{0.9, std::size_t{1} << 15}}) {
+    const TopScatter s = top_percentile_scatter(phi, n);
+    INFO("phi=" << phi << " n=" << n << " scatter=" << s.scatter << " rms error=" << s.estimate);
+    CHECK(s.estimate == Approx(s.scatter).epsilon(0.15));
+  }
+}
+
+TEST_CASE("the error of a top-percentile mean is a lower bound, by at most a third, when the series holds about one independent excursion into it") {
+  // phi = 0.9, n = 2000 (a run's mu series: lag-1 autocorrelation 0.83, ~1900 samples): n f / (2 tau) ~ 1
+  const TopScatter s = top_percentile_scatter(0.9, 2000);
+  INFO("scatter=" << s.scatter << " rms error=" << s.estimate);
+  CHECK(s.estimate < s.scatter);
+  CHECK(s.estimate > 0.67 * s.scatter);
 }
 
 TEST_CASE("power-law fit y = y0 + c x^alpha recovers known parameters within its reported errors") {

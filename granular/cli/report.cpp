@@ -35,13 +35,16 @@ json to_json(const SweepFits& f) {
 }
 
 namespace {
-// key, key_err, key_rel_fluct, key_rel_fluct_err (and key_top1): a series' steady-state statistics (Table III's columns)
+// key, key_err, key_rel_fluct, key_rel_fluct_err (and key_top1, key_top1_err): a series' steady-state statistics (Table III's columns)
 void put_stats(json& j, const std::string& key, const SeriesStats& st, bool top1) {
   j[key] = number_or_null(st.mean);
   j[key + "_err"] = number_or_null(st.err);
   j[key + "_rel_fluct"] = number_or_null(st.rel_fluct);
   j[key + "_rel_fluct_err"] = number_or_null(st.rel_fluct_err);
-  if (top1) j[key + "_top1"] = number_or_null(st.top1);
+  if (top1) {
+    j[key + "_top1"] = number_or_null(st.top1);
+    j[key + "_top1_err"] = number_or_null(st.top1_err);
+  }
 }
 }  // namespace
 
