@@ -101,8 +101,12 @@ def scatter_text(grp):
             parts.append(f"{name}: no point with two packs, blocking errors unscaled")
         else:
             top = max(grp["points"], key=lambda q: q[k + "_scatter_chi2"])
+            # whether one point sets the ratio: the pooled ratio without it
+            rest_chi2, rest_dof = s["chi2"] - top[k + "_scatter_chi2"], s["dof"] - (len(top["files"]) - 1)
+            rest = (f"; without it {rest_chi2:.1f}/{rest_dof}, ratio {math.sqrt(rest_chi2 / rest_dof):.2f}" if rest_dof > 0
+                    else "")
             parts.append(f"{name}: chi2/dof = {s['chi2']:.1f}/{s['dof']}, ratio {s['ratio']:.2f}, errors x {s['factor']:.2f} "
-                         f"(largest share: I = {top['I']:g}, chi2 {top[k + '_scatter_chi2']:.1f})")
+                         f"(largest share: I = {top['I']:g}, chi2 {top[k + '_scatter_chi2']:.1f}{rest})")
     return ("Packs' scatter against their blocking errors (pooled over the points with two or more packs; a "
             "ratio above 1 scales every point's blocking error, one-pack points included): " + "; ".join(parts) + ".")
 
