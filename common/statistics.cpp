@@ -154,6 +154,7 @@ TopFractionResult top_fraction_error(std::span<const double> x, double fraction)
   t.mean = std::accumulate(v.end() - static_cast<std::ptrdiff_t>(k), v.end(), 0.0) / static_cast<double>(k);
   t.error = b.error;
   t.plateau = b.plateau;
+  t.excursions = static_cast<double>(k) / (2.0 * std::max(0.5, blocking_error(x).correlation_time));
   return t;
 }
 

@@ -65,10 +65,14 @@ double top_fraction_mean(std::span<const double> x, double fraction = 0.01);
 // smallest of the k = fraction n largest values, the mean is T = q + sum_i (x_i - q)_+ / k (Rockafellar
 // & Uryasev 2000); q is a minimiser of that expression, so to first order T's fluctuations are those
 // of the mean of psi_i = q + (n / k) (x_i - q)_+, and the blocking error of psi's mean is T's error.
+// The error needs the top fraction to hold independent excursions: excursions = k / (2 tau), tau
+// the series' integrated correlation time in samples (blocking); below ~1 it is low by up to 4x
+// (tests/test_statistics.cpp) and only the scatter between independent series can give one.
 // Requires at least 2 samples.
 struct TopFractionResult {
   double mean = 0, error = 0;
-  bool plateau = false;  // the blocking of psi found its plateau (false: the error is a lower bound)
+  double excursions = 0;  // k / (2 tau): independent excursions into the top fraction
+  bool plateau = false;   // the blocking of psi found its plateau (false: the error is a lower bound)
 };
 TopFractionResult top_fraction_error(std::span<const double> x, double fraction = 0.01);
 

@@ -93,7 +93,9 @@ SeriesStats series_stats(const std::vector<double>& x) {
   st.rel_fluct_err = b.mean != 0 ? f.error / std::abs(b.mean) : NAN;
   const TopFractionResult t = top_fraction_error(x, 0.01);
   st.top1 = t.mean;
-  st.top1_err = t.error;
+  // below one independent excursion the error can be 4x low: none rather than a wrong one (docs/granular.md)
+  st.top1_err = t.excursions >= 1.0 ? t.error : NAN;
+  st.top1_excursions = t.excursions;
   return st;
 }
 

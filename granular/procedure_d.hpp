@@ -45,7 +45,8 @@ struct SeriesStats {
   double rel_fluct = NAN;         // standard deviation / |mean| (Table III's Delta x / x)
   double rel_fluct_err = NAN;     // its blocking error (fluctuation_error: of the squared deviations)
   double top1 = NAN;              // mean of the top percentile (Table III's x^{,100})
-  double top1_err = NAN;          // its error (top_fraction_error: a lower bound for short correlated series)
+  double top1_err = NAN;          // its error (top_fraction_error; NaN below one independent excursion)
+  double top1_excursions = NAN;   // independent excursions into the top percentile
   bool plateau = false;           // the blocking analysis found its plateau
 };
 

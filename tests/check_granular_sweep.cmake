@@ -12,8 +12,8 @@ execute_process(COMMAND ${GRANULAR} shear --from ${d}/p.cfg --I 0.2 --strain 1 -
 if(NOT r2 EQUAL 0)
   message(FATAL_ERROR "shear failed (${r2})")
 endif()
-require_json_keys("${o2}" "shear --json" N I kappa zeta seed strain_total strain_transient mu mu_err mu_rel_fluct mu_rel_fluct_err mu_top1 mu_top1_err phi phi_err phi_rel_fluct phi_rel_fluct_err
-            phi_top1 phi_top1_err z z_err delta_e_norm sigma11_rel sigma33_rel F12 F11_F22 F33 rattler_fraction steps wall_s
+require_json_keys("${o2}" "shear --json" N I kappa zeta seed strain_total strain_transient mu mu_err mu_rel_fluct mu_rel_fluct_err mu_top1 mu_top1_err mu_top1_excursions phi phi_err phi_rel_fluct phi_rel_fluct_err
+            phi_top1 phi_top1_err phi_top1_excursions z z_err delta_e_norm sigma11_rel sigma33_rel F12 F11_F22 F33 rattler_fraction steps wall_s
             cell_law cell_mass cell_damping max_rate sigma22_mean sigma22_mean_err sigma22_rel_fluct control_tol control_ok)
 execute_process(COMMAND ${GRANULAR} sweep --from ${d}/p.cfg --I 0.2,0.1 --strain 1 --json OUTPUT_VARIABLE o3 RESULT_VARIABLE r3 ERROR_QUIET)
 if(NOT r3 EQUAL 0)

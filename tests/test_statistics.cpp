@@ -109,15 +109,16 @@ TEST_CASE("top-percentile mean") {
 namespace {
 // Over R independent AR(1) series of length n: the scatter of their top-percentile means and the rms
 // of the errors each series reports (the scatter is itself known to 1 / sqrt(2 R) = 3.5 % at R = 400).
-struct TopScatter { double scatter, estimate; };
+struct TopScatter { double scatter, estimate, excursions; };
 TopScatter top_percentile_scatter(double phi, std::size_t n, std::size_t R = 400) {
-  RunningStats t, e2;
+  RunningStats t, e2, x;
   for (std::size_t r = 0; r < R; ++r) {
     const TopFractionResult f = top_fraction_error(ar1(phi, n, static_cast<unsigned>(1000 + r)), 0.01);
     t.add(f.mean);
     e2.add(f.error * f.error);
+    x.add(f.excursions);
   }
-  return {t.stddev(), std::sqrt(e2.mean())};
+  return {t.stddev(), std::sqrt(e2.mean()), x.mean()};
 }
 }  // namespace
 
@@ -134,9 +135,24 @@ TEST_CASE("the error of a top-percentile mean equals its scatter over independen
 TEST_CASE("the error of a top-percentile mean is a lower bound, by at most a third, when the series holds about one independent excursion into it") {
   // phi = 0.9, n = 2000 (a run's mu series: lag-1 autocorrelation 0.83, ~1900 samples): n f / (2 tau) ~ 1
   const TopScatter s = top_percentile_scatter(0.9, 2000);
-  INFO("scatter=" << s.scatter << " rms error=" << s.estimate);
+  INFO("scatter=" << s.scatter << " rms error=" << s.estimate << " excursions=" << s.excursions);
   CHECK(s.estimate < s.scatter);
   CHECK(s.estimate > 0.67 * s.scatter);
+  // ~1 excursion (20 values / 19 samples per independent one; blocking's tau of 2000 samples reads low):
+  // at the threshold above which the error is reported
+  CHECK(s.excursions >= 1.0);
+  CHECK(s.excursions < 3.0);
+}
+
+TEST_CASE("a series with less than one independent excursion into its top percentile says so, and its error would be low by more than 40%") {
+  // phi = 0.99, n = 2000 (a slow run's Phi series: lag-1 autocorrelation 0.99, ~1900 samples)
+  const TopScatter slow = top_percentile_scatter(0.99, 2000);
+  INFO("scatter=" << slow.scatter << " rms error=" << slow.estimate << " excursions=" << slow.excursions);
+  CHECK(slow.excursions < 1.0);
+  CHECK(slow.estimate < 0.6 * slow.scatter);
+  // uncorrelated: every value in the top percentile is its own excursion
+  const TopFractionResult iid = top_fraction_error(ar1(0.0, 2000, 5), 0.01);
+  CHECK(iid.excursions == Approx(20.0).epsilon(0.3));
 }
 
 TEST_CASE("power-law fit y = y0 + c x^alpha recovers known parameters within its reported errors") {

@@ -44,6 +44,7 @@ void put_stats(json& j, const std::string& key, const SeriesStats& st, bool top1
   if (top1) {
     j[key + "_top1"] = number_or_null(st.top1);
     j[key + "_top1_err"] = number_or_null(st.top1_err);
+    j[key + "_top1_excursions"] = number_or_null(st.top1_excursions);
   }
 }
 }  // namespace

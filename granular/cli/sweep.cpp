@@ -42,9 +42,10 @@ int run_sweep(const SweepArgs& a) {
   std::vector<char> done(Is.size(), 0);
   auto num = [](const json& j, const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
   auto write_table = [&] {  // the finished points (all of them, unless a signal stopped the sweep)
-    const std::vector<std::string> keys{"N", "kappa", "zeta", "sigma22_mean", "sigma22_rel_fluct", "mu", "mu_err", "mu_rel_fluct", "mu_rel_fluct_err", "mu_top1", "mu_top1_err", "phi",
-                                        "phi_err", "phi_rel_fluct", "phi_rel_fluct_err", "phi_top1", "phi_top1_err", "z", "z_err", "delta_e_norm",
-                                        "delta_e_norm_err", "F12", "F11_F22", "F33", "rattler_fraction",
+    const std::vector<std::string> keys{"N", "kappa", "zeta", "sigma22_mean", "sigma22_rel_fluct",
+                                        "mu", "mu_err", "mu_rel_fluct", "mu_rel_fluct_err", "mu_top1", "mu_top1_err", "mu_top1_excursions",
+                                        "phi", "phi_err", "phi_rel_fluct", "phi_rel_fluct_err", "phi_top1", "phi_top1_err", "phi_top1_excursions",
+                                        "z", "z_err", "delta_e_norm", "delta_e_norm_err", "F12", "F11_F22", "F33", "rattler_fraction",
                                         "strain_transient", "strain_total", "steps", "wall_s"};
     std::vector<Column> cols{{"I", "1"}};
     for (const auto& k : keys) cols.push_back({k, k == "wall_s" ? "s" : "1"});
