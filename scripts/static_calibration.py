@@ -22,7 +22,7 @@ import re
 import subprocess
 import sys
 
-from generated_block import check_or_update, granular_path
+from generated_block import check_or_update, granular_path, pack_point
 
 
 def stats(xs):
@@ -113,10 +113,9 @@ def d_top1(here):
     out = {}
     for N, js in best.items():
         Imin = min(j["I"] for j in js)
-        xs = [j["mu_top1"] for j in js if abs(j["I"] - Imin) <= 1e-9 * Imin]
-        m = sum(xs) / len(xs)
-        se = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) if len(xs) > 1 else None
-        out[N] = (Imin, m, se, len(xs))
+        # the packs' mean; its error the larger of their own errors (where every run has one) and their scatter
+        m, se, n = pack_point([j for j in js if abs(j["I"] - Imin) <= 1e-9 * Imin], "mu_top1", "mu_top1_err")
+        out[N] = (Imin, m, se if math.isfinite(se) else None, n)
     return out
 
 
