@@ -73,7 +73,9 @@ cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", "mu_rel_fluct_er
         ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", "phi_rel_fluct_err", 5), ("Phi,100", "phi_top1", "phi_top1_err", 5)]
 out = [f"Table III (`docs/data/paper_values.json`, as in the paper's tex) against `{os.path.relpath(d, here)}` "
        f"(kappa1 = 3.9e4; mean of the packs; mu*, Phi errors from `granular fit`: the larger of the scaled blocking "
-       f"error and the between-pack error; |z| <= 2 agrees):", ""]
+       f"error and the between-pack error; fluctuations and top percentiles: the larger of the runs' own errors, where "
+       f"every run of the point has one (`*_rel_fluct_err`, `*_top1_err`: docs/granular.md), and the between-pack error; "
+       f"|z| <= 2 agrees):", ""]
 out.append("| I | N | packs | " + " | ".join(c[0] for c in cols) + " | <sigma22>/P - 1 |")
 out.append("|---|---|---|" + "---|" * (len(cols) + 1))
 verdicts, not_compared = [], []
