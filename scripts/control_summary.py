@@ -15,8 +15,9 @@ the between-pack standard error of d, and the run-to-run scatter measured by the
 differences over the packs, / sqrt(packs). The null variant's own verdict compares each pack's
 difference with that pack's two blocking errors alone, which says whether one run's blocking errors
 are trustworthy here. Verdict: |z| < 2 ->
-"does not move". Fluctuations (Delta mu/mu*, Delta Phi/Phi) carry no blocking error: the packs' and
-the null runs' scatter only.
+"does not move". Fluctuations (Delta mu/mu*, Delta Phi/Phi) use their blocking errors
+(*_rel_fluct_err) where both runs of every pack have one (results before session 10 lack them: then
+the packs' and the null runs' scatter only).
 sigma_22's own fluctuation is the controller's (it is set by c_W by design) and is shown, not judged.
 """
 import glob
@@ -38,8 +39,8 @@ TAGS = {  # tag -> what it changes (the plan's options)
     "dt0.5": "dt -> dt/2",
     "null": "none (dt x (1 + 1e-9))",
 }
-KEYS = [("mu", "mu_err", "mu*", 4), ("phi", "phi_err", "Phi", 5), ("mu_rel_fluct", None, "Delta mu/mu*", 3),
-        ("phi_rel_fluct", None, "Delta Phi/Phi", 4)]
+KEYS = [("mu", "mu_err", "mu*", 4), ("phi", "phi_err", "Phi", 5), ("mu_rel_fluct", "mu_rel_fluct_err", "Delta mu/mu*", 3),
+        ("phi_rel_fluct", "phi_rel_fluct_err", "Delta Phi/Phi", 4)]
 
 variants = {}  # (I, tag) -> [(seed, variant json, default json)]
 missing = []
@@ -61,12 +62,18 @@ def null_scatter(I, key):
     return math.sqrt(sum(d * d for d in ds) / len(ds)) if ds else float("nan")
 
 
+def has(j, k):
+    """the result J has a number for K (older results lack *_rel_fluct_err)"""
+    return isinstance(j.get(k), (int, float)) and math.isfinite(j[k])
+
+
 def difference(pairs, key, ek, scatter=float("nan")):
     """mean over packs of x(variant) - x(default), its error (see the header), the default's mean"""
     ds = [v[key] - r[key] for _, v, r in pairs]
     n = len(ds)
     mean = sum(ds) / n
-    within = math.sqrt(sum(v[ek] ** 2 + r[ek] ** 2 for _, v, r in pairs)) / n if ek else float("nan")
+    within = (math.sqrt(sum(v[ek] ** 2 + r[ek] ** 2 for _, v, r in pairs)) / n
+              if ek and all(has(v, ek) and has(r, ek) for _, v, r in pairs) else float("nan"))
     between = math.sqrt(sum((d - mean) ** 2 for d in ds) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
     errs = [x for x in (within, between, scatter / math.sqrt(n)) if math.isfinite(x)]
     base = sum(r[key] for _, _, r in pairs) / n
@@ -104,8 +111,9 @@ if not variants:
 for I in sorted({k[0] for k in variants}, reverse=True):
     if (I, "null") in variants:
         # each pack's null difference in units of its two runs' blocking errors (the errors a single run reports)
-        zs = {lab: [(v[key] - r[key]) / math.hypot(v[ek], r[ek]) for _, v, r in variants[(I, "null")]]
-              for key, ek, lab, _ in KEYS if ek}
+        nulls = variants[(I, "null")]
+        zs = {lab: [(v[key] - r[key]) / math.hypot(v[ek], r[ek]) for _, v, r in nulls]
+              for key, ek, lab, _ in KEYS if all(has(v, ek) and has(r, ek) for _, v, r in nulls)}
         worst = max(abs(z) for v in zs.values() for z in v)
         p(f"- I = {I:g}: the null run (no physical change) differs from the default, pack by pack, by " +
           "; ".join(f"{lab} z = " + ", ".join(f"{z:+.1f}" for z in v) for lab, v in zs.items()) +
