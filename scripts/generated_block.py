@@ -124,18 +124,21 @@ def fit_point(out, paths):
 
 def pack_point(rs, key, err_key=None, source=False):
     """(mean, error, packs) of KEY over the runs RS (the packs of a point): the error is the larger of
-    the runs' blocking errors ERR_KEY combined, sqrt(sum e^2)/n, and the between-pack standard error;
-    ERR_KEY is used only where every run has it (older results lack *_rel_fluct_err, *_top1_err), else the
-    between-pack error alone (NaN with one pack). Runs without a number for KEY are left out. SOURCE: a
-    fourth item says which error the point took ("blocking", "between packs" or None where it has none)."""
+    the runs' own errors ERR_KEY combined as a mean's, sqrt(mean(e^2) / n), and the between-pack standard
+    error. A run without ERR_KEY (older results lack *_rel_fluct_err, *_top1_err; *_top1_err is withheld
+    below one independent excursion) is taken to have its sibling runs' rms error (same material,
+    protocol and length); with none, the between-pack error alone (NaN with one pack). Runs without a
+    number for KEY are left out. SOURCE: a fourth item says which error the point took ("blocking",
+    "between packs" or None where it has none)."""
     rs = [r for r in rs if isinstance(r.get(key), (int, float))]
     n = len(rs)
     if n == 0:
         return (float("nan"), float("nan"), 0) + ((None,) if source else ())
     mean = sum(r[key] for r in rs) / n
     between = math.sqrt(sum((r[key] - mean) ** 2 for r in rs) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
-    if err_key and all(isinstance(r.get(err_key), (int, float)) for r in rs):
-        within = math.sqrt(sum(r[err_key] ** 2 for r in rs)) / n
+    own = [r[err_key] for r in rs if err_key and isinstance(r.get(err_key), (int, float)) and math.isfinite(r[err_key])]
+    if own:
+        within = math.sqrt(sum(e * e for e in own) / len(own) / n)
         err, how = (between, "between packs") if n > 1 and between > within else (within, "blocking")
     else:
         err, how = between, ("between packs" if n > 1 else None)
