@@ -240,6 +240,9 @@ add_test(NAME "granular campaign --dry-run: a run at half the default dt is esti
 # granular fit: the merge of runs into points (pack means, errors) and Eq. 13, recomputed independently
 add_test(NAME "granular fit: points are pack means with the larger of scatter-scaled blocking and between-pack errors, never pooling protocols; Eq. 13 is the weighted line in N^-1/2"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fit.py $<TARGET_FILE:granular>)
+# the error rule of a multi-pack point in the generated blocks (fluctuations, top percentiles)
+add_test(NAME "a point of packs carries the larger of its runs' own errors, combined as a mean's, and the between-pack error, a run without its own taking its siblings'"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_pack_point.py)
 add_test(NAME "docs: the figures of docs/figures were drawn from the committed data (digests of their inputs)"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/figure_inputs.py --check)
 set_tests_properties("docs: the figures of docs/figures were drawn from the committed data (digests of their inputs)" PROPERTIES LABELS docs)
