@@ -73,9 +73,9 @@ cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", "mu_rel_fluct_er
         ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", "phi_rel_fluct_err", 5), ("Phi,100", "phi_top1", "phi_top1_err", 5)]
 out = [f"Table III (`docs/data/paper_values.json`, as in the paper's tex) against `{os.path.relpath(d, here)}` "
        f"(kappa1 = 3.9e4; mean of the packs; mu*, Phi errors from `granular fit`: the larger of the scaled blocking "
-       f"error and the between-pack error; fluctuations and top percentiles: the larger of the runs' own errors, where "
-       f"every run of the point has one (`*_rel_fluct_err`, `*_top1_err`: docs/granular.md), and the between-pack error; "
-       f"|z| <= 2 agrees):", ""]
+       f"error and the between-pack error; fluctuations and top percentiles: the larger of the runs' own errors "
+       f"(`*_rel_fluct_err`, `*_top1_err`: docs/granular.md; a run without one, older or below one excursion, takes "
+       f"its sibling packs') and the between-pack error; |z| <= 2 agrees):", ""]
 out.append("| I | N | packs | " + " | ".join(c[0] for c in cols) + " | <sigma22>/P - 1 |")
 out.append("|---|---|---|" + "---|" * (len(cols) + 1))
 verdicts, not_compared = [], []
@@ -96,7 +96,7 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
     for q, (lab, k, ek, dig) in enumerate(cols):
         if k in ("mu", "phi"):
             m, e = fp[k], fp[k + "_err"]
-        else:  # fluctuations, top percentiles: with their runs' errors where every run has one (results since *_rel_fluct_err, *_top1_err)
+        else:  # fluctuations, top percentiles: with the runs' own errors where any run has one (pack_point)
             m, e = pack_point(rs, k, ek)[:2]
         if unlike:
             cells.append(f"{m:.{dig}f} ± {e:.{dig}f} (paper {ref[q]:.{dig}f}: not compared)")
