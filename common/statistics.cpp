@@ -124,34 +124,33 @@ std::size_t transient_end(std::span<const double> x, std::size_t batch) {
 }
 
 namespace {
-// How many values the top fraction holds: k = max(1, round(fraction n)).
-std::size_t top_count(std::span<const double> x, double fraction, const char* who) {
+// The k = max(1, round(fraction n)) largest values: their smallest q (the threshold) and their mean.
+struct TopValues { std::size_t k; double q, mean; };
+TopValues top_values(std::span<const double> x, double fraction, const char* who) {
   if (x.empty()) throw std::invalid_argument(std::string(who) + ": empty series");
   if (!(fraction > 0 && fraction <= 1)) throw std::invalid_argument(std::string(who) + ": fraction must be in (0, 1]");
-  return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(fraction * static_cast<double>(x.size()))));
+  const std::size_t k = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(fraction * static_cast<double>(x.size()))));
+  std::vector<double> v(x.begin(), x.end());
+  std::nth_element(v.begin(), v.begin() + (v.size() - k), v.end());
+  const double sum = std::accumulate(v.end() - static_cast<std::ptrdiff_t>(k), v.end(), 0.0);
+  return {k, v[v.size() - k], sum / static_cast<double>(k)};
 }
 }  // namespace
 
 double top_fraction_mean(std::span<const double> x, double fraction) {
-  const std::size_t k = top_count(x, fraction, "top_fraction_mean");
-  std::vector<double> v(x.begin(), x.end());
-  std::nth_element(v.begin(), v.begin() + (v.size() - k), v.end());
-  return std::accumulate(v.end() - static_cast<std::ptrdiff_t>(k), v.end(), 0.0) / static_cast<double>(k);
+  return top_values(x, fraction, "top_fraction_mean").mean;
 }
 
 TopFractionResult top_fraction_error(std::span<const double> x, double fraction) {
   if (x.size() < 2) throw std::invalid_argument("top_fraction_error: need at least 2 samples");
-  const std::size_t k = top_count(x, fraction, "top_fraction_error");
-  std::vector<double> v(x.begin(), x.end());
-  std::nth_element(v.begin(), v.begin() + (v.size() - k), v.end());
-  const double q = v[v.size() - k];
+  const auto [k, q, mean] = top_values(x, fraction, "top_fraction_error");
   // ties at q: (x_i - q)_+ is 0 for them, so psi's mean is the top-k mean whichever of them is "in"
   const double scale = static_cast<double>(x.size()) / static_cast<double>(k);
   std::vector<double> psi(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) psi[i] = q + scale * std::max(0.0, x[i] - q);
   const BlockingResult b = blocking_error(psi);
   TopFractionResult t;
-  t.mean = std::accumulate(v.end() - static_cast<std::ptrdiff_t>(k), v.end(), 0.0) / static_cast<double>(k);
+  t.mean = mean;
   t.error = b.error;
   t.plateau = b.plateau;
   t.excursions = static_cast<double>(k) / (2.0 * std::max(0.5, blocking_error(x).correlation_time));

@@ -27,7 +27,7 @@ import os
 import re
 import sys
 
-from generated_block import publish, wall_text
+from generated_block import has_number, publish, wall_text
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 CTRL = os.path.join(here, "docs", "data", "campaign_control")
@@ -62,18 +62,13 @@ def null_scatter(I, key):
     return math.sqrt(sum(d * d for d in ds) / len(ds)) if ds else float("nan")
 
 
-def has(j, k):
-    """the result J has a number for K (older results lack *_rel_fluct_err)"""
-    return isinstance(j.get(k), (int, float)) and math.isfinite(j[k])
-
-
 def difference(pairs, key, ek, scatter=float("nan")):
     """mean over packs of x(variant) - x(default), its error (see the header), the default's mean"""
     ds = [v[key] - r[key] for _, v, r in pairs]
     n = len(ds)
     mean = sum(ds) / n
     within = (math.sqrt(sum(v[ek] ** 2 + r[ek] ** 2 for _, v, r in pairs)) / n
-              if ek and all(has(v, ek) and has(r, ek) for _, v, r in pairs) else float("nan"))
+              if ek and all(has_number(v, ek) and has_number(r, ek) for _, v, r in pairs) else float("nan"))
     between = math.sqrt(sum((d - mean) ** 2 for d in ds) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
     errs = [x for x in (within, between, scatter / math.sqrt(n)) if math.isfinite(x)]
     base = sum(r[key] for _, _, r in pairs) / n
@@ -113,7 +108,7 @@ for I in sorted({k[0] for k in variants}, reverse=True):
         # each pack's null difference in units of its two runs' blocking errors (the errors a single run reports)
         nulls = variants[(I, "null")]
         zs = {lab: [(v[key] - r[key]) / math.hypot(v[ek], r[ek]) for _, v, r in nulls]
-              for key, ek, lab, _ in KEYS if all(has(v, ek) and has(r, ek) for _, v, r in nulls)}
+              for key, ek, lab, _ in KEYS if all(has_number(v, ek) and has_number(r, ek) for _, v, r in nulls)}
         worst = max(abs(z) for v in zs.values() for z in v)
         p(f"- I = {I:g}: the null run (no physical change) differs from the default, pack by pack, by " +
           "; ".join(f"{lab} z = " + ", ".join(f"{z:+.1f}" for z in v) for lab, v in zs.items()) +

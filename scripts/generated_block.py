@@ -122,6 +122,12 @@ def fit_point(out, paths):
     sys.exit(f"granular fit has no point of exactly these runs: {', '.join(os.path.basename(p) for p in paths)}")
 
 
+def has_number(j, key):
+    """the result J has a finite number for KEY (older results lack *_rel_fluct_err; a withheld
+    *_top1_err is null)"""
+    return isinstance(j.get(key), (int, float)) and math.isfinite(j[key])
+
+
 def pack_point(rs, key, err_key=None, source=False):
     """(mean, error, packs) of KEY over the runs RS (the packs of a point): the error is the larger of
     the runs' own errors ERR_KEY combined as a mean's, sqrt(mean(e^2) / n), and the between-pack standard
@@ -136,7 +142,7 @@ def pack_point(rs, key, err_key=None, source=False):
         return (float("nan"), float("nan"), 0) + ((None,) if source else ())
     mean = sum(r[key] for r in rs) / n
     between = math.sqrt(sum((r[key] - mean) ** 2 for r in rs) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
-    own = [r[err_key] for r in rs if err_key and isinstance(r.get(err_key), (int, float)) and math.isfinite(r[err_key])]
+    own = [r[err_key] for r in rs if err_key and has_number(r, err_key)]
     if own:
         within = math.sqrt(sum(e * e for e in own) / len(own) / n)
         err, how = (between, "between packs") if n > 1 and between > within else (within, "blocking")

@@ -113,7 +113,7 @@ def d_top1(here):
     out = {}
     for N, js in best.items():
         Imin = min(j["I"] for j in js)
-        # the packs' mean; its error the larger of their own errors (where every run has one) and their scatter
+        # the packs' mean; its error the larger of their own errors (pack_point's rule) and their scatter
         m, se, n = pack_point([j for j in js if abs(j["I"] - Imin) <= 1e-9 * Imin], "mu_top1", "mu_top1_err")
         out[N] = (Imin, m, se if math.isfinite(se) else None, n)
     return out
