@@ -94,7 +94,7 @@ def table(runs, fails, table4, label):
             z = (st[0] - t["mu_stat"]) / math.sqrt(st[2] ** 2 + se_p ** 2)
             cells.append("g_f = %g: %.3f, z = %+.1f %s" % (f, st[0], z, "agrees" if abs(z) <= 2 else
                                                            ("low" if z < 0 else "high")))
-        out.append("N = %d, paper %.3f +- %.3f (std, %d samples): " % (N, t["mu_stat"], t["std"], t["S_N"]) +
+        out.append("N = %d, mu_stat: paper %.3f +- %.3f (std, %d samples): " % (N, t["mu_stat"], t["std"], t["S_N"]) +
                    "; ".join(cells))
     return out
 
