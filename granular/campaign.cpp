@@ -162,7 +162,7 @@ CostTable read_cost_table(const std::string& path) {
   return t;
 }
 
-double CostTable::seconds(const CampaignRun& run, int threads) const {
+double CostTable::seconds(const CampaignRun& run, int threads, double dt) const {
   if (rows.empty()) return NAN;
   // nearest row: threads exact if present, then kappa, N and I on log scales
   const CostTable::Row* best = nullptr;
@@ -174,14 +174,7 @@ double CostTable::seconds(const CampaignRun& run, int threads) const {
     if (d < bd) { bd = d; best = &r; }
   }
   const double per_step = best->ns_per_particle_step * 1e-9 * double(run.N);
-  double dt = best->dt * std::sqrt(best->kappa / run.kappa);  // the material's default, scaled to kappa
-  for (std::size_t i = 0; i < run.options.size(); ++i) {  // a run's own --dt (a dt study) costs what it asks
-    const std::string& o = run.options[i];                  // "--dt X" or "--dt=X", as CLI11 takes them
-    const char* v = o == "--dt" && i + 1 < run.options.size() ? run.options[i + 1].c_str()
-                    : o.rfind("--dt=", 0) == 0                ? o.c_str() + 5
-                                                              : nullptr;
-    if (v && std::strtod(v, nullptr) > 0) dt = std::strtod(v, nullptr);
-  }
+  if (!(dt > 0)) dt = best->dt * std::sqrt(best->kappa / run.kappa);  // the material's default, scaled to kappa
   if (run.procedure == 'D') return per_step * run.strain / (run.I * dt);
   if (run.procedure == 'O') return per_step * 1.5e6;
   return per_step * 1e7;

@@ -47,10 +47,12 @@ struct CostTable {
   struct Row { double I; std::size_t N; double kappa; int threads; double ns_per_particle_step, dt, wall_per_strain; };
   std::vector<Row> rows;
   // Estimated wall seconds of a run: D from the row of the nearest N, kappa and threads, the
-  // particle-step cost at the nearest I, scaled to N (and to the run's own --dt when its options give one); O as ~1.5e6 steps at that cost (the measured
-  // procedure-O budget at N = 4000), S as ~1e7 steps (the calibration's typical); NaN without data.
-  // (the campaign scales a resumed D run's estimate by the strain it has left)
-  double seconds(const CampaignRun& r, int threads) const;
+  // particle-step cost at the nearest I, scaled to N, with the steps of time step dt (0: the
+  // material's default; the campaign passes a run's own --dt as its subcommand parses it); O as
+  // ~1.5e6 steps at that cost (the measured procedure-O budget at N = 4000), S as ~1e7 steps (the
+  // calibration's typical); NaN without data. (The campaign scales a resumed D run's estimate by the
+  // strain it has left.)
+  double seconds(const CampaignRun& r, int threads, double dt = 0) const;
 };
 CostTable read_cost_table(const std::string& path);  // empty when the file is missing
 

@@ -100,6 +100,26 @@ struct Task {
   const std::vector<std::string>& command() const { return !checkpoint.empty() && nonempty(checkpoint) ? argv_resume : argv; }
 };
 
+// A child's options as its own subcommand parses them (the registry's parser, nothing run): a bad
+// option in the plan fails now, naming the run, not when the run starts hours later. Returns the
+// child's --dt (0: the material's default), which prices the estimate.
+double parse_child(const std::string& name, const std::vector<std::string>& argv) {
+  for (const auto& sc : registry()) {
+    if (sc.name != argv.at(1)) continue;
+    CLI::App app{sc.help, sc.name};
+    sc.setup(app);  // the action it returns is dropped: parsing only
+    std::vector<std::string> args(argv.rbegin(), argv.rend() - 2);  // CLI11 takes them reversed, without program and subcommand
+    try {
+      app.parse(args);
+    } catch (const CLI::ParseError& e) {
+      throw std::invalid_argument("run " + name + ": `granular " + sc.name + "` does not take its plan options: " + e.what());
+    }
+    const CLI::Option* dt = app.get_option_no_throw("--dt");
+    return dt && dt->count() ? dt->as<double>() : 0.0;
+  }
+  throw std::logic_error("campaign: no subcommand " + argv.at(1));
+}
+
 // The task's lock: its log opened and flock'ed (exclusive, not blocking); false when another
 // campaign holds it. The child gets the same open file as its stderr, so the lock lasts as long as
 // the child even if this campaign dies.
@@ -202,7 +222,7 @@ int run_campaign(const CampaignArgs& a) {
       p.out = pjson + ".tmp"; p.log = c.out + "/" + r.pack() + ".log"; p.json = pjson;
       CampaignRun o = r;
       o.procedure = 'O';
-      p.estimate = cost.seconds(o, c.threads);
+      p.estimate = cost.seconds(o, c.threads, parse_child(p.name, p.argv));
       pack_tasks[r.pack()] = static_cast<int>(tasks.size());
       tasks.push_back(p);
     }
@@ -229,7 +249,7 @@ int run_campaign(const CampaignArgs& a) {
     t.argv_resume = {exe, sub, "--resume", ck};
     t.argv.insert(t.argv.end(), rest.begin(), rest.end());
     t.argv_resume.insert(t.argv_resume.end(), rest.begin(), rest.end());
-    t.estimate = cost.seconds(r, c.threads);
+    t.estimate = cost.seconds(r, c.threads, parse_child(t.name, t.argv));
     if (r.procedure == 'D' && nonempty(ck + ".samples")) {  // a resumed run costs what is left of its strain
       try {
         long start_step = 0;
