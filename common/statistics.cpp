@@ -141,7 +141,7 @@ double top_fraction_mean(std::span<const double> x, double fraction) {
   return top_values(x, fraction, "top_fraction_mean").mean;
 }
 
-TopFractionResult top_fraction_error(std::span<const double> x, double fraction) {
+TopFractionResult top_fraction_error(std::span<const double> x, double fraction, const BlockingResult* x_blocking) {
   if (x.size() < 2) throw std::invalid_argument("top_fraction_error: need at least 2 samples");
   const auto [k, q, mean] = top_values(x, fraction, "top_fraction_error");
   // ties at q: (x_i - q)_+ is 0 for them, so psi's mean is the top-k mean whichever of them is "in"
@@ -153,7 +153,8 @@ TopFractionResult top_fraction_error(std::span<const double> x, double fraction)
   t.mean = mean;
   t.error = b.error;
   t.plateau = b.plateau;
-  t.excursions = static_cast<double>(k) / (2.0 * std::max(0.5, blocking_error(x).correlation_time));
+  const double tau = x_blocking ? x_blocking->correlation_time : blocking_error(x).correlation_time;
+  t.excursions = static_cast<double>(k) / (2.0 * std::max(0.5, tau));
   return t;
 }
 

@@ -74,7 +74,9 @@ struct TopFractionResult {
   double excursions = 0;  // k / (2 tau): independent excursions into the top fraction
   bool plateau = false;   // the blocking of psi found its plateau (false: the error is a lower bound)
 };
-TopFractionResult top_fraction_error(std::span<const double> x, double fraction = 0.01);
+// x_blocking: x's own blocking analysis where the caller has made it (its correlation time is reused).
+TopFractionResult top_fraction_error(std::span<const double> x, double fraction = 0.01,
+                                     const BlockingResult* x_blocking = nullptr);
 
 struct FitResult {
   std::vector<double> params;

@@ -91,7 +91,7 @@ SeriesStats series_stats(const std::vector<double>& x) {
   st.plateau = b.plateau;
   st.rel_fluct = b.mean != 0 ? f.sd / std::abs(b.mean) : 0.0;
   st.rel_fluct_err = b.mean != 0 ? f.error / std::abs(b.mean) : NAN;
-  const TopFractionResult t = top_fraction_error(x, 0.01);
+  const TopFractionResult t = top_fraction_error(x, 0.01, &b);
   st.top1 = t.mean;
   // below one independent excursion the error can be 4x low: none rather than a wrong one (docs/granular.md)
   st.top1_err = t.excursions >= 1.0 ? t.error : NAN;

@@ -104,6 +104,17 @@ TEST_CASE("top-percentile mean") {
   CHECK_THROWS(top_fraction_mean(v, 0.0));
   CHECK(top_fraction_error(v, 0.01).mean == top_fraction_mean(v, 0.01));
   CHECK_THROWS(top_fraction_error(std::vector<double>{1.0}, 0.01));
+  // the caller's blocking analysis of x, reused, gives the excursions the function's own gives
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  std::vector<double> c(4000);
+  double y = 0;
+  for (auto& x : c) x = y = 0.9 * y + g(rng);
+  const BlockingResult b = blocking_error(c);
+  const TopFractionResult own = top_fraction_error(c, 0.01), reused = top_fraction_error(c, 0.01, &b);
+  CHECK(own.excursions > 0.0);
+  CHECK(reused.excursions == own.excursions);
+  CHECK(reused.error == own.error);
 }
 
 namespace {
