@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace fl::slider {
 
 void add_options(CLI::App& app, SliderArgs& a) {
   RunConfig& c = a.c;
+  a.app = &app;
   c.integ.rtol = 1e-10;
   c.integ.atol = 1e-12;
   c.integ.event_tol = 1e-12;
@@ -49,6 +52,38 @@ void add_options(CLI::App& app, SliderArgs& a) {
   app.add_flag("--json", a.json_out, "print exactly one JSON object on stdout instead of the human summary");
 }
 
+namespace {
+// Which options a run uses: each group applies only where `applies` holds, `where` says when.
+void refuse_unused(const CLI::App& app, const SliderArgs& a) {
+  const RunConfig& c = a.c;
+  const std::string& kind = c.profile.kind;
+  const bool piston = c.params.drive == Drive::Piston, force = c.params.drive == Drive::Force,
+             statik = c.params.drive == Drive::Static, sweep = !a.sweep.empty(),
+             fixed_step = c.integ.method == "verlet" || c.integ.method == "rk4";
+  struct Scope { std::vector<std::string> options; bool applies; std::string where; };
+  const Scope scopes[] = {
+      {{"--rise-fraction"}, kind == "triangle", "--profile triangle (the profile is '" + kind + "')"},
+      {{"--harmonics"}, kind == "fourier", "--profile fourier (the profile is '" + kind + "')"},
+      {{"--table", "--rescale-table"}, kind == "table", "--profile table (the profile is '" + kind + "')"},
+      {{"--F"}, force, "--drive force (the drive is '" + a.drive + "')"},
+      {{"--V", "--I"}, piston && !sweep, sweep ? "a single run (--sweep-I sets I_s per point)" : "--drive piston (the drive is '" + a.drive + "')"},
+      {{"--mass", "--weight", "--damping", "--restitution", "--periods", "--transient", "--method", "--integrator",
+        "--samples-per-period"},
+       !statik, "the force and piston drives (the static drive is computed from the profile alone)"},
+      {{"--stiffness", "--contact-damping", "--clamp-force"}, c.method == "soft", "--method soft (the method is '" + c.method + "')"},
+      {{"--rtol", "--atol"}, !statik && !fixed_step, "the adaptive integrators cvode-adams, cvode-bdf, arkode-erk (the integrator is '" + c.integ.method + "')"},
+      {{"--dt", "--event-tol"}, !statik && fixed_step, "the fixed-step integrators verlet, rk4 (the integrator is '" + c.integ.method + "')"},
+      {{"--timeseries"}, !sweep, "a single run (a sweep writes its table: --sweep-out)"},
+      {{"--samples-per-period"}, !c.timeseries.empty(), "--timeseries"},
+      {{"--sweep-out", "--threads"}, sweep, "--sweep-I"},
+  };
+  for (const Scope& s : scopes)
+    for (const std::string& o : s.options)
+      if (!s.applies && app.get_option(o)->count())
+        throw std::invalid_argument(o + " applies only to " + s.where + "; this run would not use it");
+}
+}  // namespace
+
 void resolve(SliderArgs& a) {
   RunConfig& c = a.c;
   const std::string& drive = a.drive;
@@ -58,14 +93,13 @@ void resolve(SliderArgs& a) {
   else throw std::invalid_argument("unknown --drive '" + drive + "' (choose static, force or piston)");
   if (a.V_opt->count()) c.I_s = -1;
   if (!a.harmonics.empty()) c.profile.harmonics = parse_harmonics(a.harmonics);
-  if (a.table_opt->count() && c.profile.kind != "table")
-    throw std::invalid_argument("--table given but --profile is '" + c.profile.kind + "' (use --profile table)");
   c.dt_given = a.dt_opt->count() > 0;
   c.integ.method = a.integrator == "auto" ? (c.method == "soft" ? "verlet" : "cvode-adams") : a.integrator;
   if (std::find(integrator_names().begin(), integrator_names().end(), c.integ.method) == integrator_names().end())
     throw std::invalid_argument("unknown --integrator '" + a.integrator + "'");
   if (c.method == "event" && c.integ.method == "verlet")
     throw std::invalid_argument("--integrator verlet needs --method soft (the rigid modes are first-order systems with constraints)");
+  if (a.app) refuse_unused(*a.app, a);
 
 }
 

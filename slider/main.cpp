@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
                "Static friction mu_S = max slope; dynamic friction mu_D -> H/lambda in the slow limit; no net dilatancy.\n"
                "Units: any consistent set (defaults: lambda = M = W = 1). Docs: docs/slider.md"};
   app.option_defaults()->always_capture_default();
+  app.footer("An option the chosen profile, drive, method or integrator does not use is an error, not ignored\n"
+             "(the scope of each is in its help line; docs/slider.md lists them).");
   SliderArgs a;
   add_options(app, a);
   try {
