@@ -1,5 +1,7 @@
 #include "cli_options.hpp"
 
+#include "common/option_scope.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -60,8 +62,7 @@ void refuse_unused(const CLI::App& app, const SliderArgs& a) {
   const bool piston = c.params.drive == Drive::Piston, force = c.params.drive == Drive::Force,
              statik = c.params.drive == Drive::Static, sweep = !a.sweep.empty(),
              fixed_step = c.integ.method == "verlet" || c.integ.method == "rk4";
-  struct Scope { std::vector<std::string> options; bool applies; std::string where; };
-  const Scope scopes[] = {
+  refuse_unused_options(app, {
       {{"--rise-fraction"}, kind == "triangle", "--profile triangle (the profile is '" + kind + "')"},
       {{"--harmonics"}, kind == "fourier", "--profile fourier (the profile is '" + kind + "')"},
       {{"--table", "--rescale-table"}, kind == "table", "--profile table (the profile is '" + kind + "')"},
@@ -76,11 +77,7 @@ void refuse_unused(const CLI::App& app, const SliderArgs& a) {
       {{"--timeseries"}, !sweep, "a single run (a sweep writes its table: --sweep-out)"},
       {{"--samples-per-period"}, !c.timeseries.empty(), "--timeseries"},
       {{"--sweep-out", "--threads"}, sweep, "--sweep-I"},
-  };
-  for (const Scope& s : scopes)
-    for (const std::string& o : s.options)
-      if (!s.applies && app.get_option(o)->count())
-        throw std::invalid_argument(o + " applies only to " + s.where + "; this run would not use it");
+  });
 }
 }  // namespace
 

@@ -20,6 +20,7 @@ struct AnalyzeArgs {
 int run_analyze(const AnalyzeArgs& a) {
   if (!a.grains.empty()) check_writable(a.grains, "--grains");
   Configuration c = load_configuration(a.file, a.material.contact(), a.gdot);
+  a.material.refuse_for(c, a.file, {"--gdot"});
   if (!c.has_material) c.control.shear_rate = a.gdot;  // ours continue with their own rates
   const auto e = continue_engine(c);
   const auto cs = e->contacts();

@@ -34,6 +34,7 @@ int run_bench(const BenchArgs& a) {
   if (a.steps < 1) throw std::invalid_argument("--steps must be >= 1");
   if (a.replicate < 1 || a.replicate > 16) throw std::invalid_argument("--replicate must be in [1, 16]");
   Configuration c = load_configuration(a.file, a.material.contact(), a.I, static_cast<int>(a.replicate));
+  a.material.refuse_for(c, a.file);
   CellControl ctl;
   ctl.shear_rate = a.I;
   ctl.stress_axis[1] = !a.fixed_volume;

@@ -107,7 +107,7 @@ double parse_child(const std::string& name, const std::vector<std::string>& argv
   for (const auto& sc : registry()) {
     if (sc.name != argv.at(1)) continue;
     CLI::App app{sc.help, sc.name};
-    sc.setup(app);  // the action it returns is dropped: parsing only
+    const Action keep = sc.setup(app);  // never run, but it owns the variables the options write: parsing only
     std::vector<std::string> args(argv.rbegin(), argv.rend() - 2);  // CLI11 takes them reversed, without program and subcommand
     try {
       app.parse(args);

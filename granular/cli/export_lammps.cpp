@@ -30,6 +30,7 @@ int run_export(ExportArgs& a) {
   const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";
   check_writable(data, "--out-dir");
   Configuration c = load_configuration(a.from, a.material.contact());
+  a.material.refuse_for(c, a.from);
   if (a.no_velocities)
     for (auto& u : c.u) u = {0, 0, 0};
   a.deck.data_file = "state.data";

@@ -25,6 +25,7 @@ int run_nve(const NveArgs& a) {
   if (a.samples < 2 || a.samples > a.steps) throw std::invalid_argument("--samples must be in [2, --steps]");
   if (!(a.v_rms >= 0) || !(a.v_rms <= 10)) throw std::invalid_argument("--v-rms must be in [0, 10] sqrt(aP/m)");
   Configuration c = load_configuration(a.from, a.material.contact());
+  a.material.refuse_for(c, a.from);
   c.contact.zeta = a.zeta;  // undamped unless asked: the energy is then a constant of the motion
   std::mt19937_64 rng(static_cast<unsigned long long>(a.seed));
   std::normal_distribution<double> g(0.0, a.v_rms / std::sqrt(3.0));

@@ -1,7 +1,10 @@
 #include <cstdio>
 #include <mutex>
+#include <vector>
 
 #include "subcommand.hpp"
+
+#include "common/option_scope.hpp"
 
 namespace fl::granular::cli {
 
@@ -20,7 +23,21 @@ HertzContact MaterialFlags::contact() const {
   return c;
 }
 
+void MaterialFlags::refuse_for(const Configuration& c, const std::string& path,
+                               std::initializer_list<std::string> lammps_only) const {
+  if (!app) return;
+  std::vector<std::string> opts{"--kappa", "--zeta", "--damping-convention"};
+  opts.insert(opts.end(), lammps_only);
+  char own[160];
+  std::snprintf(own, sizeof own, "kappa = %g, zeta = %g, %s damping", c.contact.kappa, c.contact.zeta,
+                to_string(c.contact.convention));
+  refuse_unused_options(*app, {{opts, !c.has_material,
+                                "LAMMPS data files ('" + path + "' carries its own material: " + own +
+                                    "; shear --set-zeta changes its damping)"}});
+}
+
 void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& default_convention) {
+  m.app = &app;
   m.convention = default_convention;
   app.add_option("--kappa", m.kappa, "stiffness number (LAMMPS files; ours carry their material)")->capture_default_str();
   app.add_option("--zeta", m.zeta, "damping (LAMMPS files)")->capture_default_str();

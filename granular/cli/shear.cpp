@@ -4,11 +4,14 @@
 #include <iostream>
 #include <memory>
 
+#include "common/option_scope.hpp"
 #include "granular/procedure_d.hpp"
 #include "report.hpp"
 #include "subcommand.hpp"
 
 namespace fl::granular::cli {
+
+void refuse_unused_cell_flags(const CLI::App& app, const ShearOptions& so, bool fixed_volume);  // below
 
 namespace {
 struct ShearArgs {
@@ -21,9 +24,11 @@ struct ShearArgs {
   double dt = 0;
   std::string cell_law = "inertial";
   bool json_out = false, allow_control_failure = false;
+  const CLI::App* app = nullptr;
 };
 
 int run_shear(ShearArgs& a) {
+  a.so.cell_law = parse_cell_law(a.cell_law);
   if (a.from.empty() == a.resume.empty()) throw std::invalid_argument("give exactly one of --from or --resume");
   // outputs are checked before the run: a bad path fails now, not after hours of shear
   if (!a.out.empty()) check_writable(a.out, "--out");
@@ -33,10 +38,11 @@ int run_shear(ShearArgs& a) {
     if (a.so.profile_slices <= 0) throw std::invalid_argument("--profile-series needs --profiles N (the slices of each profile)");
     check_writable(a.profile_series, "--profile-series");
   }
-  a.so.cell_law = parse_cell_law(a.cell_law);
   const std::string path = a.resume.empty() ? a.from : a.resume;
   Configuration c = a.resume.empty() ? load_configuration(path, a.material.contact(), a.lammps_gdot)
                                      : read_configuration(path);
+  a.material.refuse_for(c, path, {"--gdot"});
+  refuse_unused_cell_flags(*a.app, a.so, a.so.fixed_volume);
   if (a.set_zeta >= 0) {
     if (!a.resume.empty()) throw std::invalid_argument("--set-zeta applies to --from (a checkpoint keeps its material)");
     c.contact.zeta = a.set_zeta;
@@ -93,6 +99,19 @@ void add_cell_law_flags(CLI::App& app, ShearOptions& so, std::string& law) {
   app.add_option("--control-tol", so.control_tol, "control_ok when |<sigma_22>/P - 1| <= this + 3 blocking errors of the mean")->capture_default_str();
 }
 
+// The cell-law options a run uses: the inertial law's or the first-order law's, none at fixed volume.
+void refuse_unused_cell_flags(const CLI::App& app, const ShearOptions& so, bool fixed_volume) {
+  const bool inertial = so.cell_law == CellLaw::Inertial;
+  const std::string law = std::string("(the law is '") + to_string(so.cell_law) + "')";
+  refuse_unused_options(app, {
+      {{"--cell-law", "--cell-mass", "--cell-damping", "--relax-time", "--max-rate", "--control-tol", "--allow-control-failure"},
+       !fixed_volume,
+       "the sigma_22-controlled cell (this run holds L2 fixed: --fixed-volume)"},
+      {{"--cell-mass", "--cell-damping"}, !fixed_volume && inertial, "--cell-law inertial " + law},
+      {{"--relax-time"}, !fixed_volume && !inertial, "--cell-law first-order " + law},
+  });
+}
+
 // The procedure-D options shared by shear and sweep.
 void add_shear_observables(CLI::App& app, ShearOptions& so) {
   app.add_option("--profiles", so.profile_slices, "velocity profile v1(x2) with this many slices (0: none)")
@@ -105,6 +124,7 @@ void add_shear_observables(CLI::App& app, ShearOptions& so) {
 Subcommand shear_command() {
   return {"shear", "procedure D: steady simple shear at constant inertial number I", [](CLI::App& app) -> Action {
             auto a = std::make_shared<ShearArgs>();
+            a->app = &app;
             ShearOptions& so = a->so;
             app.add_option("--from", a->from, "procedure-O configuration (ours, or a LAMMPS data file)");
             app.add_option("--resume", a->resume, "continue from this checkpoint (give the --I, --strain and --sample-strain it was started with; a mismatch is an error)");

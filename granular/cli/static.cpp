@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 
+#include "common/option_scope.hpp"
 #include "common/parallel_jobs.hpp"
 #include "granular/ensemble.hpp"
 #include "granular/procedure_s.hpp"
@@ -24,6 +25,7 @@ struct StaticArgs {
   double dt = 0, budget = 0;
   std::string cell_law = "first-order", shear_law = "creep", method = "dynamics";
   bool json_out = false;
+  const CLI::App* app = nullptr;
 };
 
 // by_N and the Eq. 13 fit of an ensemble (with or without the shear-ordered samples)
@@ -59,9 +61,25 @@ int run_static(StaticArgs& a) {
   a.so.shear_law = parse_shear_law(a.shear_law);
   a.so.method = parse_static_method(a.method);
   check_static_options(a.so);
+  {  // the options this run uses: FIRE relaxes with an undamped inertial cell and the cell shear law
+    const bool dynamics = a.so.method == StaticMethod::Dynamics;
+    const std::string laws = std::string("(the cell law is '") + to_string(a.so.cell_law) + "', the shear law '" + a.shear_law + "')";
+    refuse_unused_options(*a.app, {
+        {{"--shear-law", "--creep-rate", "--creep-stress", "--cell-law", "--cell-damping", "--relax-time", "--checkpoint-steps"},
+         dynamics,
+         "--method dynamics (FIRE relaxes with an undamped inertial cell and the cell shear law)"},
+        {{"--creep-rate", "--creep-stress"}, dynamics && a.so.shear_law == ShearLaw::Creep, "--shear-law creep " + laws},
+        {{"--relax-time"}, a.so.cell_law == CellLaw::FirstOrder, "--cell-law first-order " + laws},
+        {{"--cell-mass", "--cell-damping"}, !dynamics || a.so.cell_law == CellLaw::Inertial,
+         "--cell-law inertial or --method fire " + laws},
+    });
+  }
   if (!a.so.checkpoint.empty()) check_writable(a.so.checkpoint, "--checkpoint");
   std::vector<Configuration> cfgs;
-  for (const auto& f : a.from) cfgs.push_back(load_configuration(f, a.material.contact()));
+  for (const auto& f : a.from) {
+    cfgs.push_back(load_configuration(f, a.material.contact()));
+    a.material.refuse_for(cfgs.back(), f);
+  }
   std::vector<StaticResult> res(cfgs.size());
   parallel_jobs(
       cfgs.size(), a.jobs,
@@ -130,6 +148,7 @@ Subcommand static_command() {
   return {"static", "procedure S: stepwise shear stress tau at sigma_aa = P, mu_stat = tau_max / P",
           [](CLI::App& app) -> Action {
             auto a = std::make_shared<StaticArgs>();
+            a->app = &app;
             StaticOptions& so = a->so;
             a->budget = double(so.step_budget);  // a double so that 5e7 is accepted
             app.add_option("--from", a->from,

@@ -4,6 +4,7 @@
 // The science is in the granular library; a subcommand only reads options, calls it and reports.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,11 @@ Subcommand fit_command();
 struct MaterialFlags {
   double kappa = 8.4e3, zeta = 0.98;
   std::string convention = "secant";
+  const CLI::App* app = nullptr;  // where they were added (set by add_material_flags)
   HertzContact contact() const;
+  // Our files carry their material: --kappa, --zeta, --damping-convention (and the subcommand's
+  // other LAMMPS-only options, e.g. --gdot) given for one are an error, not silently ignored.
+  void refuse_for(const Configuration& c, const std::string& path, std::initializer_list<std::string> lammps_only = {}) const;
 };
 void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& default_convention = "secant");
 

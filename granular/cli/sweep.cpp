@@ -17,6 +17,7 @@ namespace fl::granular::cli {
 
 void add_shear_observables(CLI::App& app, ShearOptions& so);  // shear.cpp
 void add_cell_law_flags(CLI::App& app, ShearOptions& so, std::string& law);
+void refuse_unused_cell_flags(const CLI::App& app, const ShearOptions& so, bool fixed_volume);
 
 namespace {
 struct SweepArgs {
@@ -26,6 +27,7 @@ struct SweepArgs {
   bool fixed = false, json_out = false, allow_control_failure = false;
   ShearOptions so;
   MaterialFlags material;
+  const CLI::App* app = nullptr;
 };
 
 int run_sweep(const SweepArgs& a) {
@@ -38,6 +40,8 @@ int run_sweep(const SweepArgs& a) {
   if (strains.size() == 1) strains.assign(Is.size(), strains[0]);
   if (strains.size() != Is.size()) throw std::invalid_argument("--strain: give one value or one per --I value");
   const Configuration c = load_configuration(a.from, a.material.contact());
+  a.material.refuse_for(c, a.from);
+  refuse_unused_cell_flags(*a.app, base, a.fixed);
   std::vector<json> res(Is.size());
   std::vector<char> done(Is.size(), 0);
   auto num = [](const json& j, const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
@@ -120,6 +124,7 @@ Subcommand sweep_command() {
   return {"sweep", "procedure D over a list of I (parallel runs) with the fits of Eqs. 8 and 11",
           [](CLI::App& app) -> Action {
             auto a = std::make_shared<SweepArgs>();
+            a->app = &app;
             app.add_option("--from", a->from, "procedure-O configuration (ours, or a LAMMPS data file)")->required();
             add_material_flags(app, a->material);
             app.add_option("--I", a->list, "inertial numbers: 'a,b,c' or 'log:FROM:TO:COUNT'")->required();
