@@ -12,7 +12,9 @@ writes from the data) that is about the same thing:
   "z = -1.7 at a fail strain of 2"), the block line's last g_f before the z is that one.
 
 A z typed into README without a computed verdict behind it, or matched only by another quantity's,
-size's or fail strain's verdict, fails (ctest label docs).
+size's or fail strain's verdict, fails (ctest label docs). So does a value with its error README
+quotes ("0.6409 ± 0.0002") that no block line holds to README's digits (0.64087 ± 0.00015 rounds to
+it), and a distance in errors ("2.7 errors above") that no block states.
 
     readme_claims.py [--root DIR]     (DIR holds README.md and docs/; default the repository)
 """
@@ -66,6 +68,13 @@ def fail_strain(before, after):
     return float(found[-1]) if found else None
 
 
+def same_rounded(quoted, computed):
+    """Is `computed` `quoted` to the digits quoted, within half a unit of its last digit? (0.64087 is
+    0.6409; 0.641 is 0.6410; an error 0.00015 may be quoted 0.0002 or 0.0001)"""
+    digits = len(quoted.split(".")[1]) if "." in quoted else 0
+    return abs(float(computed) - float(quoted)) <= 0.5 * 10.0 ** -digits * (1 + 1e-9)
+
+
 def verdicts(lines):
     """Each z-score of the block lines with what the line says it is about: (z, subject, g_f, line)."""
     out = []
@@ -104,15 +113,29 @@ def main():
             if not ok:
                 missing.append(f"{z} ({subject or 'no quantity named'}" + (f", N = {n}" if n else "") +
                                (f", fail strain {gf:g}" if gf is not None else "") + ")")
-    if not quoted:
-        print("README.md quotes no z-score")
+    # values with errors, and distances in errors, as README rounds them
+    pairs = {(x, e) for ln in lines for x, e in re.findall(r"(" + NUM + r") (?:±|\+-) (" + NUM + ")", ln)}
+    distances = {d for ln in lines for d in re.findall(r"(" + NUM + r") errors\b", ln)}
+    values = []
+    for m in re.finditer(r"(" + NUM + r") ± (" + NUM + r")\b", readme):
+        x, e = m.groups()
+        values.append(f"{x} ± {e}")
+        if not any(same_rounded(x, bx) and same_rounded(e, be) for bx, be in pairs):
+            missing.append(f"{x} ± {e} (no block holds it)")
+    for m in re.finditer(r"(" + NUM + r") errors\b", readme):
+        values.append(f"{m.group(1)} errors")
+        if m.group(1) not in distances:
+            missing.append(f"{m.group(1)} errors (no block states it)")
+    if not quoted and not values:
+        print("README.md quotes no z-score and no value with an error")
         return 0
     if missing:
-        print("README.md quotes z-scores that no generated block of docs/ computes for the same quantity, "
-              "size and fail strain: " + ", ".join(missing))
+        print("README.md quotes numbers that no generated block of docs/ computes (z-scores: for the same "
+              "quantity, size and fail strain): " + ", ".join(missing))
         return 1
     print(f"README.md: all {len(quoted)} quoted z-scores ({', '.join(quoted)}) are computed verdicts of docs/ "
-          "for the quantity, size and fail strain README names")
+          f"for the quantity, size and fail strain README names, and its {len(values)} values with errors and "
+          f"distances in errors ({', '.join(values)}) are in its blocks")
     return 0
 
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """scripts/readme_claims.py accepts a quoted z only where a generated block computes it for the
-quantity, size and fail strain README names: on a small README and docs/ written here, a quote of the
-right verdict passes and a quote borrowing another quantity's, size's or fail strain's verdict fails."""
+quantity, size and fail strain README names, and a value with its error or a distance in errors only
+where a block holds it to README's digits: on a small README and docs/ written here, quotes of computed
+numbers pass, and quotes borrowing another quantity's, size's or fail strain's verdict, or typed ones, fail."""
 import os
 import subprocess
 import sys
@@ -11,9 +12,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 CHECKER = os.path.join(HERE, "..", "scripts", "readme_claims.py")
 BLOCK = """# validation
 <!-- fits begin -->
-| Eq. 8 free | mu0 0.1057 vs 0.1000 ± 0.0030: z = +1.6, agrees; alpha 0.4710 vs 0.3900 ± 0.0200: z = +2.0, agrees |
+| Eq. 8 free | mu0 = 0.1057 ± 0.0019, alpha = 0.471 ± 0.036 | mu0 0.1057 vs 0.1000 ± 0.0030: z = +1.6, agrees; alpha 0.4710 vs 0.3900 ± 0.0200: z = +2.0, agrees |
 Eq. 12: Phi*_0 = Phi_0 + k_1 / sqrt(4000) = 0.64087 ± 0.00015 vs 0.641 ± 0.0005: z = -0.2, agrees.
 Verdicts: disagreeing: N = 500, kappa = 3.9e+04, I = 3.2e-5, B sqrt(N) (z = -2.5).
+| Eq. 8: our points against the paper's curve | chi2 = 14.9 over 7 points | worst point I = 1e-05, 2.7 errors off |
 <!-- fits end -->
 <!-- static begin -->
 N = 256, mu_stat: paper 0.246 +- 0.022: g_f = 0.2: 0.201, z = -3.4 low; g_f = 0.5: 0.212, z = -2.8 low
@@ -35,6 +37,12 @@ CASES = [  # (README text, expected exit status, what it shows)
     ("μ_stat is low at N = 256 and 500 (z = −1.6, −2.8).", 1, "sizes swapped"),
     ("α is high (z = +3.3).", 1, "not in a generated block"),
     ("it agrees (z = −0.2).", 1, "no quantity named"),
+    ("Φ\\*_0 = 0.6409 ± 0.0002 against the paper's 0.6410 ± 0.0005 (z = −0.2).", 0,
+     "values with errors as the block's 0.64087 ± 0.00015 and 0.641 ± 0.0005 round"),
+    ("Φ\\*_0 = 0.6412 ± 0.0002 (z = −0.2).", 1, "a typed value no block holds"),
+    ("Φ\\*_0 = 0.6409 ± 0.0004 (z = −0.2).", 1, "a typed error no block holds"),
+    ("μ\\* at 10⁻⁵ lies 2.7 errors above the paper's curve.", 0, "a distance in errors the block states"),
+    ("μ\\* at 10⁻⁵ lies 3.1 errors above the paper's curve.", 1, "a typed distance in errors"),
 ]
 
 
