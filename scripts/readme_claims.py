@@ -14,7 +14,8 @@ writes from the data) that is about the same thing:
 A z typed into README without a computed verdict behind it, or matched only by another quantity's,
 size's or fail strain's verdict, fails (ctest label docs). So does a value with its error README
 quotes ("0.6409 ± 0.0002") that no block line holds to README's digits (0.64087 ± 0.00015 rounds to
-it), and a distance in errors ("2.7 errors above") that no block states.
+it), a distance in errors ("2.7 errors above") or a relative difference ("0.9 % high": a block's
+"+0.9 %") that no block states.
 
     readme_claims.py [--root DIR]     (DIR holds README.md and docs/; default the repository)
 """
@@ -126,6 +127,12 @@ def main():
         values.append(f"{m.group(1)} errors")
         if m.group(1) not in distances:
             missing.append(f"{m.group(1)} errors (no block states it)")
+    percents = {p for ln in lines for p in re.findall(r"(-?[0-9]+(?:\.[0-9]+)?) %", ln)}  # norm() dropped the +
+    for m in re.finditer(r"(" + NUM + r") % (high|low)\b", readme):
+        signed = ("" if m.group(2) == "high" else "-") + m.group(1)
+        values.append(f"{m.group(1)} % {m.group(2)}")
+        if signed not in percents:
+            missing.append(f"{m.group(1)} % {m.group(2)} (no block states {'+' if m.group(2) == 'high' else '-'}{m.group(1)} %)")
     if not quoted and not values:
         print("README.md quotes no z-score and no value with an error")
         return 0

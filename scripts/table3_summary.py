@@ -106,7 +106,7 @@ for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
             continue
         z = (m - ref[q]) / e
         cells.append(f"{m:.{dig}f} ± {e:.{dig}f} vs {ref[q]:.{dig}f} (z = {z:+.1f})")
-        verdicts.append((I, N, lab, z))
+        verdicts.append((I, N, lab, z, 100 * (m - ref[q]) / ref[q]))
     s22, s22e, _ = pack_point(rs, "sigma22_mean", "sigma22_mean_err")
     # shear-induced order (paper App. C, Table III's footnote: N = 500, I = 3.2e-4): ours from the runs'
     # final-state bond order (--bond-order), the paper's from its footnote
@@ -124,7 +124,8 @@ for N, grp in sorted(groups.items(), reverse=True):
 if verdicts:
     agree = [v for v in verdicts if abs(v[3]) <= 2]
     out.append(f"Verdicts: {len(agree)} of {len(verdicts)} entries agree (|z| <= 2); disagreeing: " +
-               (", ".join(f"I = {I:g} N = {N} {lab} (z = {z:+.1f})" for I, N, lab, z in verdicts if abs(z) > 2) or "none") +
+               (", ".join(f"I = {I:g} N = {N} {lab} (z = {z:+.1f}, {rel:+.1f} %)" for I, N, lab, z, rel in verdicts
+                          if abs(z) > 2) or "none") +
                ". A fluctuation or top-percentile entry of one pack whose result has no blocking error of it has no z; "
                "with two packs the between-pack error is a one-degree-of-freedom estimate (itself uncertain by ~70 %): "
                "read those columns' z as indicative.")

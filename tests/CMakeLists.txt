@@ -252,7 +252,7 @@ set_tests_properties("docs: the figures of docs/figures were drawn from the comm
 add_test(NAME "docs: every z-score README quotes is a verdict computed in a generated block of docs/"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/readme_claims.py)
 set_tests_properties("docs: every z-score README quotes is a verdict computed in a generated block of docs/" PROPERTIES LABELS docs)
-add_test(NAME "a z-score README quotes counts only where a block computes it for the quantity, size and fail strain README names and a value with its error or a distance in errors only where a block holds it (17 cases)"
+add_test(NAME "a z-score README quotes counts only where a block computes it for the quantity, size and fail strain README names and a value with its error or a distance in errors or a relative difference only where a block holds it (20 cases)"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_claims.py)
 
 # Side by side with LAMMPS (skipped without the Debian package lammps): the exported deck's virial

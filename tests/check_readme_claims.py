@@ -15,6 +15,7 @@ BLOCK = """# validation
 | Eq. 8 free | mu0 = 0.1057 ± 0.0019, alpha = 0.471 ± 0.036 | mu0 0.1057 vs 0.1000 ± 0.0030: z = +1.6, agrees; alpha 0.4710 vs 0.3900 ± 0.0200: z = +2.0, agrees |
 Eq. 12: Phi*_0 = Phi_0 + k_1 / sqrt(4000) = 0.64087 ± 0.00015 vs 0.641 ± 0.0005: z = -0.2, agrees.
 Verdicts: disagreeing: N = 500, kappa = 3.9e+04, I = 3.2e-5, B sqrt(N) (z = -2.5).
+Verdicts: disagreeing: I = 0.032 N = 4000 mu* (z = +3.1, +0.9 %).
 | Eq. 8: our points against the paper's curve | chi2 = 14.9 over 7 points | worst point I = 1e-05, 2.7 errors off |
 <!-- fits end -->
 <!-- static begin -->
@@ -43,6 +44,9 @@ CASES = [  # (README text, expected exit status, what it shows)
     ("Φ\\*_0 = 0.6409 ± 0.0004 (z = −0.2).", 1, "a typed error no block holds"),
     ("μ\\* at 10⁻⁵ lies 2.7 errors above the paper's curve.", 0, "a distance in errors the block states"),
     ("μ\\* at 10⁻⁵ lies 3.1 errors above the paper's curve.", 1, "a typed distance in errors"),
+    ("at N = 4000, 3.2·10⁻² it is 0.9 % high.", 0, "a relative difference the block states"),
+    ("at N = 4000, 3.2·10⁻² it is 0.9 % low.", 1, "the block's +0.9 % is high"),
+    ("at N = 4000, 3.2·10⁻² it is 1.2 % high.", 1, "a typed relative difference"),
 ]
 
 
