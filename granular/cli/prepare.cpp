@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "common/option_scope.hpp"
 #include "granular/analysis.hpp"
 #include "granular/procedure_o.hpp"
 #include "granular/scene.hpp"
@@ -146,11 +147,28 @@ struct PrepareArgs {
   Scene scene;
   std::string scene_file;
   bool json_out = false, print_scene = false;
+  const CLI::App* flags = nullptr;  // prepare's command line (the scene's keys as flags); null for `run`
 };
+
+// Flags the scene would not use are errors (a TOML scene lists every key, as --print-scene writes it).
+void refuse_unused_flags(const CLI::App& app, const Scene& s) {
+  const std::string law = "(the law is '" + s.cell_law + "')";
+  refuse_unused_options(app, {
+      {{"--relax-time"}, s.cell_law == "first-order", "--cell-law first-order " + law},
+      {{"--cell-mass", "--cell-damping"}, s.cell_law == "inertial", "--cell-law inertial " + law},
+      {{"--kappa"}, !(s.young > 0), "a material without --young (E, nu and P set kappa)"},
+      {{"--zeta"}, s.restitution == -1, "a material without --restitution (e_N sets zeta)"},
+      {{"--poisson"}, s.young > 0, "--young"},
+      {{"--diameter", "--density"}, s.pressure > 0, "--pressure (they give the time unit sqrt(m/(aP)))"},
+      {{"--pressure"}, s.young > 0 || (s.diameter > 0 && s.density > 0), "--young, or --diameter with --density"},
+      {{"--series-interval", "--series-contacts"}, !s.series.empty(), "--series"},
+  });
+}
 
 int run_prepare(PrepareArgs& a) {
   if (!a.scene_file.empty()) load_scene(a.scene_file, a.scene);
-  validate_scene(a.scene);
+  validate_scene(a.scene);  // values out of range first: they are the first thing to fix
+  if (a.flags) refuse_unused_flags(*a.flags, a.scene);
   // every output is checked before the work: none is written if another would fail
   for (const auto& [path, flag] : {std::pair{a.scene.out, "--out"}, {a.scene.lammps, "--lammps"}, {a.scene.xyz, "--xyz"},
                                    {a.scene.summary, "--summary"}, {a.scene.series, "--series"}})
@@ -164,6 +182,7 @@ int run_prepare(PrepareArgs& a) {
 Subcommand prepare_command() {
   return {"prepare", "procedure O: random gas -> isotropic compression at P -> equilibrium", [](CLI::App& app) -> Action {
             auto a = std::make_shared<PrepareArgs>();
+            a->flags = &app;
             add_scene_flags(&app, a->scene);
             app.add_flag("--json", a->json_out, "print the JSON summary on stdout");
             app.add_flag("--print-scene", a->print_scene, "print the full resolved scene (TOML) and exit");
