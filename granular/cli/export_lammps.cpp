@@ -15,6 +15,7 @@ struct ExportArgs {
   MaterialFlags material;
   LammpsDeckOptions deck;
   bool no_velocities = false, fixed_volume = false;
+  const CLI::App* app = nullptr;
 };
 
 int run_export(ExportArgs& a) {
@@ -26,6 +27,12 @@ int run_export(ExportArgs& a) {
   if (a.deck.shear_I == 0 && (a.deck.strain != 0 || a.fixed_volume)) throw std::invalid_argument("--strain and --fixed-volume need --shear-I");
   if (!(a.deck.relax_time > 0)) throw std::invalid_argument("--relax-time must be > 0");
   if (!(a.deck.max_rate > 0)) throw std::invalid_argument("--max-rate must be > 0");
+  const bool shear = a.deck.shear_I > 0;
+  refuse_unused_options(*a.app, {
+      {{"--steps", "--thermo-every"}, !shear, "the fixed-box deck (with --shear-I the strain sets the steps)"},
+      {{"--sample-strain"}, shear, "--shear-I"},
+      {{"--relax-time", "--max-rate"}, shear && !a.fixed_volume, "the sheared deck's sigma_yy control (--shear-I without --fixed-volume)"},
+  });
   a.deck.control_sigma22 = !a.fixed_volume;
   const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";
   check_writable(data, "--out-dir");
@@ -46,6 +53,7 @@ Subcommand export_lammps_command() {
   return {"export-lammps", "a configuration as a LAMMPS data file + input deck with the same contact law and dt",
           [](CLI::App& app) -> Action {
             auto a = std::make_shared<ExportArgs>();
+            a->app = &app;
             app.add_option("--from", a->from, "configuration (ours, or a LAMMPS data file)")->required();
             app.add_option("--out-dir", a->out_dir, "directory for state.data and in.granular")->required();
             add_material_flags(app, a->material);
