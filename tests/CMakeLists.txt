@@ -257,10 +257,10 @@ add_test(NAME "a z-score README quotes counts only where a block computes it for
 
 # Side by side with LAMMPS (skipped without the Debian package lammps): the exported deck's virial
 # pressure equals our contact stress, for the Hertz law and for the damping mapped to tsuji
-add_test(NAME "lammps: the exported deck gives LAMMPS the same stress as ours to 1e-9 (Hertz at rest, and with tsuji damping), and sheared the same mu* and Phi within 3 errors"
+add_test(NAME "lammps: the exported deck gives LAMMPS the same stress as ours to 1e-9 (Hertz at rest, with tsuji damping, and the pack tiled 2 x 2 x 2, which keeps its stress), and sheared the same mu* and Phi within 3 errors"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_lammps.py $<TARGET_FILE:granular>
                  ${FIXTURE_DIR}/pack_N64_s4.cfg ${FIXTURE_DIR}/pack_N500_s5.cfg ${CMAKE_CURRENT_BINARY_DIR}/lammps_check)
-set_tests_properties("lammps: the exported deck gives LAMMPS the same stress as ours to 1e-9 (Hertz at rest, and with tsuji damping), and sheared the same mu* and Phi within 3 errors"
+set_tests_properties("lammps: the exported deck gives LAMMPS the same stress as ours to 1e-9 (Hertz at rest, with tsuji damping, and the pack tiled 2 x 2 x 2, which keeps its stress), and sheared the same mu* and Phi within 3 errors"
                      PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED granular_packs)
 add_test(NAME "docs: every result in docs/data names the command that made it (provenance or its folder's PROVENANCE.md)"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/data_provenance.py)

@@ -3,7 +3,9 @@
 same contact law; LAMMPS' virial pressure tensor of that state must equal our contact stress
 (`granular analyze`, read from the same data file) to 1e-9 of its largest component — the Hertz
 law (grains at rest) and the damping mapped to LAMMPS' tsuji law (a sheared state with its
-velocities, where the viscous forces carry part of the stress). Then procedure D side by side: the
+velocities, where the viscous forces carry part of the stress); and the pack tiled 2 x 2 x 2 by
+`--replicate 2` (the start of a deck far beyond one machine's procedure O), whose stress is the pack's.
+Then procedure D side by side: the
 deck of `export-lammps --shear-I 0.032 --strain 5` (Lees-Edwards shear, sigma_yy held at P by the
 first-order rate law) and our `granular shear` (the inertial sigma_22 law) on the same N = 500 pack must
 give the same steady mu* and Phi within 3 combined errors (after our transient; LAMMPS' error: the
@@ -79,18 +81,27 @@ def main(argv):
     os.makedirs(work, exist_ok=True)
     run([g, "shear", "--from", pack, "--I", "0.1", "--strain", "1", "--out", os.path.join(work, "sheared.cfg")], work)
     failed = False
+    pressures = {}
     for name, src, extra in (("Hertz (grains at rest)", pack, ["--no-velocities"]),
-                             ("Hertz + tsuji damping (sheared state)", os.path.join(work, "sheared.cfg"), [])):
-        d = os.path.join(work, name.split()[0] + ("_v" if not extra else ""))
+                             ("Hertz + tsuji damping (sheared state)", os.path.join(work, "sheared.cfg"), []),
+                             ("Hertz, the pack tiled 2 x 2 x 2 (at rest)", pack, ["--no-velocities", "--replicate", "2"])):
+        d = os.path.join(work, f"deck{len(pressures)}")
         os.makedirs(d, exist_ok=True)
         run([g, "export-lammps", "--from", src, "--out-dir", d] + extra, work)
         a, b = lammps_pressure(d), ours(g, d)
+        pressures[name] = a
         scale = max(abs(x) for x in b)
         dev = max(abs(x - y) for x, y in zip(a, b)) / scale
         ok = dev <= 1e-9
         failed |= not ok
         print(f"{name}: LAMMPS {['%.12g' % x for x in a]}\n{' ' * len(name)}  ours   {['%.12g' % x for x in b]}\n"
               f"{' ' * len(name)}  largest difference {dev:.2e} of the largest component: {'agrees' if ok else 'DIFFERS'}")
+    # a periodic pack tiled is the same material state: LAMMPS finds the same stress tensor for 8 N grains
+    one, tiled = pressures["Hertz (grains at rest)"], pressures["Hertz, the pack tiled 2 x 2 x 2 (at rest)"]
+    dev = max(abs(x - y) for x, y in zip(one, tiled)) / max(abs(x) for x in one)
+    print(f"tiled 2 x 2 x 2 against the pack itself (LAMMPS stress): largest difference {dev:.2e}: "
+          f"{'same state' if dev <= 1e-9 else 'DIFFERS'}")
+    failed |= dev > 1e-9
     failed |= not sheared_side_by_side(g, shear_pack, work)
     return 1 if failed else 0
 

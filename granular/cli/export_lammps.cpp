@@ -15,6 +15,7 @@ struct ExportArgs {
   MaterialFlags material;
   LammpsDeckOptions deck;
   bool no_velocities = false, fixed_volume = false;
+  long replicate = 1;
   const CLI::App* app = nullptr;
 };
 
@@ -36,7 +37,8 @@ int run_export(ExportArgs& a) {
   a.deck.control_sigma22 = !a.fixed_volume;
   const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";
   check_writable(data, "--out-dir");
-  Configuration c = load_configuration(a.from, a.material.contact());
+  if (a.replicate < 1 || a.replicate > 16) throw std::invalid_argument("--replicate must be in [1, 16]");
+  Configuration c = load_configuration(a.from, a.material.contact(), 0, static_cast<int>(a.replicate));
   a.material.refuse_for(c, a.from);
   if (a.no_velocities)
     for (auto& u : c.u) u = {0, 0, 0};
@@ -62,6 +64,10 @@ Subcommand export_lammps_command() {
             app.add_option("--steps", a->deck.steps, "steps of fix nve (0: run 0, the state's forces and pressure)")->capture_default_str();
             app.add_option("--thermo-every", a->deck.thermo_every, "steps between thermo lines")->capture_default_str();
             app.add_flag("--no-velocities", a->no_velocities, "write the grains at rest (a state to compare forces and stress on)");
+            app.add_option("--replicate", a->replicate,
+                           "tile the configuration R x R x R times: a start for N beyond one machine's procedure O (the "
+                           "tiled pack is in equilibrium at the same stress; under shear its copies decorrelate)")
+                ->capture_default_str();
             app.add_option("--shear-I", a->deck.shear_I,
                            "procedure D in LAMMPS: shear at this inertial number (Lees-Edwards, sigma_yy held at P; 0: fixed box)")
                 ->capture_default_str();
