@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """One command for every computed block of the docs: runs each summary script that turns committed
 data (docs/data/) and the paper's values (docs/data/paper_values.json) into the tables and verdicts
-of docs/validation.md, docs/performance.md and tutorials/TEACHER.md, then the README and provenance
+of docs/validation.md, docs/performance.md, docs/reliability.md and tutorials/TEACHER.md, then the README and provenance
 checks.
 
     validation_page.py --check     # exit 1 if any block is out of date or a claim is not computed
@@ -23,6 +23,7 @@ GENERATORS = [  # (script, its arguments); each takes --check / --update
     ("scripts/table3_summary.py", []),
     ("scripts/fit_summary.py", []),  # runs `granular fit` (FRICTIONLESS_GRANULAR, default build/granular/granular)
     ("scripts/bench_summary.py", []),
+    ("scripts/bad_input_summary.py", []),
     ("tutorials/check_tutorials.py", []),
 ]
 CHECKS = ["scripts/readme_claims.py", "scripts/data_provenance.py", "scripts/figure_inputs.py"]  # they only check

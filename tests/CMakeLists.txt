@@ -157,6 +157,8 @@ add_test(NAME "docs: the procedure-S calibration in validation.md is up to date 
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/static_calibration.py ${CMAKE_SOURCE_DIR}/docs/data/static_creep --granular $<TARGET_FILE:granular> --check)
 add_test(NAME "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/bench_summary.py --check)
+add_test(NAME "docs: the bad-input suite's size in reliability.md is what tests/bad_inputs.txt holds"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/bad_input_summary.py --check)
 add_test(NAME "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/table3_summary.py --granular $<TARGET_FILE:granular> --check)
 add_test(NAME "docs: the procedure-O verdicts in validation.md are up to date with the packs in docs/data"
@@ -170,6 +172,7 @@ set_tests_properties("docs: the sigma_22-law verdicts in validation.md are up to
                      "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"
                      "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
                      "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
+                     "docs: the bad-input suite's size in reliability.md is what tests/bad_inputs.txt holds"
                      PROPERTIES LABELS docs)
 
 # The fuzz harnesses replayed over their committed corpus (tests/fuzz; scripts/fuzz.sh fuzzes).
