@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ValidationError& e) {  // a value or a check of the parsed options (check_when_parsed)
+    std::fprintf(stderr, "granular: error: %s\n", e.what());
+    return 1;
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }

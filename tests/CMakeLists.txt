@@ -240,7 +240,7 @@ set_tests_properties("physics: two kappa1 packs of 500 grains follow the paper's
 add_test(NAME "granular campaign --dry-run: a run at half the default dt is estimated to cost twice as much, whether its option reads --dt X or --dt=X"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign_estimate.cmake)
-add_test(NAME "granular campaign: a plan option its run's subcommand does not take is an error naming the run, before anything runs"
+add_test(NAME "granular campaign: a plan option its run's subcommand does not take, or takes but the run would not use, is an error naming the run, before anything runs"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign_bad_option.cmake)
 # granular fit: the merge of runs into points (pack means, errors) and Eq. 13, recomputed independently

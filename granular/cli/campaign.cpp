@@ -100,9 +100,10 @@ struct Task {
   const std::vector<std::string>& command() const { return !checkpoint.empty() && nonempty(checkpoint) ? argv_resume : argv; }
 };
 
-// A child's options as its own subcommand parses them (the registry's parser, nothing run): a bad
-// option in the plan fails now, naming the run, not when the run starts hours later. Returns the
-// child's --dt (0: the material's default), which prices the estimate.
+// A child's options as its own subcommand parses them (the registry's parser and its checks of the
+// parsed options, nothing run): an option it does not take, or one the run would not use, fails
+// now, naming the run, not when the run starts hours later. Returns the child's --dt (0: the
+// material's default), which prices the estimate.
 double parse_child(const std::string& name, const std::vector<std::string>& argv) {
   for (const auto& sc : registry()) {
     if (sc.name != argv.at(1)) continue;
@@ -112,7 +113,7 @@ double parse_child(const std::string& name, const std::vector<std::string>& argv
     try {
       app.parse(args);
     } catch (const CLI::ParseError& e) {
-      throw std::invalid_argument("run " + name + ": `granular " + sc.name + "` does not take its plan options: " + e.what());
+      throw std::invalid_argument("run " + name + ": `granular " + sc.name + "` refuses its plan options: " + e.what());
     }
     const CLI::Option* dt = app.get_option_no_throw("--dt");
     return dt && dt->count() ? dt->as<double>() : 0.0;

@@ -19,6 +19,15 @@ struct ExportArgs {
   const CLI::App* app = nullptr;
 };
 
+void refuse_unused_export_options(const ExportArgs& a) {
+  const bool shear = a.deck.shear_I > 0;
+  refuse_unused_options(*a.app, {
+      {{"--steps", "--thermo-every"}, !shear, "the fixed-box deck (with --shear-I the strain sets the steps)"},
+      {{"--sample-strain"}, shear, "--shear-I"},
+      {{"--relax-time", "--max-rate"}, shear && !a.fixed_volume, "the sheared deck's sigma_yy control (--shear-I without --fixed-volume)"},
+  });
+}
+
 int run_export(ExportArgs& a) {
   if (a.deck.steps < 0) throw std::invalid_argument("--steps must be >= 0");
   if (!(a.deck.skin > 0) || !(a.deck.skin <= 10)) throw std::invalid_argument("--skin must be in (0, 10]");
@@ -28,12 +37,6 @@ int run_export(ExportArgs& a) {
   if (a.deck.shear_I == 0 && (a.deck.strain != 0 || a.fixed_volume)) throw std::invalid_argument("--strain and --fixed-volume need --shear-I");
   if (!(a.deck.relax_time > 0)) throw std::invalid_argument("--relax-time must be > 0");
   if (!(a.deck.max_rate > 0)) throw std::invalid_argument("--max-rate must be > 0");
-  const bool shear = a.deck.shear_I > 0;
-  refuse_unused_options(*a.app, {
-      {{"--steps", "--thermo-every"}, !shear, "the fixed-box deck (with --shear-I the strain sets the steps)"},
-      {{"--sample-strain"}, shear, "--shear-I"},
-      {{"--relax-time", "--max-rate"}, shear && !a.fixed_volume, "the sheared deck's sigma_yy control (--shear-I without --fixed-volume)"},
-  });
   a.deck.control_sigma22 = !a.fixed_volume;
   const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";
   check_writable(data, "--out-dir");
@@ -77,6 +80,7 @@ Subcommand export_lammps_command() {
             app.add_option("--relax-time", a->deck.relax_time, "with --shear-I: tau_c of the sigma_yy rate law")->capture_default_str();
             app.add_option("--max-rate", a->deck.max_rate, "with --shear-I: cap of |d ln L2/dt| (at least I)")->capture_default_str();
             app.add_flag("--fixed-volume", a->fixed_volume, "with --shear-I: keep L2 fixed (no sigma_yy control)");
+            check_when_parsed(app, [a] { refuse_unused_export_options(*a); });
             return [a] { return run_export(*a); };
           }};
 }

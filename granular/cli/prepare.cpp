@@ -167,8 +167,7 @@ void refuse_unused_flags(const CLI::App& app, const Scene& s) {
 
 int run_prepare(PrepareArgs& a) {
   if (!a.scene_file.empty()) load_scene(a.scene_file, a.scene);
-  validate_scene(a.scene);  // values out of range first: they are the first thing to fix
-  if (a.flags) refuse_unused_flags(*a.flags, a.scene);
+  validate_scene(a.scene);
   // every output is checked before the work: none is written if another would fail
   for (const auto& [path, flag] : {std::pair{a.scene.out, "--out"}, {a.scene.lammps, "--lammps"}, {a.scene.xyz, "--xyz"},
                                    {a.scene.summary, "--summary"}, {a.scene.series, "--series"}})
@@ -186,6 +185,10 @@ Subcommand prepare_command() {
             add_scene_flags(&app, a->scene);
             app.add_flag("--json", a->json_out, "print the JSON summary on stdout");
             app.add_flag("--print-scene", a->print_scene, "print the full resolved scene (TOML) and exit");
+            check_when_parsed(app, [a] {
+              validate_scene(a->scene);  // values out of range first: they are the first thing to fix
+              refuse_unused_flags(*a->flags, a->scene);
+            });
             return [a] { return run_prepare(*a); };
           }};
 }

@@ -44,6 +44,16 @@ void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& defa
   app.add_option("--damping-convention", m.convention, "tangent | secant (LAMMPS files)")->capture_default_str();
 }
 
+void check_when_parsed(CLI::App& app, std::function<void()> check) {
+  app.final_callback([check = std::move(check)] {
+    try {
+      check();
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError(e.what());
+    }
+  });
+}
+
 std::function<void(const std::string&)> progress_printer(const std::string& tag) {
   static std::mutex mtx;
   return [tag](const std::string& m) {

@@ -42,7 +42,6 @@ int run_shear(ShearArgs& a) {
   Configuration c = a.resume.empty() ? load_configuration(path, a.material.contact(), a.lammps_gdot)
                                      : read_configuration(path);
   a.material.refuse_for(c, path, {"--gdot"});
-  refuse_unused_cell_flags(*a.app, a.so, a.so.fixed_volume);
   if (a.set_zeta >= 0) {
     if (!a.resume.empty()) throw std::invalid_argument("--set-zeta applies to --from (a checkpoint keeps its material)");
     c.contact.zeta = a.set_zeta;
@@ -150,6 +149,10 @@ Subcommand shear_command() {
             app.add_option("--checkpoint-every", so.checkpoint_strain, "strain between checkpoints")->capture_default_str();
             app.add_option("--out", a->out, "write the final configuration");
             app.add_flag("--json", a->json_out, "print the JSON summary on stdout");
+            check_when_parsed(app, [a] {
+              a->so.cell_law = parse_cell_law(a->cell_law);
+              refuse_unused_cell_flags(*a->app, a->so, a->so.fixed_volume);
+            });
             return [a] { return run_shear(*a); };
           }};
 }

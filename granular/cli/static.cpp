@@ -40,6 +40,21 @@ json size_table(const std::vector<StaticResult>& res, bool skip_ordered, json& f
   return t;
 }
 
+// The options this run uses: FIRE relaxes with an undamped inertial cell and the cell shear law.
+void refuse_unused_static_options(const StaticArgs& a) {
+  const bool dynamics = parse_static_method(a.method) == StaticMethod::Dynamics;
+  const CellLaw cell_law = parse_cell_law(a.cell_law);
+  const ShearLaw shear_law = parse_shear_law(a.shear_law);
+  const std::string laws = std::string("(the cell law is '") + to_string(cell_law) + "', the shear law '" + a.shear_law + "')";
+  refuse_unused_options(*a.app, {
+      {{"--shear-law", "--creep-rate", "--creep-stress", "--cell-law", "--cell-damping", "--relax-time", "--checkpoint-steps"},
+       dynamics, "--method dynamics (FIRE relaxes with an undamped inertial cell and the cell shear law)"},
+      {{"--creep-rate", "--creep-stress"}, dynamics && shear_law == ShearLaw::Creep, "--shear-law creep " + laws},
+      {{"--relax-time"}, cell_law == CellLaw::FirstOrder, "--cell-law first-order " + laws},
+      {{"--cell-mass", "--cell-damping"}, !dynamics || cell_law == CellLaw::Inertial, "--cell-law inertial or --method fire " + laws},
+  });
+}
+
 int run_static(StaticArgs& a) {
   if (!a.resume.empty()) {
     if (!a.from.empty()) throw std::invalid_argument("--resume continues a checkpoint: give no --from");
@@ -61,19 +76,6 @@ int run_static(StaticArgs& a) {
   a.so.shear_law = parse_shear_law(a.shear_law);
   a.so.method = parse_static_method(a.method);
   check_static_options(a.so);
-  {  // the options this run uses: FIRE relaxes with an undamped inertial cell and the cell shear law
-    const bool dynamics = a.so.method == StaticMethod::Dynamics;
-    const std::string laws = std::string("(the cell law is '") + to_string(a.so.cell_law) + "', the shear law '" + a.shear_law + "')";
-    refuse_unused_options(*a.app, {
-        {{"--shear-law", "--creep-rate", "--creep-stress", "--cell-law", "--cell-damping", "--relax-time", "--checkpoint-steps"},
-         dynamics,
-         "--method dynamics (FIRE relaxes with an undamped inertial cell and the cell shear law)"},
-        {{"--creep-rate", "--creep-stress"}, dynamics && a.so.shear_law == ShearLaw::Creep, "--shear-law creep " + laws},
-        {{"--relax-time"}, a.so.cell_law == CellLaw::FirstOrder, "--cell-law first-order " + laws},
-        {{"--cell-mass", "--cell-damping"}, !dynamics || a.so.cell_law == CellLaw::Inertial,
-         "--cell-law inertial or --method fire " + laws},
-    });
-  }
   if (!a.so.checkpoint.empty()) check_writable(a.so.checkpoint, "--checkpoint");
   std::vector<Configuration> cfgs;
   for (const auto& f : a.from) {
@@ -203,6 +205,7 @@ Subcommand static_command() {
             app.add_option("--out", a->out, "write the equilibrium state at tau_max (one --from only)");
             app.add_option("--out-dir", a->out_dir, "write each run's state at tau_max to DIR/<name of --from>.tau_max.cfg");
             app.add_flag("--json", a->json_out, "print the JSON summary on stdout");
+            check_when_parsed(app, [a] { refuse_unused_static_options(*a); });
             return [a] { return run_static(*a); };
           }};
 }

@@ -44,6 +44,12 @@ struct MaterialFlags {
 };
 void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& default_convention = "secant");
 
+// Checks that need only the parsed options, not the files (an option the run would not use: a
+// cell-law option outside its law), run as the command line is parsed: by main, and by a campaign
+// for every run of its plan before anything runs. A std::invalid_argument from `check` becomes a
+// CLI::ValidationError (a parse error: its message, a non-zero exit).
+void check_when_parsed(CLI::App& app, std::function<void()> check);
+
 // Progress lines on stderr, one at a time when runs go in parallel, each with a tag.
 std::function<void(const std::string&)> progress_printer(const std::string& tag = "");
 

@@ -41,7 +41,6 @@ int run_sweep(const SweepArgs& a) {
   if (strains.size() != Is.size()) throw std::invalid_argument("--strain: give one value or one per --I value");
   const Configuration c = load_configuration(a.from, a.material.contact());
   a.material.refuse_for(c, a.from);
-  refuse_unused_cell_flags(*a.app, base, a.fixed);
   std::vector<json> res(Is.size());
   std::vector<char> done(Is.size(), 0);
   auto num = [](const json& j, const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
@@ -139,6 +138,11 @@ Subcommand sweep_command() {
             app.add_flag("--fixed-volume", a->fixed, "hold L2 fixed");
             app.add_option("--out", a->out, "write the table (CSV)");
             app.add_flag("--json", a->json_out, "print JSON");
+            check_when_parsed(app, [a] {
+              ShearOptions so = a->so;
+              so.cell_law = parse_cell_law(a->cell_law);
+              refuse_unused_cell_flags(*a->app, so, a->fixed);
+            });
             return [a] { return run_sweep(*a); };
           }};
 }
