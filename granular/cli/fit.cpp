@@ -107,11 +107,17 @@ std::string group_key(const json& j) {
   const double cap = num(j, "max_rate"), I = num(j, "I");
   char cap_text[40] = "default";
   if (std::abs(cap - std::max(ShearOptions{}.max_rate, I)) > 1e-9 * cap) std::snprintf(cap_text, sizeof cap_text, "%.6g", cap);
+  // a parameter the run's law does not have (the inertial law's tau_c) reads "-", never "nan"
+  auto text = [&](const char* k) {
+    char t[40] = "-";
+    if (const double v = num(j, k); std::isfinite(v)) std::snprintf(t, sizeof t, "%.6g", v);
+    return std::string(t);
+  };
   char b[400];
-  std::snprintf(b, sizeof b, "N=%ld kappa=%.6g zeta=%.6g damping=%s cell_law=%s mass=%.6g cell_damping=%.6g tau_c=%.6g max_rate=%s dt=%.6g fixed=%d",
-                j.value("N", 0L), num(j, "kappa"), num(j, "zeta"), j.value("damping_convention", std::string("?")).c_str(),
-                j.value("cell_law", std::string("?")).c_str(), num(j, "cell_mass"), num(j, "cell_damping"),
-                num(j, "relax_time"), cap_text, num(j, "dt"), j.value("fixed_volume", false) ? 1 : 0);
+  std::snprintf(b, sizeof b, "N=%ld kappa=%s zeta=%s damping=%s cell_law=%s mass=%s cell_damping=%s tau_c=%s max_rate=%s dt=%s fixed=%d",
+                j.value("N", 0L), text("kappa").c_str(), text("zeta").c_str(), j.value("damping_convention", std::string("?")).c_str(),
+                j.value("cell_law", std::string("?")).c_str(), text("cell_mass").c_str(), text("cell_damping").c_str(),
+                text("relax_time").c_str(), cap_text, text("dt").c_str(), j.value("fixed_volume", false) ? 1 : 0);
   return b;
 }
 
