@@ -11,7 +11,6 @@ namespace fl::slider {
 
 void add_options(CLI::App& app, SliderArgs& a) {
   RunConfig& c = a.c;
-  a.app = &app;
   c.integ.rtol = 1e-10;
   c.integ.atol = 1e-12;
   c.integ.event_tol = 1e-12;
@@ -81,7 +80,7 @@ void refuse_unused(const CLI::App& app, const SliderArgs& a) {
 }
 }  // namespace
 
-void resolve(SliderArgs& a) {
+void resolve(const CLI::App& app, SliderArgs& a) {
   RunConfig& c = a.c;
   const std::string& drive = a.drive;
   if (drive == "static") c.params.drive = Drive::Static;
@@ -96,7 +95,7 @@ void resolve(SliderArgs& a) {
     throw std::invalid_argument("unknown --integrator '" + a.integrator + "'");
   if (c.method == "event" && c.integ.method == "verlet")
     throw std::invalid_argument("--integrator verlet needs --method soft (the rigid modes are first-order systems with constraints)");
-  if (a.app) refuse_unused(*a.app, a);
+  refuse_unused(app, a);
 
 }
 

@@ -14,7 +14,6 @@ struct SliderArgs {
   bool json_out = false;
   int threads = 0;
   CLI::Option *table_opt = nullptr, *V_opt = nullptr, *dt_opt = nullptr;
-  const CLI::App* app = nullptr;  // the parsed command line: resolve() refuses options the run would not use
 };
 
 void add_options(CLI::App& app, SliderArgs& a);
@@ -22,6 +21,6 @@ void add_options(CLI::App& app, SliderArgs& a);
 // option given that the chosen profile, drive, method or integrator does not use is an error
 // naming what it applies to: `slider --F 0.1` with the default piston drive would otherwise
 // report a piston run as if the force had been applied.
-void resolve(SliderArgs& a);
+void resolve(const CLI::App& app, SliderArgs& a);  // app: the parsed command line
 
 }  // namespace fl::slider

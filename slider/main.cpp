@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   }
   fl::install_interrupt_handlers();  // SIGINT / SIGTERM: stop cleanly, exit 128 + signal
   try {
-    resolve(a);
+    resolve(app, a);
     if (!a.sweep.empty()) {
       const std::vector<double> Is = parse_number_list(a.sweep, "--sweep-I");
       const auto points = sweep_I(a.c, Is, a.threads, [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); });

@@ -16,12 +16,11 @@ struct ExportArgs {
   LammpsDeckOptions deck;
   bool no_velocities = false, fixed_volume = false;
   long replicate = 1;
-  const CLI::App* app = nullptr;
 };
 
-void refuse_unused_export_options(const ExportArgs& a) {
+void refuse_unused_export_options(const CLI::App& app, const ExportArgs& a) {
   const bool shear = a.deck.shear_I > 0;
-  refuse_unused_options(*a.app, {
+  refuse_unused_options(app, {
       {{"--steps", "--thermo-every"}, !shear, "the fixed-box deck (with --shear-I the strain sets the steps)"},
       {{"--sample-strain"}, shear, "--shear-I"},
       {{"--relax-time", "--max-rate"}, shear && !a.fixed_volume, "the sheared deck's sigma_yy control (--shear-I without --fixed-volume)"},
@@ -58,7 +57,6 @@ Subcommand export_lammps_command() {
   return {"export-lammps", "a configuration as a LAMMPS data file + input deck with the same contact law and dt",
           [](CLI::App& app) -> Action {
             auto a = std::make_shared<ExportArgs>();
-            a->app = &app;
             app.add_option("--from", a->from, "configuration (ours, or a LAMMPS data file)")->required();
             app.add_option("--out-dir", a->out_dir, "directory for state.data and in.granular")->required();
             add_material_flags(app, a->material);
@@ -80,7 +78,7 @@ Subcommand export_lammps_command() {
             app.add_option("--relax-time", a->deck.relax_time, "with --shear-I: tau_c of the sigma_yy rate law")->capture_default_str();
             app.add_option("--max-rate", a->deck.max_rate, "with --shear-I: cap of |d ln L2/dt| (at least I)")->capture_default_str();
             app.add_flag("--fixed-volume", a->fixed_volume, "with --shear-I: keep L2 fixed (no sigma_yy control)");
-            check_when_parsed(app, [a] { refuse_unused_export_options(*a); });
+            check_when_parsed(app, [a, &app] { refuse_unused_export_options(app, *a); });
             return [a] { return run_export(*a); };
           }};
 }

@@ -147,7 +147,6 @@ struct PrepareArgs {
   Scene scene;
   std::string scene_file;
   bool json_out = false, print_scene = false;
-  const CLI::App* flags = nullptr;  // prepare's command line (the scene's keys as flags); null for `run`
 };
 
 // Flags the scene would not use are errors (a TOML scene lists every key, as --print-scene writes it).
@@ -181,13 +180,12 @@ int run_prepare(PrepareArgs& a) {
 Subcommand prepare_command() {
   return {"prepare", "procedure O: random gas -> isotropic compression at P -> equilibrium", [](CLI::App& app) -> Action {
             auto a = std::make_shared<PrepareArgs>();
-            a->flags = &app;
             add_scene_flags(&app, a->scene);
             app.add_flag("--json", a->json_out, "print the JSON summary on stdout");
             app.add_flag("--print-scene", a->print_scene, "print the full resolved scene (TOML) and exit");
-            check_when_parsed(app, [a] {
+            check_when_parsed(app, [a, &app] {
               validate_scene(a->scene);  // values out of range first: they are the first thing to fix
-              refuse_unused_flags(*a->flags, a->scene);
+              refuse_unused_flags(app, a->scene);
             });
             return [a] { return run_prepare(*a); };
           }};

@@ -24,11 +24,9 @@ struct ShearArgs {
   double dt = 0;
   std::string cell_law = "inertial";
   bool json_out = false, allow_control_failure = false;
-  const CLI::App* app = nullptr;
 };
 
-int run_shear(ShearArgs& a) {
-  a.so.cell_law = parse_cell_law(a.cell_law);
+int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the options were parsed
   if (a.from.empty() == a.resume.empty()) throw std::invalid_argument("give exactly one of --from or --resume");
   // outputs are checked before the run: a bad path fails now, not after hours of shear
   if (!a.out.empty()) check_writable(a.out, "--out");
@@ -123,7 +121,6 @@ void add_shear_observables(CLI::App& app, ShearOptions& so) {
 Subcommand shear_command() {
   return {"shear", "procedure D: steady simple shear at constant inertial number I", [](CLI::App& app) -> Action {
             auto a = std::make_shared<ShearArgs>();
-            a->app = &app;
             ShearOptions& so = a->so;
             app.add_option("--from", a->from, "procedure-O configuration (ours, or a LAMMPS data file)");
             app.add_option("--resume", a->resume, "continue from this checkpoint (give the --I, --strain and --sample-strain it was started with; a mismatch is an error)");
@@ -149,9 +146,9 @@ Subcommand shear_command() {
             app.add_option("--checkpoint-every", so.checkpoint_strain, "strain between checkpoints")->capture_default_str();
             app.add_option("--out", a->out, "write the final configuration");
             app.add_flag("--json", a->json_out, "print the JSON summary on stdout");
-            check_when_parsed(app, [a] {
+            check_when_parsed(app, [a, &app] {
               a->so.cell_law = parse_cell_law(a->cell_law);
-              refuse_unused_cell_flags(*a->app, a->so, a->so.fixed_volume);
+              refuse_unused_cell_flags(app, a->so, a->so.fixed_volume);
             });
             return [a] { return run_shear(*a); };
           }};

@@ -25,7 +25,6 @@ struct StaticArgs {
   double dt = 0, budget = 0;
   std::string cell_law = "first-order", shear_law = "creep", method = "dynamics";
   bool json_out = false;
-  const CLI::App* app = nullptr;
 };
 
 // by_N and the Eq. 13 fit of an ensemble (with or without the shear-ordered samples)
@@ -40,13 +39,17 @@ json size_table(const std::vector<StaticResult>& res, bool skip_ordered, json& f
   return t;
 }
 
-// The options this run uses: FIRE relaxes with an undamped inertial cell and the cell shear law.
-void refuse_unused_static_options(const StaticArgs& a) {
-  const bool dynamics = parse_static_method(a.method) == StaticMethod::Dynamics;
-  const CellLaw cell_law = parse_cell_law(a.cell_law);
-  const ShearLaw shear_law = parse_shear_law(a.shear_law);
+// The method and laws from their names, and the options this run uses: FIRE relaxes with an
+// undamped inertial cell and the cell shear law.
+void parse_static_choices(const CLI::App& app, StaticArgs& a) {
+  a.so.cell_law = parse_cell_law(a.cell_law);
+  a.so.shear_law = parse_shear_law(a.shear_law);
+  a.so.method = parse_static_method(a.method);
+  const bool dynamics = a.so.method == StaticMethod::Dynamics;
+  const CellLaw cell_law = a.so.cell_law;
+  const ShearLaw shear_law = a.so.shear_law;
   const std::string laws = std::string("(the cell law is '") + to_string(cell_law) + "', the shear law '" + a.shear_law + "')";
-  refuse_unused_options(*a.app, {
+  refuse_unused_options(app, {
       {{"--shear-law", "--creep-rate", "--creep-stress", "--cell-law", "--cell-damping", "--relax-time", "--checkpoint-steps"},
        dynamics, "--method dynamics (FIRE relaxes with an undamped inertial cell and the cell shear law)"},
       {{"--creep-rate", "--creep-stress"}, dynamics && shear_law == ShearLaw::Creep, "--shear-law creep " + laws},
@@ -72,10 +75,7 @@ int run_static(StaticArgs& a) {
   if (!(a.budget >= 1 && a.budget <= 1e15) || a.budget != std::floor(a.budget))
     throw std::invalid_argument("--budget must be a whole number of steps >= 1");
   a.so.step_budget = static_cast<long>(a.budget);
-  a.so.cell_law = parse_cell_law(a.cell_law);
-  a.so.shear_law = parse_shear_law(a.shear_law);
-  a.so.method = parse_static_method(a.method);
-  check_static_options(a.so);
+  check_static_options(a.so);  // its method and laws: set from their names as the options were parsed
   if (!a.so.checkpoint.empty()) check_writable(a.so.checkpoint, "--checkpoint");
   std::vector<Configuration> cfgs;
   for (const auto& f : a.from) {
@@ -150,7 +150,6 @@ Subcommand static_command() {
   return {"static", "procedure S: stepwise shear stress tau at sigma_aa = P, mu_stat = tau_max / P",
           [](CLI::App& app) -> Action {
             auto a = std::make_shared<StaticArgs>();
-            a->app = &app;
             StaticOptions& so = a->so;
             a->budget = double(so.step_budget);  // a double so that 5e7 is accepted
             app.add_option("--from", a->from,
@@ -205,7 +204,7 @@ Subcommand static_command() {
             app.add_option("--out", a->out, "write the equilibrium state at tau_max (one --from only)");
             app.add_option("--out-dir", a->out_dir, "write each run's state at tau_max to DIR/<name of --from>.tau_max.cfg");
             app.add_flag("--json", a->json_out, "print the JSON summary on stdout");
-            check_when_parsed(app, [a] { refuse_unused_static_options(*a); });
+            check_when_parsed(app, [a, &app] { parse_static_choices(app, *a); });
             return [a] { return run_static(*a); };
           }};
 }

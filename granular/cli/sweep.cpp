@@ -27,15 +27,13 @@ struct SweepArgs {
   bool fixed = false, json_out = false, allow_control_failure = false;
   ShearOptions so;
   MaterialFlags material;
-  const CLI::App* app = nullptr;
 };
 
 int run_sweep(const SweepArgs& a) {
   const std::vector<double> Is = parse_number_list(a.list, "--I");
   if (!a.out.empty()) check_writable(a.out, "--out");
   if (!a.series_dir.empty()) check_writable(a.series_dir + "/D_I.csv", "--series-dir");
-  ShearOptions base = a.so;
-  base.cell_law = parse_cell_law(a.cell_law);
+  const ShearOptions base = a.so;  // its cell_law set from --cell-law as the options were parsed
   std::vector<double> strains = parse_number_list(a.strain, "--strain");
   if (strains.size() == 1) strains.assign(Is.size(), strains[0]);
   if (strains.size() != Is.size()) throw std::invalid_argument("--strain: give one value or one per --I value");
@@ -123,7 +121,6 @@ Subcommand sweep_command() {
   return {"sweep", "procedure D over a list of I (parallel runs) with the fits of Eqs. 8 and 11",
           [](CLI::App& app) -> Action {
             auto a = std::make_shared<SweepArgs>();
-            a->app = &app;
             app.add_option("--from", a->from, "procedure-O configuration (ours, or a LAMMPS data file)")->required();
             add_material_flags(app, a->material);
             app.add_option("--I", a->list, "inertial numbers: 'a,b,c' or 'log:FROM:TO:COUNT'")->required();
@@ -138,10 +135,9 @@ Subcommand sweep_command() {
             app.add_flag("--fixed-volume", a->fixed, "hold L2 fixed");
             app.add_option("--out", a->out, "write the table (CSV)");
             app.add_flag("--json", a->json_out, "print JSON");
-            check_when_parsed(app, [a] {
-              ShearOptions so = a->so;
-              so.cell_law = parse_cell_law(a->cell_law);
-              refuse_unused_cell_flags(*a->app, so, a->fixed);
+            check_when_parsed(app, [a, &app] {
+              a->so.cell_law = parse_cell_law(a->cell_law);
+              refuse_unused_cell_flags(app, a->so, a->fixed);
             });
             return [a] { return run_sweep(*a); };
           }};
