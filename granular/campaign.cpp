@@ -151,6 +151,11 @@ CostTable read_cost_table(const std::string& path) {
   std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {
+    if (const auto at = line.find("cores: "); line.rfind("# granular cost table", 0) == 0 && at != std::string::npos) {
+      const auto end = line.find(',', at);
+      t.machine = line.substr(at + 7, end == std::string::npos ? std::string::npos : end - (at + 7));
+      continue;
+    }
     if (line.empty() || line[0] == '#' || line[0] == 'I') continue;
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream s(line);
@@ -160,6 +165,18 @@ CostTable read_cost_table(const std::string& path) {
       t.rows.push_back(r);
   }
   return t;
+}
+
+std::string this_cpu() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0 && line.find(':') != std::string::npos) {
+      std::string m = line.substr(line.find(':') + 1);
+      m.erase(0, m.find_first_not_of(" \t"));
+      return m;
+    }
+  return "";
 }
 
 double CostTable::seconds(const CampaignRun& run, int threads, double dt) const {

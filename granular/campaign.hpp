@@ -46,6 +46,7 @@ Campaign read_campaign(const std::string& path);
 struct CostTable {
   struct Row { double I; std::size_t N; double kappa; int threads; double ns_per_particle_step, dt, wall_per_strain; };
   std::vector<Row> rows;
+  std::string machine;  // the CPU its header names ("... K cores: CPU, ..."): costs are that machine's
   // Estimated wall seconds of a run: D from the row of the nearest N, kappa and threads, the
   // particle-step cost at the nearest I, scaled to N, with the steps of time step dt (0: the
   // material's default; the campaign passes a run's own --dt as its subcommand parses it); O as
@@ -55,6 +56,8 @@ struct CostTable {
   double seconds(const CampaignRun& r, int threads, double dt = 0) const;
 };
 CostTable read_cost_table(const std::string& path);  // empty when the file is missing
+// This machine's CPU as the cost table's header names one (/proc/cpuinfo's model name; "" elsewhere).
+std::string this_cpu();
 
 // The runs of MPI-style rank `rank` of `size` (runs grouped by pack, groups dealt round-robin, so a
 // pack is prepared by one rank only).

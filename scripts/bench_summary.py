@@ -19,25 +19,26 @@ from generated_block import publish
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 bench = os.path.join(here, "docs", "data", "granular_bench.txt")
 cost = os.path.join(here, "docs", "data", "cost_table.csv")
-rows, header, latency = [], [], []
+# One full run of scripts/bench_granular.sh starts at its "# granular bench, DATE, REV, K cores: CPU" line;
+# runs are pooled per machine (the CPU named there), never across machines.
+runs = []  # {"header", "machine", "latency": [...], "rows": [...]}
 for line in open(bench):
     line = line.strip()
     if not line:
         continue
+    if line.startswith("# granular bench"):
+        header = line.lstrip("# ")
+        runs.append({"header": header, "machine": header.split("cores:", 1)[-1].strip(), "latency": [], "rows": []})
+        continue
     if line.startswith("# core-to-core one-way latency"):
-        latency += [float(x) for x in line.split(":", 1)[1].split()]
+        runs[-1]["latency"] += [float(x) for x in line.split(":", 1)[1].split()]
         continue
     if line.startswith("#"):
-        if line.startswith("# granular bench"):
-            header.append(line.lstrip("# "))  # one full run of scripts/bench_granular.sh each
         continue
     f = line.split()
-    rows.append({"run": len(header), "what": f[0], "N": int(f[1]), "threads": int(f[2]), "kernel": f[3], "simd": f[4], "ns": float(f[5]),
-                 "rss": float(f[6]) if len(f) > 6 and f[6] != "-" else None})
-
-
-def sel(**kw):
-    return [r["ns"] for r in rows if all(r[k] == v for k, v in kw.items())]
+    runs[-1]["rows"].append({"run": len(runs) - 1, "what": f[0], "N": int(f[1]), "threads": int(f[2]), "kernel": f[3], "simd": f[4],
+                             "ns": float(f[5]), "rss": float(f[6]) if len(f) > 6 and f[6] != "-" else None})
+machines = list(dict.fromkeys(r["machine"] for r in runs))  # in the order the data file first names them
 
 
 def med(xs):
@@ -50,73 +51,95 @@ def rng(xs):
 
 out = []
 p = out.append
-p(f"Data: `docs/data/granular_bench.txt`, {len(header)} full run(s) of the script (" + "; ".join(header) +
-  "), pooled: medians of all repetitions, range in brackets.")
-p("")
-p("**Force loops** (N = 4000 sheared state, 1 thread, ns per particle-step):")
-p("")
-p("| kernel | instruction set | ns/particle-step | runs |")
-p("|---|---|---|---|")
-for kernel, simd in [("scalar", None), ("simd", "baseline"), ("simd", "avx2"), ("simd", "avx512")]:
-    xs = [r["ns"] for r in rows if r["what"] == "kernel" and r["kernel"] == kernel and (simd is None or r["simd"] == simd)]
-    if xs:
-        p(f"| {kernel} | {simd or 'baseline (the reference)'} | {med(xs):.1f} [{rng(xs)}] | {len(xs)} |")
-p("")
-p("**Size and threads** (default kernel; peak memory of the process):")
-p("")
-p("| N | 1 thread | 2 threads | speed-up | peak memory [MB] |")
-p("|---|---|---|---|---|")
-sizes = sorted({r["N"] for r in rows if r["what"] == "size"})
-mem = {}
-for N in sizes:
-    one, two = sel(what="size", N=N, threads=1), sel(what="size", N=N, threads=2)
-    rss = max(r["rss"] for r in rows if r["what"] == "size" and r["N"] == N and r["rss"])
-    mem[N] = rss
-    p(f"| {N} | {med(one):.1f} | {med(two):.1f} | {med(one) / med(two):.2f} | {rss / 1024:.0f} |")
-if len(sizes) >= 2:
-    a, b = sizes[-2], sizes[-1]
-    p("")
-    p(f"Memory per grain (from N = {a} to {b}): {(mem[b] - mem[a]) * 1024 / (b - a):.0f} bytes.")
-if latency:
-    p("")
-    p(f"A cache line between cores 0 and 1 (scripts/core_to_core.cpp, one way): {med(latency):.0f} ns [{rng(latency)}], "
-      f"{len(latency)} measurements.")
-g1, l1 = sel(what="granular", threads=1), sel(what="lammps", threads=1)
-g2, l2 = sel(what="granular", threads=2), sel(what="lammps", threads=2)
-verdicts = []
-if g1 and l1:
-    pairs = [l / g for l, g in zip(l1, g1)]  # each LAMMPS run against the granular run just before it
-    r1 = med(pairs)
-    per_run = [med(sel(what="lammps", threads=1, run=k)) / med(sel(what="granular", threads=1, run=k))
-               for k in sorted({r["run"] for r in rows if r["what"] == "lammps"})]
-    p("")
-    p(f"**LAMMPS side by side** (N = 4000, interleaved, {len(g1)} pairs): 1 thread {med(g1):.1f} [{rng(g1)}] ns against "
-      f"LAMMPS {med(l1):.1f} [{rng(l1)}] ns; the median of the {len(pairs)} interleaved pairs' ratios: **{r1:.2f}x**; 2 threads {med(g2):.1f} [{rng(g2)}] against 2 ranks "
-      f"{med(l2):.1f} [{rng(l2)}]: {med(l2) / med(g2):.2f}x.")
-    verdicts.append(f"one thread >= 5x LAMMPS: {'met' if r1 >= 5 else 'not met'} (median of the interleaved pairs {r1:.2f}x; per run "
-                    + ", ".join(f"{x:.2f}x" for x in per_run) +
-                    f"; pairs {min(pairs):.2f}-{max(pairs):.2f}, {sum(x >= 5 for x in pairs)} of {len(pairs)} at 5x or more)")
-big = [N for N in sizes if N >= 4000]
-if big:
-    sp = {N: med(sel(what="size", N=N, threads=1)) / med(sel(what="size", N=N, threads=2)) for N in big}
-    ok = all(s >= 1.8 for s in sp.values())
-    verdicts.append("two threads >= 1.8x at N >= 4000: " + ("met" if ok else "not met") + " (" +
-                    ", ".join(f"N = {N}: {s:.2f}x" for N, s in sp.items()) + ")")
-for N in sorted({r["N"] for r in rows if r["what"] == "loaded"}):
-    lo1, lo2 = sel(what="loaded", N=N, threads=1), sel(what="loaded", N=N, threads=2)
-    if lo1 and lo2:
-        ratio = med(lo2) / med(lo1)
-        idle = sel(what="size", N=N, threads=1), sel(what="size", N=N, threads=2)
+
+
+def summarize(machine):
+    """The tables and verdicts of one machine's runs."""
+    mine = [r for r in runs if r["machine"] == machine]
+    rows = [row for r in mine for row in r["rows"]]
+    latency = [x for r in mine for x in r["latency"]]
+
+    def sel(**kw):
+        return [r["ns"] for r in rows if all(r[k] == v for k, v in kw.items())]
+
+    if len(machines) > 1:
+        p(f"### {machine}")
         p("")
-        p(f"**Under load** (one other CPU-bound process, N = {N}): 1 thread {med(lo1):.1f} [{rng(lo1)}], 2 threads "
-          f"{med(lo2):.1f} [{rng(lo2)}] ns per particle-step (idle: {med(idle[0]):.1f} and {med(idle[1]):.1f}).")
-        verdicts.append(f"N = {N}, 2 threads under load at most 1.2x the 1-thread time: "
-                        f"{'met' if ratio <= 1.2 else 'not met'} ({ratio:.2f}x)")
-p("")
-p("Verdicts (issue 13's targets): " + "; ".join(verdicts) + ".")
+    p(f"Data: `docs/data/granular_bench.txt`, {len(mine)} full run(s) of the script on this machine (" +
+      "; ".join(r["header"] for r in mine) + "), pooled: medians of all repetitions, range in brackets.")
+    p("")
+    p("**Force loops** (N = 4000 sheared state, 1 thread, ns per particle-step):")
+    p("")
+    p("| kernel | instruction set | ns/particle-step | runs |")
+    p("|---|---|---|---|")
+    for kernel, simd in [("scalar", None), ("simd", "baseline"), ("simd", "avx2"), ("simd", "avx512")]:
+        xs = [r["ns"] for r in rows if r["what"] == "kernel" and r["kernel"] == kernel and (simd is None or r["simd"] == simd)]
+        if xs:
+            p(f"| {kernel} | {simd or 'baseline (the reference)'} | {med(xs):.1f} [{rng(xs)}] | {len(xs)} |")
+    p("")
+    p("**Size and threads** (default kernel; peak memory of the process):")
+    p("")
+    p("| N | 1 thread | 2 threads | speed-up | peak memory [MB] |")
+    p("|---|---|---|---|---|")
+    sizes = sorted({r["N"] for r in rows if r["what"] == "size"})
+    mem = {}
+    for N in sizes:
+        one, two = sel(what="size", N=N, threads=1), sel(what="size", N=N, threads=2)
+        rss = max(r["rss"] for r in rows if r["what"] == "size" and r["N"] == N and r["rss"])
+        mem[N] = rss
+        p(f"| {N} | {med(one):.1f} | {med(two):.1f} | {med(one) / med(two):.2f} | {rss / 1024:.0f} |")
+    if len(sizes) >= 2:
+        a, b = sizes[-2], sizes[-1]
+        p("")
+        p(f"Memory per grain (from N = {a} to {b}): {(mem[b] - mem[a]) * 1024 / (b - a):.0f} bytes.")
+    if latency:
+        p("")
+        p(f"A cache line between cores 0 and 1 (scripts/core_to_core.cpp, one way): {med(latency):.0f} ns [{rng(latency)}], "
+          f"{len(latency)} measurements.")
+    g1, l1 = sel(what="granular", threads=1), sel(what="lammps", threads=1)
+    g2, l2 = sel(what="granular", threads=2), sel(what="lammps", threads=2)
+    verdicts = []
+    if g1 and l1:
+        pairs = [l / g for l, g in zip(l1, g1)]  # each LAMMPS run against the granular run just before it
+        r1 = med(pairs)
+        per_run = [med(sel(what="lammps", threads=1, run=k)) / med(sel(what="granular", threads=1, run=k))
+                   for k in sorted({r["run"] for r in rows if r["what"] == "lammps"})]
+        p("")
+        p(f"**LAMMPS side by side** (N = 4000, interleaved, {len(g1)} pairs): 1 thread {med(g1):.1f} [{rng(g1)}] ns against "
+          f"LAMMPS {med(l1):.1f} [{rng(l1)}] ns; the median of the {len(pairs)} interleaved pairs' ratios: **{r1:.2f}x**; 2 threads {med(g2):.1f} [{rng(g2)}] against 2 ranks "
+          f"{med(l2):.1f} [{rng(l2)}]: {med(l2) / med(g2):.2f}x.")
+        verdicts.append(f"one thread >= 5x LAMMPS: {'met' if r1 >= 5 else 'not met'} (median of the interleaved pairs {r1:.2f}x; per run "
+                        + ", ".join(f"{x:.2f}x" for x in per_run) +
+                        f"; pairs {min(pairs):.2f}-{max(pairs):.2f}, {sum(x >= 5 for x in pairs)} of {len(pairs)} at 5x or more)")
+    big = [N for N in sizes if N >= 4000]
+    if big:
+        sp = {N: med(sel(what="size", N=N, threads=1)) / med(sel(what="size", N=N, threads=2)) for N in big}
+        ok = all(s >= 1.8 for s in sp.values())
+        verdicts.append("two threads >= 1.8x at N >= 4000: " + ("met" if ok else "not met") + " (" +
+                        ", ".join(f"N = {N}: {s:.2f}x" for N, s in sp.items()) + ")")
+    for N in sorted({r["N"] for r in rows if r["what"] == "loaded"}):
+        lo1, lo2 = sel(what="loaded", N=N, threads=1), sel(what="loaded", N=N, threads=2)
+        if lo1 and lo2:
+            ratio = med(lo2) / med(lo1)
+            idle = sel(what="size", N=N, threads=1), sel(what="size", N=N, threads=2)
+            p("")
+            p(f"**Under load** (one other CPU-bound process, N = {N}): 1 thread {med(lo1):.1f} [{rng(lo1)}], 2 threads "
+              f"{med(lo2):.1f} [{rng(lo2)}] ns per particle-step (idle: {med(idle[0]):.1f} and {med(idle[1]):.1f}).")
+            verdicts.append(f"N = {N}, 2 threads under load at most 1.2x the 1-thread time: "
+                            f"{'met' if ratio <= 1.2 else 'not met'} ({ratio:.2f}x)")
+    p("")
+    p("Verdicts (issue 13's targets" + (f", on {machine}" if len(machines) > 1 else "") + "): " + "; ".join(verdicts) + ".")
+    p("")
+
+
+for machine in machines:
+    summarize(machine)
+del out[-1]
 if os.path.exists(cost):
     p("")
-    p("**Cost table** (`docs/data/cost_table.csv`, `scripts/cost_table.sh`): wall time per unit strain, hours, "
+    first = open(cost).readline()
+    where = f" on {first.split('cores:', 1)[1].split(',')[0].strip()}" if first.startswith("#") and "cores:" in first else ""
+    p(f"**Cost table** (`docs/data/cost_table.csv`, `scripts/cost_table.sh`, measured{where}): wall time per unit strain, hours, "
       "at each material's default dt (kappa1 = 3.9e4, kappa2 = 8.4e3):")
     p("")
     data = [r for r in csv.DictReader(line for line in open(cost) if not line.startswith("#"))]

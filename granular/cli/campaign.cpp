@@ -115,6 +115,16 @@ double parse_child(const std::string& name, const std::vector<std::string>& argv
     } catch (const CLI::ParseError& e) {
       throw std::invalid_argument("run " + name + ": `granular " + sc.name + "` refuses its plan options: " + e.what());
     }
+    if (sc.name == "shear" || sc.name == "static") {
+      // D and S run on the campaign's own packs, which carry their material: the options a run
+      // would refuse when it starts (MaterialFlags::refuse_for) are refused here, before anything runs
+      std::string given;
+      for (const char* o : {"--kappa", "--zeta", "--damping-convention", "--gdot"})
+        if (const CLI::Option* opt = app.get_option_no_throw(o); opt && opt->count()) given += std::string(given.empty() ? "" : ", ") + o;
+      if (!given.empty())
+        throw std::invalid_argument("run " + name + ": options " + given + " apply to LAMMPS data files only; the run's pack "
+                                    "carries its material (set kappa and zeta in the plan's [[run]]; shear --set-zeta changes the damping)");
+    }
     const CLI::Option* dt = app.get_option_no_throw("--dt");
     return dt && dt->count() ? dt->as<double>() : 0.0;
   }
@@ -271,6 +281,10 @@ int run_campaign(const CampaignArgs& a) {
   std::fprintf(stderr, "[campaign] %s: rank %d of %d, %zu run(s) in the plan, %zu task(s) to do here, %ld at a time, "
                "estimated %s%s of work (cost table %s)\n", a.plan.c_str(), rank, size, c.runs.size(), tasks.size(), c.jobs,
                duration(total).c_str(), unknown ? " + unknown" : "", cost.rows.empty() ? "missing" : a.cost_table.c_str());
+  if (const std::string cpu = this_cpu(); !cost.machine.empty() && !cpu.empty() && cpu != cost.machine)
+    std::fprintf(stderr, "[campaign] note: the cost table was measured on %s, this machine is %s: the estimates may be "
+                 "off by the machines' ratio (docs/performance.md; scripts/cost_table.sh measures this one)\n",
+                 cost.machine.c_str(), cpu.c_str());
   if (a.dry_run) {
     for (const auto& t : tasks) {
       const auto& argv = t.command();
