@@ -6,9 +6,12 @@
 // barrier: measured 1.9x the one-thread time beside one CPU-bound process at N = 4000).
 //   warm-up  16 steps together, timed only to size the probes;
 //   probes   ~25 ms of steps each way (16 to 1024 steps);
-//   hold     the favourite for 40 probes' worth of steps, then the other one probe long to see
+//   hold     the favourite for 4 probes' worth of steps, then the other one probe long to see
 //            whether the machine changed; each confirmation doubles the hold (to 640 probes), so
-//            a long run spends < 1 % of its steps in the slower way.
+//            a long run spends < 1 % of its steps in the slower way, and a wrong first verdict (a
+//            probe that landed on the core another process held) costs a few probes, not a run
+//            (measured on an Intel VM beside a busy process: one solo probe at 1.5x the team's
+//            time, then the team held for 40 probes at 1.4x the solo time).
 // FRICTIONLESS_TEAM=team|solo fixes the choice (auto: the default).
 #include <algorithm>
 #include <cmath>
@@ -50,7 +53,7 @@ public:
     const double per = wall_s / double(s.len);
     if (probe_ == 0) {
       probe_ = std::clamp(long(std::lround(kProbeSeconds / std::max(per, 1e-9))), 16L, 1024L);
-      hold_ = 40 * probe_;
+      hold_ = kFirstHold * probe_;
       return;
     }
     const bool timed = per_step_[0] >= 0 && per_step_[1] >= 0;
@@ -58,7 +61,7 @@ public:
     if (timed && s.solo != fav) {  // a probe of the other way: the favourite confirmed or replaced
       per_step_[s.solo] = per;
       held_ = 0;
-      hold_ = favourite() == fav ? std::min(2 * hold_, 640 * probe_) : 40 * probe_;
+      hold_ = favourite() == fav ? std::min(2 * hold_, kLongestHold * probe_) : kFirstHold * probe_;
       return;
     }
     if (s.len >= probe_ / 2) per_step_[s.solo] = per;  // a short tail is no measurement
@@ -70,6 +73,7 @@ public:
 
 private:
   static constexpr long kWarmup = 16;
+  static constexpr long kFirstHold = 4, kLongestHold = 640;  // in probes
   static constexpr double kProbeSeconds = 0.025;
   double per_step_[2] = {-1, -1};  // seconds per step: together, alone (-1: not yet timed)
   long probe_ = 0;                 // steps per probe (0: before the warm-up)

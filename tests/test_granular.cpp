@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "granular/scene.hpp"
 #include "fixture_packs.hpp"
 #include "granular/cell_law.hpp"
+#include "granular/team_schedule.hpp"
 
 using namespace fl::granular;
 
@@ -454,6 +456,49 @@ TEST_CASE("a two-thread run gives the same bits whether its threads run together
   Engine bad(c.contact, c.cell, c.s, c.u, ctl, o);
   CHECK_THROWS_WITH(bad.run(10), Catch::Contains("FRICTIONLESS_TEAM"));
   unsetenv("FRICTIONLESS_TEAM");
+}
+
+// The team's schedule on a simulated machine: each segment's wall time is its steps times the
+// way's cost per step, except for the readings listed as outliers (segment index -> cost).
+struct ScheduleRun { long team = 0, solo = 0; long slower(bool solo_faster) const { return solo_faster ? team : solo; } };
+static ScheduleRun simulate_schedule(double team_cost, double solo_cost, long steps, std::map<int, double> outliers = {}) {
+  fl::granular::TeamSchedule ts;
+  ScheduleRun r;
+  for (int seg = 0; steps > 0; ++seg) {
+    const auto s = ts.next(steps, fl::granular::TeamSchedule::Policy::Auto);
+    const auto it = outliers.find(seg);
+    const double cost = it != outliers.end() ? it->second : s.solo ? solo_cost : team_cost;
+    ts.record(s, cost * double(s.len));
+    (s.solo ? r.solo : r.team) += s.len;
+    steps -= s.len;
+  }
+  return r;
+}
+
+TEST_CASE("a thread team misled by one slow solo probe on a shared machine runs solo within a few probes, and a long run spends under 1 % of its steps in the slower way") {
+  // Beside another busy process (measured on an Intel VM, N = 4000): together 270 us a step, solo
+  // 180 us; one solo probe read 334 us (it landed on the busy core). Probes: 25 ms / 270 us = 93 steps.
+  const double team = 270e-6, solo = 180e-6;
+  const long probe = 93;
+  const ScheduleRun misled = simulate_schedule(team, solo, 32 * probe, {{2, 334e-6}});  // a 3000-step bench run
+  INFO("steps together " << misled.team << ", solo " << misled.solo);
+  CHECK(misled.team < 8 * probe);  // was the whole run with a 40-probe first hold
+  const ScheduleRun longer = simulate_schedule(team, solo, 20000 * probe, {{2, 334e-6}});
+  CHECK(double(longer.team) < 0.01 * double(longer.team + longer.solo));
+  // idle cores: together is faster, solo is the probe
+  const ScheduleRun idle = simulate_schedule(100e-6, 190e-6, 20000 * probe);
+  CHECK(double(idle.solo) < 0.01 * double(idle.team + idle.solo));
+  // a machine that changes: shared at first, idle later: the schedule follows within a few holds
+  fl::granular::TeamSchedule ts;
+  long steps = 0, late_solo = 0;
+  while (steps < 40000) {
+    const auto s = ts.next(40000 - steps, fl::granular::TeamSchedule::Policy::Auto);
+    const bool shared = steps < 20000;
+    ts.record(s, (s.solo ? (shared ? 180e-6 : 190e-6) : (shared ? 270e-6 : 100e-6)) * double(s.len));
+    if (!shared && steps >= 30000 && s.solo) late_solo += s.len;
+    steps += s.len;
+  }
+  CHECK(late_solo < 2000);
 }
 
 TEST_CASE("sigma_22-controlled steps that sum only sigma_22 give the same trajectory and stress as steps that sum all six") {
