@@ -10,6 +10,7 @@ Verdicts against issue 13's targets: >= 5x LAMMPS per particle-step on one threa
 threads at N >= 4000, a 2-thread run under load at most 1.2x the 1-thread time under the same load.
 """
 import csv
+import glob
 import os
 import statistics
 import sys
@@ -135,6 +136,40 @@ def summarize(machine):
 for machine in machines:
     summarize(machine)
 del out[-1]
+# timing probes: the pair loop's square roots and division removed one by one (docs/data/granular_probe_sqrt_*.txt)
+for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_probe_sqrt_*.txt"))):
+    sets, name = {}, None
+    for line in open(path):
+        if line.startswith("## "):
+            name = line[3:].strip()
+        elif line.strip() and not line.startswith("#") and name:
+            k, x = line.split()[:2]
+            sets.setdefault(name, {}).setdefault(k, []).append(float(x))
+    parts = []
+    for name, v in sets.items():
+        if "A" in v and "D" in v:
+            m = {k: med(x) for k, x in v.items()}
+            parts.append(f"{name}: " + ", ".join(f"{k} {m[k]:.1f}" for k in sorted(m)) +
+                         f" ns ({len(v['A'])} rounds; all removed: {100 * (m['A'] - m['D']) / m['A']:.0f} % of the step)")
+    if parts:
+        p("")
+        p(f"**Timing probe: square roots and division removed from the pair loop** (`{os.path.relpath(path, here)}`; "
+          "A the kernel, B without the dashpot's square root, C also without the division, D also without sqrt(h); medians): "
+          + "; ".join(parts) + ".")
+# the schedule's first hold (team_schedule.hpp), before and after, under load: docs/data/granular_underload_*.txt
+for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_underload_*.txt"))):
+    head = [line[2:].strip() for line in open(path) if line.startswith("# ")]
+    v = {}
+    for line in open(path):
+        if line.strip() and not line.startswith("#"):
+            k, x = line.split()[:2]
+            v.setdefault(k, []).append(float(x))
+    if {"one", "old", "new"} <= set(v):
+        p("")
+        p(f"**The schedule's first hold under load** (`{os.path.relpath(path, here)}`; {head[0]}): one thread {med(v['one']):.1f} "
+          f"[{rng(v['one'])}], two threads with a first hold of 40 probes {med(v['old']):.1f} [{rng(v['old'])}] "
+          f"({med(v['old']) / med(v['one']):.2f}x), of 4 probes {med(v['new']):.1f} [{rng(v['new'])}] ({med(v['new']) / med(v['one']):.2f}x), "
+          f"medians of {len(v['one'])} rounds.")
 if os.path.exists(cost):
     p("")
     first = open(cost).readline()
