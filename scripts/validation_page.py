@@ -21,6 +21,7 @@ GENERATORS = [  # (script, its arguments); each takes --check / --update
     ("scripts/control_summary.py", []),
     ("scripts/static_calibration.py", ["docs/data/static_creep"]),
     ("scripts/table3_summary.py", []),
+    ("scripts/fluctuation_windows.py", []),
     ("scripts/fit_summary.py", []),  # runs `granular fit` (FRICTIONLESS_GRANULAR, default build/granular/granular)
     ("scripts/bench_summary.py", []),
     ("scripts/bad_input_summary.py", []),

@@ -161,6 +161,8 @@ add_test(NAME "docs: the bad-input suite's size in reliability.md is what tests/
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/bad_input_summary.py --check)
 add_test(NAME "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/table3_summary.py --granular $<TARGET_FILE:granular> --check)
+add_test(NAME "docs: the correlation strains and strain-window fluctuations in validation.md are up to date with the time series of docs/data"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/fluctuation_windows.py --check)
 add_test(NAME "docs: the procedure-O verdicts in validation.md are up to date with the packs in docs/data"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/procedure_o_summary.py --check)
 add_test(NAME "docs: the Eq. 8 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
@@ -170,6 +172,7 @@ set_tests_properties("docs: the sigma_22-law verdicts in validation.md are up to
                      "docs: the procedure-O verdicts in validation.md are up to date with the packs in docs/data"
                      "docs: the Eq. 8 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
                      "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"
+                     "docs: the correlation strains and strain-window fluctuations in validation.md are up to date with the time series of docs/data"
                      "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
                      "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
                      "docs: the bad-input suite's size in reliability.md is what tests/bad_inputs.txt holds"
