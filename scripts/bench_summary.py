@@ -162,7 +162,7 @@ for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_underl
     v = {}
     for line in open(path):
         if line.strip() and not line.startswith("#"):
-            k, x = line.split()[:2]
+            k, x = line.split()[:2]  # "variant ns_per_particle_step": a file of another shape is an error, not skipped
             v.setdefault(k, []).append(float(x))
     if {"one", "old", "new"} <= set(v):
         p("")
