@@ -21,7 +21,8 @@ here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 bench = os.path.join(here, "docs", "data", "granular_bench.txt")
 cost = os.path.join(here, "docs", "data", "cost_table.csv")
 # One full run of scripts/bench_granular.sh starts at its "# granular bench, DATE, REV, K cores: CPU" line;
-# runs are pooled per machine (the CPU named there), never across machines.
+# runs are pooled per machine (the CPU named there), never across machines, and per revision where a
+# machine was measured at more than one.
 runs = []  # {"header", "machine", "latency": [...], "rows": [...]}
 for line in open(bench):
     line = line.strip()
@@ -29,7 +30,8 @@ for line in open(bench):
         continue
     if line.startswith("# granular bench"):
         header = line.lstrip("# ")
-        runs.append({"header": header, "machine": header.split("cores:", 1)[-1].strip(), "latency": [], "rows": []})
+        rev = header.split(",")[2].strip().replace("-dirty", "") if header.count(",") >= 3 else "?"
+        runs.append({"header": header, "machine": header.split("cores:", 1)[-1].strip(), "rev": rev, "latency": [], "rows": []})
         continue
     if line.startswith("# core-to-core one-way latency"):
         runs[-1]["latency"] += [float(x) for x in line.split(":", 1)[1].split()]
@@ -39,6 +41,13 @@ for line in open(bench):
     f = line.split()
     runs[-1]["rows"].append({"run": len(runs) - 1, "what": f[0], "N": int(f[1]), "threads": int(f[2]), "kernel": f[3], "simd": f[4],
                              "ns": float(f[5]), "rss": float(f[6]) if len(f) > 6 and f[6] != "-" else None})
+# a machine measured at several revisions is summarised once per revision (a change may have moved its numbers)
+revisions = {}
+for r in runs:
+    revisions.setdefault(r["machine"], set()).add(r["rev"])
+for r in runs:
+    if len(revisions[r["machine"]]) > 1:
+        r["machine"] += f", revision {r['rev']}"
 machines = list(dict.fromkeys(r["machine"] for r in runs))  # in the order the data file first names them
 
 
