@@ -16,23 +16,19 @@ window's Delta mu / mu*, the run length is not what sets it (the paper ran up to
 --update writes the block between the fluctuation_windows.py markers of docs/validation.md;
 --check (ctest label docs) fails when it is stale.
 """
+import bisect
 import json
 import math
 import os
 import re
 import sys
 
+from fl_csv import read_columns
 from generated_block import publish
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 t3 = os.path.join(here, "docs", "data", "campaign_table3")
 fl = os.path.join(here, "docs", "data", "fluctuations")
-
-
-def read_series(path):
-    rows = [line.split(",") for line in open(path).read().splitlines()]
-    head = [h.split(" [")[0] for h in rows[0]]
-    return {h: [float(r[k]) for r in rows[1:]] for k, h in enumerate(head)}
 
 
 def mean(x):
@@ -61,8 +57,8 @@ def corr_samples(x):
 def retraced(series, log):
     """(equal, compared): the committed run's progress lines ('[shear] strain S / T  mu = M  phi = F')
     against the rerun's series. A line shows the latest sample at its instant, which lies within half
-    a unit of S's last printed digit of S: a line is compared when exactly one sample precedes that
-    whole interval's end and none falls inside it, and only up to the rerun's last sample."""
+    a unit of S's last printed digit: a line is compared when a sample precedes that interval and
+    none falls inside it (the line then shows the last sample before it), up to the rerun's last sample."""
     g, mu, phi = series["strain"], series["mu"], series["phi"]
     equal = compared = 0
     for line in open(log):
@@ -75,11 +71,10 @@ def retraced(series, log):
         lo, hi = float(label) - half, float(label) + half
         if hi > g[-1]:
             break
-        inside = [k for k, x in enumerate(g) if lo <= x < hi]
-        before = [k for k, x in enumerate(g) if x < lo]
-        if inside or not before:
+        a, b = bisect.bisect_left(g, lo), bisect.bisect_left(g, hi)  # g ascends: samples below lo, below hi
+        if b > a or a == 0:  # a sample inside the interval, or none before it
             continue
-        k = before[-1]
+        k = a - 1
         compared += 1
         equal += f"{mu[k]:.4f}" == m.group(2) and f"{phi[k]:.5f}" == m.group(3)
     return equal, compared
@@ -103,7 +98,7 @@ for label, series, run, rerun in cases:
     if not os.path.exists(series):
         continue
     res = json.load(open(run + ".json"))
-    s = read_series(series)
+    s = read_columns(series)
     g0 = res["strain_transient"]
     mu = [m for g, m in zip(s["strain"], s["mu"]) if g >= g0]
     dg = res["sample_strain"]
