@@ -118,9 +118,11 @@ double parse_child(const std::string& name, const std::vector<std::string>& argv
     if (sc.name == "shear" || sc.name == "static") {
       // D and S run on the campaign's own packs, which carry their material: the options a run
       // would refuse when it starts (MaterialFlags::refuse_for) are refused here, before anything runs
+      std::vector<std::string> material = MaterialFlags::names();
+      material.push_back("--gdot");  // shear's other option for LAMMPS files (shear.cpp's refuse_for)
       std::string given;
-      for (const char* o : {"--kappa", "--zeta", "--damping-convention", "--gdot"})
-        if (const CLI::Option* opt = app.get_option_no_throw(o); opt && opt->count()) given += std::string(given.empty() ? "" : ", ") + o;
+      for (const std::string& o : material)
+        if (const CLI::Option* opt = app.get_option_no_throw(o); opt && opt->count()) given += (given.empty() ? "" : ", ") + o;
       if (!given.empty())
         throw std::invalid_argument("run " + name + ": options " + given + " apply to LAMMPS data files only; the run's pack "
                                     "carries its material (set kappa and zeta in the plan's [[run]]; shear --set-zeta changes the damping)");

@@ -23,10 +23,15 @@ HertzContact MaterialFlags::contact() const {
   return c;
 }
 
+const std::vector<std::string>& MaterialFlags::names() {
+  static const std::vector<std::string> n{"--kappa", "--zeta", "--damping-convention"};
+  return n;
+}
+
 void MaterialFlags::refuse_for(const Configuration& c, const std::string& path,
                                std::initializer_list<std::string> lammps_only) const {
   if (!app) return;
-  std::vector<std::string> opts{"--kappa", "--zeta", "--damping-convention"};
+  std::vector<std::string> opts = names();
   opts.insert(opts.end(), lammps_only);
   char own[160];
   std::snprintf(own, sizeof own, "kappa = %g, zeta = %g, %s damping", c.contact.kappa, c.contact.zeta,
@@ -39,9 +44,10 @@ void MaterialFlags::refuse_for(const Configuration& c, const std::string& path,
 void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& default_convention) {
   m.app = &app;
   m.convention = default_convention;
-  app.add_option("--kappa", m.kappa, "stiffness number (LAMMPS files; ours carry their material)")->capture_default_str();
-  app.add_option("--zeta", m.zeta, "damping (LAMMPS files)")->capture_default_str();
-  app.add_option("--damping-convention", m.convention, "tangent | secant (LAMMPS files)")->capture_default_str();
+  const auto& n = MaterialFlags::names();
+  app.add_option(n[0], m.kappa, "stiffness number (LAMMPS files; ours carry their material)")->capture_default_str();
+  app.add_option(n[1], m.zeta, "damping (LAMMPS files)")->capture_default_str();
+  app.add_option(n[2], m.convention, "tangent | secant (LAMMPS files)")->capture_default_str();
 }
 
 void check_when_parsed(CLI::App& app, std::function<void()> check) {

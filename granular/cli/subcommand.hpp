@@ -41,6 +41,8 @@ struct MaterialFlags {
   // Our files carry their material: --kappa, --zeta, --damping-convention (and the subcommand's
   // other LAMMPS-only options, e.g. --gdot) given for one are an error, not silently ignored.
   void refuse_for(const Configuration& c, const std::string& path, std::initializer_list<std::string> lammps_only = {}) const;
+  // their names, as add_material_flags adds them (a campaign refuses them on its own packs)
+  static const std::vector<std::string>& names();
 };
 void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& default_convention = "secant");
 
