@@ -23,7 +23,7 @@ cost = os.path.join(here, "docs", "data", "cost_table.csv")
 # One full run of scripts/bench_granular.sh starts at its "# granular bench, DATE, REV, K cores: CPU" line;
 # runs are pooled per machine (the CPU named there), never across machines, and per revision where a
 # machine was measured at more than one.
-runs = []  # {"header", "machine", "latency": [...], "rows": [...]}
+runs = []  # {"header", "machine", "rev", "group", "latency": [...], "rows": [...]}
 for line in open(bench):
     line = line.strip()
     if not line:
@@ -46,9 +46,8 @@ revisions = {}
 for r in runs:
     revisions.setdefault(r["machine"], set()).add(r["rev"])
 for r in runs:
-    if len(revisions[r["machine"]]) > 1:
-        r["machine"] += f", revision {r['rev']}"
-machines = list(dict.fromkeys(r["machine"] for r in runs))  # in the order the data file first names them
+    r["group"] = r["machine"] + (f", revision {r['rev']}" if len(revisions[r["machine"]]) > 1 else "")
+groups = list(dict.fromkeys(r["group"] for r in runs))  # in the order the data file first names them
 
 
 def med(xs):
@@ -63,17 +62,17 @@ out = []
 p = out.append
 
 
-def summarize(machine):
-    """The tables and verdicts of one machine's runs."""
-    mine = [r for r in runs if r["machine"] == machine]
+def summarize(group):
+    """The tables and verdicts of one group's runs (a machine, or a machine at one revision)."""
+    mine = [r for r in runs if r["group"] == group]
     rows = [row for r in mine for row in r["rows"]]
     latency = [x for r in mine for x in r["latency"]]
 
     def sel(**kw):
         return [r["ns"] for r in rows if all(r[k] == v for k, v in kw.items())]
 
-    if len(machines) > 1:
-        p(f"### {machine}")
+    if len(groups) > 1:
+        p(f"### {group}")
         p("")
     p(f"Data: `docs/data/granular_bench.txt`, {len(mine)} full run(s) of the script on this machine (" +
       "; ".join(r["header"] for r in mine) + "), pooled: medians of all repetitions, range in brackets.")
@@ -138,22 +137,29 @@ def summarize(machine):
             verdicts.append(f"N = {N}, 2 threads under load at most 1.2x the 1-thread time: "
                             f"{'met' if ratio <= 1.2 else 'not met'} ({ratio:.2f}x)")
     p("")
-    p("Verdicts (issue 13's targets" + (f", on {machine}" if len(machines) > 1 else "") + "): " + "; ".join(verdicts) + ".")
+    p("Verdicts (issue 13's targets" + (f", on {group}" if len(groups) > 1 else "") + "): " + "; ".join(verdicts) + ".")
     p("")
 
 
-for machine in machines:
-    summarize(machine)
+for group in groups:
+    summarize(group)
 del out[-1]
-# timing probes: the pair loop's square roots and division removed one by one (docs/data/granular_probe_sqrt_*.txt)
-for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_probe_sqrt_*.txt"))):
-    sets, name = {}, None
+def read_variants(path):
+    """{section: {variant: [ns, ...]}} of a file of "variant ns_per_particle_step ..." lines, in sections
+    headed "## name" ("" before the first); '#' lines are comments. A line of another shape is an error."""
+    sets, name = {}, ""
     for line in open(path):
         if line.startswith("## "):
             name = line[3:].strip()
-        elif line.strip() and not line.startswith("#") and name:
+        elif line.strip() and not line.startswith("#"):
             k, x = line.split()[:2]
             sets.setdefault(name, {}).setdefault(k, []).append(float(x))
+    return sets
+
+
+# timing probes: the pair loop's square roots and division removed one by one (docs/data/granular_probe_sqrt_*.txt)
+for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_probe_sqrt_*.txt"))):
+    sets = read_variants(path)
     parts = []
     for name, v in sets.items():
         if "A" in v and "D" in v:
@@ -168,11 +174,7 @@ for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_probe_
 # the schedule's first hold (team_schedule.hpp), before and after, under load: docs/data/granular_underload_*.txt
 for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_underload_*.txt"))):
     head = [line[2:].strip() for line in open(path) if line.startswith("# ")]
-    v = {}
-    for line in open(path):
-        if line.strip() and not line.startswith("#"):
-            k, x = line.split()[:2]  # "variant ns_per_particle_step": a file of another shape is an error, not skipped
-            v.setdefault(k, []).append(float(x))
+    v = read_variants(path).get("", {})
     if {"one", "old", "new"} <= set(v):
         p("")
         p(f"**The schedule's first hold under load** (`{os.path.relpath(path, here)}`; {head[0]}): one thread {med(v['one']):.1f} "
