@@ -5,9 +5,10 @@ mass c_W, the cell's rate cap, the time step) move procedure D's results beyond 
 Usage: scripts/control_summary.py [--check | --update]   (--update writes the generated block of
 docs/validation.md; --check exits 1 when it is out of date)
 
-Reads the variants docs/data/campaign_control/D_N1372_k8400_s<seed>_I<I>_<tag>.json (plan:
-docs/data/campaign_control/plan.toml) and, for each, the default run of the same pack and I in
-docs/data/campaign_fits (the runs the Eq. 8 and 11 fits use). Per pack the difference
+Reads the variants docs/data/campaign_control/D_N<N>_k<kappa>_s<seed>_I<I>_<tag>.json (plan:
+docs/data/campaign_control/plan.toml) and, for each, the default run of the same pack and I: in
+docs/data/campaign_fits for N = 1372, kappa2 (the runs the Eq. 8 and 11 fits use), in
+docs/data/campaign_table3 for N = 500, kappa1 (Table III's rows). A point is (N, kappa, I). Per pack the difference
 d = x(variant) - x(default) has the error sqrt(e_v^2 + e_d^2) (blocking errors of the two runs, taken
 as independent); over the packs, the mean difference has the larger of that combined blocking error,
 the between-pack standard error of d, and the run-to-run scatter measured by the null variant
@@ -31,7 +32,8 @@ from generated_block import has_number, publish, wall_text
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 CTRL = os.path.join(here, "docs", "data", "campaign_control")
-REF = os.path.join(here, "docs", "data", "campaign_fits")
+REFS = {(1372, 8400): os.path.join(here, "docs", "data", "campaign_fits"),  # (N, kappa) -> the default runs
+        (500, 39000): os.path.join(here, "docs", "data", "campaign_table3")}
 TAGS = {  # tag -> what it changes (the plan's options)
     "m0.001": "c_W 0.01 -> 0.001",
     "m0.1": "c_W 0.01 -> 0.1",
@@ -42,23 +44,31 @@ TAGS = {  # tag -> what it changes (the plan's options)
 KEYS = [("mu", "mu_err", "mu*", 4), ("phi", "phi_err", "Phi", 5), ("mu_rel_fluct", "mu_rel_fluct_err", "Delta mu/mu*", 3),
         ("phi_rel_fluct", "phi_rel_fluct_err", "Delta Phi/Phi", 4)]
 
-variants = {}  # (I, tag) -> [(seed, variant json, default json)]
+variants = {}  # ((N, kappa, I), tag) -> [(seed, variant json, default json)]
 missing = []
-for f in sorted(glob.glob(os.path.join(CTRL, "D_N1372_k8400_s*_I*_*.json"))):
-    m = re.match(r"D_N1372_k8400_s(\d+)_I([0-9.e-]+)_(.+)\.json$", os.path.basename(f))
+for f in sorted(glob.glob(os.path.join(CTRL, "D_N*_k*_s*_I*_*.json"))):
+    m = re.match(r"D_N(\d+)_k(\d+)_s(\d+)_I([0-9.e-]+)_(.+)\.json$", os.path.basename(f))
     if not m:
         continue
-    seed, I, tag = int(m.group(1)), float(m.group(2)), m.group(3)
-    ref = os.path.join(REF, f"D_N1372_k8400_s{seed}_I{m.group(2)}.json")
+    N, kappa, seed, I, tag = int(m.group(1)), int(m.group(2)), int(m.group(3)), float(m.group(4)), m.group(5)
+    if (N, kappa) not in REFS:
+        missing.append(f"{os.path.basename(f)} (no default campaign for N = {N}, kappa = {kappa})")
+        continue
+    ref = os.path.join(REFS[(N, kappa)], f"D_N{N}_k{kappa}_s{seed}_I{m.group(4)}.json")
     if not os.path.exists(ref):
         missing.append(os.path.basename(ref))
         continue
-    variants.setdefault((I, tag), []).append((seed, json.load(open(f)), json.load(open(ref))))
+    variants.setdefault(((N, kappa, I), tag), []).append((seed, json.load(open(f)), json.load(open(ref))))
 
 
-def null_scatter(I, key):
-    """the run-to-run scatter of one pack's difference: rms of the null variant's differences at I"""
-    ds = [v[key] - r[key] for _, v, r in variants.get((I, "null"), [])]
+def label(pt):
+    """a point as the table writes it: N, kappa, I"""
+    return f"N = {pt[0]}, κ = {pt[1]:g}, I = {pt[2]:g}"
+
+
+def null_scatter(pt, key):
+    """the run-to-run scatter of one pack's difference: rms of the null variant's differences at the point"""
+    ds = [v[key] - r[key] for _, v, r in variants.get((pt, "null"), [])]
     return math.sqrt(sum(d * d for d in ds) / len(ds)) if ds else float("nan")
 
 
@@ -77,72 +87,72 @@ def difference(pairs, key, ek, scatter=float("nan")):
 
 out = []
 p = out.append
-p("| I | change | packs | " + " | ".join(f"{lab}: default → variant (Δ, z)" for _, _, lab, _ in KEYS) + " | Δσ22/σ22 default → variant |")
+p("| N, κ, I | change | packs | " + " | ".join(f"{lab}: default → variant (Δ, z)" for _, _, lab, _ in KEYS) + " | Δσ22/σ22 default → variant |")
 p("|---|---|---|" + "---|" * len(KEYS) + "---|")
 moved, held, unjudged, identical = [], [], [], []
-for (I, tag) in sorted(variants, key=lambda k: (-k[0], list(TAGS).index(k[1]) if k[1] in TAGS else 99, k[1])):
-    pairs = variants[(I, tag)]
+for (pt, tag) in sorted(variants, key=lambda k: (-k[0][0], -k[0][2], list(TAGS).index(k[1]) if k[1] in TAGS else 99, k[1])):
+    pairs = variants[(pt, tag)]
     cells = []
     for key, ek, lab, dg in KEYS:
         # the null variant against blocking errors only; the others also against its scatter
-        d, e, base = difference(pairs, key, ek, float("nan") if tag == "null" else null_scatter(I, key))
+        d, e, base = difference(pairs, key, ek, float("nan") if tag == "null" else null_scatter(pt, key))
         var = base + d
         if math.isfinite(e) and e > 0:
             z = d / e
             cells.append(f"{base:.{dg}f} → {var:.{dg}f} ({d:+.{dg}f} ± {e:.{dg}f}, z = {z:+.1f})")
             if tag != "null":  # the null run's own verdict is per pack, below
-                (moved if abs(z) >= 2 else held).append((I, tag, lab, z, e / abs(base)))
+                (moved if abs(z) >= 2 else held).append((pt, tag, lab, z, e / abs(base)))
         else:
             cells.append(f"{base:.{dg}f} → {var:.{dg}f} ({d:+.{dg}f}, 1 pack: no error)")
-            unjudged.append((I, tag, lab))
+            unjudged.append((pt, tag, lab))
     if all(v[k] == r[k] for _, v, r in pairs for k, _, _, _ in KEYS):
-        identical.append((I, tag))
+        identical.append((pt, tag))
     s0 = sum(r["sigma22_rel_fluct"] for _, _, r in pairs) / len(pairs)
     s1 = sum(v["sigma22_rel_fluct"] for _, v, _ in pairs) / len(pairs)
-    p(f"| {I:g} | {TAGS.get(tag, tag)} | {len(pairs)} | " + " | ".join(cells) + f" | {s0:.2e} → {s1:.2e} |")
+    p(f"| {label(pt)} | {TAGS.get(tag, tag)} | {len(pairs)} | " + " | ".join(cells) + f" | {s0:.2e} → {s1:.2e} |")
 p("")
 if not variants:
     p("No variant has finished yet (docs/data/campaign_control/plan.toml).")
-for I in sorted({k[0] for k in variants}, reverse=True):
-    if (I, "null") in variants:
+for pt in sorted({k[0] for k in variants}, key=lambda pt: (-pt[0], -pt[2])):
+    if (pt, "null") in variants:
         # each pack's null difference in units of its two runs' blocking errors (the errors a single run reports)
-        nulls = variants[(I, "null")]
+        nulls = variants[(pt, "null")]
         zs = {lab: [(v[key] - r[key]) / math.hypot(v[ek], r[ek]) for _, v, r in nulls]
               for key, ek, lab, _ in KEYS if all(has_number(v, ek) and has_number(r, ek) for _, v, r in nulls)}
         worst = max(abs(z) for v in zs.values() for z in v)
-        p(f"- I = {I:g}: the null run (no physical change) differs from the default, pack by pack, by " +
+        p(f"- {label(pt)}: the null run (no physical change) differs from the default, pack by pack, by " +
           "; ".join(f"{lab} z = " + ", ".join(f"{z:+.1f}" for z in v) for lab, v in zs.items()) +
           " in units of the two runs' blocking errors: " +
           ("consistent with them" if worst < 2 else
            f"one run's blocking error understates the run-to-run scatter (|z| up to {worst:.1f}; "
-           f"{len(variants[(I, 'null')])} pair(s) of runs: an indication, not a measured factor)") +
+           f"{len(variants[(pt, 'null')])} pair(s) of runs: an indication, not a measured factor)") +
           "; the variants are judged against the null runs' scatter too")
-    h = [x for x in held if x[0] == I]
-    mv = [x for x in moved if x[0] == I]
-    if (h or mv) and (I, "null") not in variants:
-        p(f"- I = {I:g}: no null run here yet: the differences below are judged against the blocking errors (and the "
-          f"packs' scatter) only, which the null runs at other I show can be too small")
+    h = [x for x in held if x[0] == pt]
+    mv = [x for x in moved if x[0] == pt]
+    if (h or mv) and (pt, "null") not in variants:
+        p(f"- {label(pt)}: no null run here yet: the differences below are judged against the blocking errors (and the "
+          f"packs' scatter) only, which the null runs at other points show can be too small")
     if mv:
-        p(f"- I = {I:g}: MOVES beyond 2 errors: " + "; ".join(f"{lab} under {TAGS.get(t, t)} (z = {z:+.1f})" for _, t, lab, z, _ in mv)
+        p(f"- {label(pt)}: MOVES beyond 2 errors: " + "; ".join(f"{lab} under {TAGS.get(t, t)} (z = {z:+.1f})" for _, t, lab, z, _ in mv)
           + (f"; the other {len(h)} comparisons do not move" if h else "")
           + f" ({len(mv)} of {len(mv) + len(h)} beyond |z| = 2, where chance alone gives ~{0.0455 * (len(mv) + len(h)):.1f})")
     elif h:
         res = ", ".join(f"{lab} {100 * max(r for _, _, l2, _, r in h if l2 == lab):.2g} %" for lab in dict.fromkeys(x[2] for x in h))
-        p(f"- I = {I:g}: no result moves beyond 2 errors under {', '.join(dict.fromkeys(TAGS.get(x[1], x[1]) for x in h))}"
+        p(f"- {label(pt)}: no result moves beyond 2 errors under {', '.join(dict.fromkeys(TAGS.get(x[1], x[1]) for x in h))}"
           f" ({len(h)} comparisons, |z| ≤ {max(abs(x[3]) for x in h):.1f}); resolution (largest error of a difference,"
           f" relative): {res}")
-    same = [t for J, t in identical if J == I]
+    same = [t for J, t in identical if J == pt]
     if same:
-        p(f"- I = {I:g}: identical to the default to the last digit under " + ", ".join(TAGS.get(t, t) for t in same) +
-          " (the change never acts at this I: e.g. a rate cap the cell never reaches)")
-    u = [x for x in unjudged if x[0] == I]
+        p(f"- {label(pt)}: identical to the default to the last digit under " + ", ".join(TAGS.get(t, t) for t in same) +
+          " (the change never acts at this point: e.g. a rate cap the cell never reaches)")
+    u = [x for x in unjudged if x[0] == pt]
     if u:
-        p(f"- I = {I:g}: not judged (one pack, no error bar): " + ", ".join(f"{lab} under {TAGS.get(t, t)}" for _, t, lab in u))
+        p(f"- {label(pt)}: not judged (one pack, no error bar): " + ", ".join(f"{lab} under {TAGS.get(t, t)}" for _, t, lab in u))
 if missing:
     p("- default runs missing for: " + ", ".join(sorted(set(missing))))
 p("")
 p("Cost of each variant (wall s, one core; >= where resumed from a checkpoint that did not keep the earlier time): " + ", ".join(
-    f"s{s}/I{I:g}/{t}: {wall_text(v)} ({v['steps']:.2e} steps)"
-    for (I, t), prs in sorted(variants.items(), key=lambda k: (-k[0][0], k[0][1])) for s, v, _ in prs))
-publish("control_summary.py", "\n".join(out) + "\n", sys.argv, "docs/data/campaign_control and docs/data/campaign_fits",
+    f"N{pt[0]}/s{s}/I{pt[2]:g}/{t}: {wall_text(v)} ({v['steps']:.2e} steps)"
+    for (pt, t), prs in sorted(variants.items(), key=lambda k: (-k[0][0][0], -k[0][0][2], k[0][1])) for s, v, _ in prs))
+publish("control_summary.py", "\n".join(out) + "\n", sys.argv, "docs/data/campaign_control, docs/data/campaign_fits and docs/data/campaign_table3",
         "scripts/control_summary.py")
