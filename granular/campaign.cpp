@@ -179,6 +179,26 @@ std::string this_cpu() {
   return "";
 }
 
+CostTable choose_cost_table(const std::vector<std::string>& paths, const std::string& cpu, std::string& chosen) {
+  CostTable first;
+  chosen.clear();
+  std::string first_path;
+  for (const auto& p : paths) {
+    CostTable t = read_cost_table(p);
+    if (t.rows.empty()) continue;
+    if (!cpu.empty() && t.machine == cpu) {
+      chosen = p;
+      return t;
+    }
+    if (first.rows.empty()) {
+      first = std::move(t);
+      first_path = p;
+    }
+  }
+  chosen = first_path;
+  return first;
+}
+
 double CostTable::seconds(const CampaignRun& run, int threads, double dt) const {
   if (rows.empty()) return NAN;
   // nearest row: threads exact if present, then kappa, N and I on log scales

@@ -58,6 +58,10 @@ struct CostTable {
 CostTable read_cost_table(const std::string& path);  // empty when the file is missing
 // This machine's CPU as the cost table's header names one (/proc/cpuinfo's model name; "" elsewhere).
 std::string this_cpu();
+// Of several tables (one per machine that measured one), the first whose header names `cpu`, else
+// the first with rows (then the estimates are another machine's: the campaign says so); `chosen`
+// gets its path ("" when none has rows).
+CostTable choose_cost_table(const std::vector<std::string>& paths, const std::string& cpu, std::string& chosen);
 
 // The runs of MPI-style rank `rank` of `size` (runs grouped by pack, groups dealt round-robin, so a
 // pack is prepared by one rank only).

@@ -19,7 +19,8 @@ from generated_block import publish
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 bench = os.path.join(here, "docs", "data", "granular_bench.txt")
-cost = os.path.join(here, "docs", "data", "cost_table.csv")
+# the cost tables, one per machine: cost_table.csv, then the other machines' cost_table_*.csv
+costs = [os.path.join(here, "docs", "data", "cost_table.csv")] + sorted(glob.glob(os.path.join(here, "docs", "data", "cost_table_*.csv")))
 # One full run of scripts/bench_granular.sh starts at its "# granular bench, DATE, REV, K cores: CPU" line;
 # runs are pooled per machine (the CPU named there), never across machines, and per revision where a
 # machine was measured at more than one.
@@ -181,11 +182,11 @@ for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_underl
           f"[{rng(v['one'])}], two threads with a first hold of 40 probes {med(v['old']):.1f} [{rng(v['old'])}] "
           f"({med(v['old']) / med(v['one']):.2f}x), of 4 probes {med(v['new']):.1f} [{rng(v['new'])}] ({med(v['new']) / med(v['one']):.2f}x), "
           f"medians of {len(v['one'])} rounds.")
-if os.path.exists(cost):
+for cost in (c for c in costs if os.path.exists(c)):
     p("")
     first = open(cost).readline()
     where = f" on {first.split('cores:', 1)[1].split(',')[0].strip()}" if first.startswith("#") and "cores:" in first else ""
-    p(f"**Cost table** (`docs/data/cost_table.csv`, `scripts/cost_table.sh`, measured{where}): wall time per unit strain, hours, "
+    p(f"**Cost table** (`{os.path.relpath(cost, here)}`, `scripts/cost_table.sh`, measured{where}): wall time per unit strain, hours, "
       "at each material's default dt (kappa1 = 3.9e4, kappa2 = 8.4e3):")
     p("")
     data = [r for r in csv.DictReader(line for line in open(cost) if not line.startswith("#"))]
@@ -213,5 +214,5 @@ if os.path.exists(dts):
         k, dt, steps, mu, mue, phi, phie, w = line.split()
         p(f"| {k} | {float(dt):g} | {float(mu):.4f} +- {float(mue):.4f} | {float(phi):.5f} +- {float(phie):.5f} | {float(w):.1f} |")
 text = "\n".join(out)
-publish("bench_summary.py", text + "\n", sys.argv, "docs/data/granular_bench.txt and cost_table.csv",
+publish("bench_summary.py", text + "\n", sys.argv, "docs/data/granular_bench.txt and cost_table*.csv",
         "scripts/bench_summary.py", doc="docs/performance.md")

@@ -3,7 +3,8 @@
 # I of Table III (3.2e-5 ... 3.2e-2), N = 1372 and 4000, kappa1 = 3.9e4 and kappa2 = 8.4e3 (each at
 # its default dt, 1/40 of the contact period), 1 and 2 threads, the measured time per particle-step
 # of the sheared state at that I (list builds depend on I dt) and from it the wall time per unit
-# strain, 1 / (I dt) steps. Writes docs/data/cost_table.csv. About 3 minutes.
+# strain, 1 / (I dt) steps. Writes docs/data/cost_table.csv, or OUT (e.g. OUT=docs/data/cost_table_NAME.csv
+# for another machine: the campaign plans from the table whose header names its CPU). About 3 minutes.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 peers="$(cd "$here/../shared/peers/lammps" && pwd)"

@@ -240,7 +240,7 @@ add_test(NAME "physics: two kappa1 packs of 500 grains follow the paper's Phi_is
                  ${CMAKE_CURRENT_BINARY_DIR}/table3_small)
 set_tests_properties("physics: two kappa1 packs of 500 grains follow the paper's Phi_iso(N) law and, sheared at I = 3.2e-2, give Table III's mu* and Phi, within 3 combined errors"
                      PROPERTIES LABELS slow)
-add_test(NAME "granular campaign --dry-run: a run at half the default dt is estimated to cost twice as much, whether its option reads --dt X or --dt=X, and a cost table measured on another CPU is named in a note"
+add_test(NAME "granular campaign --dry-run: a run at half the default dt is estimated to cost twice as much, whether its option reads --dt X or --dt=X, a cost table measured on another CPU is named in a note, of several tables the one measured on this CPU prices the runs, and a named table that cannot be read is an error"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign_estimate.cmake)
 add_test(NAME "granular campaign: a plan option its run's subcommand does not take, or takes but the run would not use, is an error naming the run, before anything runs"

@@ -51,3 +51,47 @@ if(model)
     endif()
   endforeach()
 endif()
+
+# Several tables (--cost-table repeated, as the default finds docs/data/cost_table*.csv): the one
+# measured on this machine's CPU prices the runs, wherever it stands in the list; with none of this
+# CPU, the first, and the note. The foreign table's particle-step costs are all 1000 ns, so which
+# table priced the runs shows in the estimates. A named table that cannot be read is an error.
+if(model)
+  file(STRINGS ${SRC}/docs/data/cost_table.csv lines REGEX "^[^#]")
+  set(slow "")
+  foreach(line ${lines})
+    string(REGEX REPLACE "^([^,]*,[^,]*,[^,]*,[^,]*,[^,]*,)[^,]*" "\\11000" line "${line}")  # CMake regexes have no {5}
+    string(APPEND slow "${line}\n")
+  endforeach()
+  file(WRITE ${WORK}/cost_table_far.csv "# granular cost table, 2026-01-01, test, 2 cores: Far Away CPU, 3000 steps per point\n${slow}")
+  file(WRITE ${WORK}/cost_table_here.csv "# granular cost table, 2026-01-01, test, 2 cores: ${cpu}, 3000 steps per point\n${rows}\n")
+  file(WRITE ${WORK}/cost_table_other.csv "# granular cost table, 2026-01-01, test, 2 cores: Another CPU, 3000 steps per point\n${rows}\n")
+  foreach(case "here;far;0;1" "far;here;0;1" "far;other;1;0")
+    list(GET case 0 t1)
+    list(GET case 1 t2)
+    list(GET case 2 expect_note)
+    list(GET case 3 expect_same)
+    set(t2path ${WORK}/cost_table_${t2}.csv)
+    execute_process(COMMAND ${GRANULAR} campaign ${SRC}/tests/data/campaign_dt_estimate.toml --dry-run
+                            --cost-table ${WORK}/cost_table_${t1}.csv --cost-table ${t2path}
+                    WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc OUTPUT_VARIABLE out3 ERROR_VARIABLE err3)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "--dry-run with the tables ${t1}, ${t2} failed (${rc}): ${err3}")
+    endif()
+    if(expect_note AND NOT err3 MATCHES "note: the cost table was measured on Far Away CPU")
+      message(FATAL_ERROR "tables ${t1}, ${t2}: none of this CPU, but no note naming the first one's:\n${err3}")
+    elseif(NOT expect_note AND err3 MATCHES "note: the cost table")
+      message(FATAL_ERROR "tables ${t1}, ${t2}: one was measured on this CPU, yet a note:\n${err3}")
+    endif()
+    if(expect_same AND NOT out3 STREQUAL out)
+      message(FATAL_ERROR "tables ${t1}, ${t2}: the estimates are not this CPU's table's:\n${out}\nagainst\n${out3}")
+    elseif(NOT expect_same AND out3 STREQUAL out)
+      message(FATAL_ERROR "tables ${t1}, ${t2}: the estimates are not the first (foreign) table's:\n${out3}")
+    endif()
+  endforeach()
+endif()
+execute_process(COMMAND ${GRANULAR} campaign ${SRC}/tests/data/campaign_dt_estimate.toml --dry-run --cost-table ${WORK}/no_such_table.csv
+                WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc OUTPUT_VARIABLE out4 ERROR_VARIABLE err4)
+if(rc EQUAL 0 OR NOT err4 MATCHES "--cost-table: cannot read '.*no_such_table.csv'")
+  message(FATAL_ERROR "a missing --cost-table was not an error naming it (${rc}):\n${out4}${err4}")
+endif()

@@ -42,11 +42,25 @@ namespace {
 namespace fs = std::filesystem;
 
 struct CampaignArgs {
-  std::string plan, cost_table = "docs/data/cost_table.csv";
+  std::string plan;
+  std::vector<std::string> cost_tables;  // empty: docs/data/cost_table.csv and docs/data/cost_table_*.csv
   long jobs = 0;
   double stop_after = 0;
   bool dry_run = false, summary_only = false;
 };
+
+// docs/data/cost_table.csv, then the other machines' docs/data/cost_table_*.csv in name order
+std::vector<std::string> default_cost_tables() {
+  std::vector<std::string> out{"docs/data/cost_table.csv"}, more;
+  std::error_code ec;
+  for (fs::directory_iterator it("docs/data", ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind("cost_table_", 0) == 0 && it->path().extension() == ".csv") more.push_back(it->path().string());
+  }
+  std::sort(more.begin(), more.end());
+  out.insert(out.end(), more.begin(), more.end());
+  return out;
+}
 
 bool nonempty(const std::string& p) {
   std::error_code ec;
@@ -208,7 +222,10 @@ int run_campaign(const CampaignArgs& a) {
   Campaign c = read_campaign(a.plan);
   if (a.jobs < 0) throw std::invalid_argument("--jobs must be >= 0 (0: the plan's campaign.jobs)");
   if (a.jobs > 0) c.jobs = a.jobs;
-  const CostTable cost = read_cost_table(a.cost_table);
+  for (const auto& p : a.cost_tables)  // a table named on the command line must be there (a typo is not "no estimates")
+    if (std::ifstream probe(p); !probe) throw std::invalid_argument("--cost-table: cannot read '" + p + "'");
+  std::string cost_path;
+  const CostTable cost = choose_cost_table(a.cost_tables.empty() ? default_cost_tables() : a.cost_tables, this_cpu(), cost_path);
   const int rank = env_int("OMPI_COMM_WORLD_RANK", "PMI_RANK", 0), size = env_int("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 1);
   if (size < 1 || rank < 0 || rank >= size) throw std::invalid_argument("bad MPI rank " + std::to_string(rank) + " of " + std::to_string(size));
   fs::create_directories(c.out);
@@ -282,10 +299,11 @@ int run_campaign(const CampaignArgs& a) {
   }
   std::fprintf(stderr, "[campaign] %s: rank %d of %d, %zu run(s) in the plan, %zu task(s) to do here, %ld at a time, "
                "estimated %s%s of work (cost table %s)\n", a.plan.c_str(), rank, size, c.runs.size(), tasks.size(), c.jobs,
-               duration(total).c_str(), unknown ? " + unknown" : "", cost.rows.empty() ? "missing" : a.cost_table.c_str());
+               duration(total).c_str(), unknown ? " + unknown" : "", cost.rows.empty() ? "missing" : cost_path.c_str());
   if (const std::string cpu = this_cpu(); !cost.machine.empty() && !cpu.empty() && cpu != cost.machine)
     std::fprintf(stderr, "[campaign] note: the cost table was measured on %s, this machine is %s: the estimates may be "
-                 "off by the machines' ratio (docs/performance.md; scripts/cost_table.sh measures this one)\n",
+                 "off by the machines' ratio (docs/performance.md; OUT=docs/data/cost_table_NAME.csv scripts/cost_table.sh measures "
+                 "this one, and the campaign then plans from it)\n",
                  cost.machine.c_str(), cpu.c_str());
   if (a.dry_run) {
     for (const auto& t : tasks) {
@@ -441,8 +459,10 @@ Subcommand campaign_command() {
             auto a = std::make_shared<CampaignArgs>();
             app.add_option("plan", a->plan, "campaign plan (TOML; docs/campaign.md)")->required();
             app.add_option("--jobs", a->jobs, "runs at a time (0: the plan's campaign.jobs)")->capture_default_str();
-            app.add_option("--cost-table", a->cost_table, "measured costs for the estimates (scripts/cost_table.sh)")
-                ->capture_default_str();
+            app.add_option("--cost-table", a->cost_tables,
+                           "measured costs for the estimates (scripts/cost_table.sh), repeatable: the one measured on this "
+                           "machine's CPU is used, else the first (default: docs/data/cost_table.csv and "
+                           "docs/data/cost_table_*.csv)");
             app.add_option("--stop-after", a->stop_after,
                            "stop the running tasks after this many seconds (exit status 3; they resume next time)")
                 ->capture_default_str();
