@@ -13,6 +13,9 @@ For each series, over its steady part (from the campaign run's own strain_transi
     steady window and over windows of strain w (the windows' mean, relative to the whole).
 If mu decorrelates within a strain far below the run's length and short windows give the whole
 window's Delta mu / mu*, the run length is not what sets it (the paper ran up to strain ~4).
+Then, from the results (docs/data/campaign_table3) and Table III (docs/data/paper_values.json), the
+upper tail's shape k = (mu*,100 / mu* - 1) / (Delta mu / mu*) per row, ours per pack and the paper's:
+whether a row's fluctuation differs in width alone (same k) or in its excursions (descriptive).
 --update writes the block between the fluctuation_windows.py markers of docs/validation.md;
 --check (ctest label docs) fails when it is stale.
 """
@@ -136,5 +139,42 @@ if long_windows:
       f"windows of strain 0.4 and 0.8 give {min(long_windows):.3f} to {max(long_windows):.3f} of the whole steady window's "
       f"Delta mu / mu* ({len(long_windows)} ratios): past a strain of 0.4 the window changes the measured fluctuation by "
       f"{100 * dev:.1f} % at most, so a run's length (a steady strain of ~1.7 here, up to ~4 in the paper) does not set it.")
+# The upper tail's shape: k = (mu*,100 / mu* - 1) / (Delta mu / mu*), the top percentile's excess in
+# standard deviations (a Gaussian gives 2.665), ours per pack (campaign_table3) against the paper's
+# (Table III); descriptive, not a verdict: a run's top percentile spans few independent excursions.
+paper = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))["table_III"]["rows"]
+tails = []
+for row in sorted(paper, key=lambda r: (r["N"], -r["I"])):
+    ours = []
+    for f in sorted(os.listdir(t3)):
+        m = re.match(rf"D_N{row['N']}_k39000_s\d+_I([0-9.e-]+)\.json$", f)
+        if m and math.isclose(float(m.group(1)), row["I"], rel_tol=1e-6):
+            r = json.load(open(os.path.join(t3, f)))
+            if r.get("mu_top1") and r.get("mu_rel_fluct"):
+                ours.append((r["mu_top1"] / r["mu"] - 1) / r["mu_rel_fluct"])
+    if ours:
+        tails.append((row, (row["mu_top1"] / row["mu"] - 1) / row["dmu_rel"], ours))
+if tails:
+    p("")
+    p("The upper tail's shape, k = (mu*,100 / mu* - 1) / (Delta mu / mu*): how many standard deviations the top percentile "
+      "lies above the mean (a Gaussian gives 2.665); ours per pack (docs/data/campaign_table3), the paper's from its Table III "
+      "(descriptive, not judged: a run's top percentile spans few independent excursions):")
+    p("")
+    p("| N | I | k, paper | k, ours (packs) | paper - ours |")
+    p("|---|---|---|---|---|")
+    for row, kp, ours in tails:
+        note = " (the paper's run is shear-ordered)" if row["N"] == 500 and math.isclose(row["I"], 3.2e-4) else ""
+        p(f"| {row['N']} | {row['I']:g} | {kp:.2f}{note} | {', '.join(f'{k:.2f}' for k in ours)} | {kp - mean(ours):+.2f} |")
+    cmp = [(kp - mean(o), row) for row, kp, o in tails if not (row["N"] == 500 and math.isclose(row["I"], 3.2e-4))]
+    d, row = max(cmp, key=lambda c: abs(c[0]))
+    rest = max(abs(c[0]) for c in cmp if c[1] is not row)
+    spread = max(max(o) - min(o) for _, _, o in tails if len(o) > 1)
+    p("")
+    p(f"The largest difference is at N = {row['N']}, I = {row['I']:g} ({d:+.2f}; at the other {len(cmp) - 1} disordered rows "
+      f"at most {rest:.2f}; two packs of ours differ by up to {spread:.2f}): "
+      + (f"there the paper's top percentile stands further above its mean than ours does, by more than our packs differ — "
+         f"a hint, not a finding, that the paper's series held rarer, larger upward excursions than ours rather than a "
+         f"broader distribution of the same shape" if abs(d) > spread else
+         "within what two of our packs differ by: the tail's shape does not tell the two apart") + ".")
 publish("fluctuation_windows.py", "\n".join(lines) + "\n", sys.argv, "the time series of docs/data/campaign_table3 and docs/data/fluctuations",
         "scripts/fluctuation_windows.py")
