@@ -20,6 +20,10 @@ are trustworthy here. Verdict: |z| < 2 ->
 (*_rel_fluct_err) where both runs of every pack have one (results before session 10 lack them: then
 the packs' and the null runs' scatter only).
 sigma_22's own fluctuation is the controller's (it is set by c_W by design) and is shown, not judged.
+At a point that is a row of the paper's Table III (N = 500, kappa1, I = 3.2e-5: where our Delta mu/mu*
+is low), each run's Delta mu/mu* (packs averaged; error the larger of their combined blocking errors
+and their between-pack standard error) is also set against the paper's: could a control parameter be
+what separates them?
 """
 import glob
 import json
@@ -148,6 +152,37 @@ for pt in sorted({k[0] for k in variants}, key=lambda pt: (-pt[0], -pt[2])):
     u = [x for x in unjudged if x[0] == pt]
     if u:
         p(f"- {label(pt)}: not judged (one pack, no error bar): " + ", ".join(f"{lab} under {TAGS.get(t, t)}" for _, t, lab in u))
+# Where a point is one of Table III's rows (kappa1), each run's Delta mu/mu* against the paper's: does any
+# control parameter bring it there? (the variant's packs averaged; error the larger of their blocking
+# errors combined and their between-pack standard error)
+table3 = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))["table_III"]["rows"]
+
+
+def pack_mean(values, errors):
+    n = len(values)
+    m = sum(values) / n
+    within = math.sqrt(sum(e * e for e in errors)) / n if all(math.isfinite(e) for e in errors) else float("nan")
+    between = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
+    errs = [x for x in (within, between) if math.isfinite(x)]
+    return m, (max(errs) if errs else float("nan"))
+
+
+for pt in sorted({k[0] for k in variants}, key=lambda q: (-q[0], -q[2])):
+    row = next((r for r in table3 if r["N"] == pt[0] and pt[1] == 39000 and math.isclose(r["I"], pt[2], rel_tol=1e-6)), None)
+    if not row:
+        continue
+    defaults = {seed: r for (q, _), prs in variants.items() if q == pt for seed, _, r in prs}  # seed -> the default run
+    runs = [("the default runs", list(defaults.values()))]
+    runs += [(TAGS.get(t, t), [v for _, v, _ in variants[(pt, t)]]) for t in TAGS if (pt, t) in variants]
+    judged = []  # (what, mean, error, z)
+    for what, rs in runs:
+        m, e = pack_mean([r["mu_rel_fluct"] for r in rs], [r.get("mu_rel_fluct_err", float("nan")) for r in rs])
+        judged.append((what, m, e, len(rs), (m - row["dmu_rel"]) / e if e > 0 else float("nan")))
+    near = [w for w, _, _, _, z in judged if abs(z) < 2]
+    p(f"- {label(pt)} is a row of Table III: the paper's Delta mu/mu* {row['dmu_rel']:.4f} against " +
+      ", ".join(f"{w} {m:.3f} ± {e:.3f} ({n} pack{'s' if n > 1 else ''}; z = {z:+.1f})" for w, m, e, n, z in judged) +
+      (": none within 2 errors of the paper's" if not near else
+       ": within 2 errors of the paper's only under " + ", ".join(near)))
 if missing:
     p("- default runs missing for: " + ", ".join(sorted(set(missing))))
 p("")

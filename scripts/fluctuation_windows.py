@@ -2,8 +2,9 @@
 """Does the strain window set the measured fluctuations? (Table III's Delta mu / mu* at I = 3.2e-5)
 
 Usage: scripts/fluctuation_windows.py [--update | --check]
-Reads the time series of procedure-D runs at I = 3.2e-5 (kappa1): the N = 4000 campaign run
-(docs/data/campaign_table3/D_N4000_k39000_s1_I3.2e-05.series.csv) and the N = 500 reruns of
+Reads the time series of procedure-D runs at I = 3.2e-5 (kappa1): the N = 4000 campaign runs
+(docs/data/campaign_table3/D_N4000_k39000_s<seed>_I3.2e-05.series.csv), the N = 500 control study's
+variants (docs/data/campaign_control, strain 1: barostat mass, null) and the N = 500 reruns of
 docs/data/fluctuations (the campaign's N = 500 runs, retraced with --series:
 the script checks that the rerun's progress lines equal the committed run's log line for line).
 For each series, over its steady part (from the campaign run's own strain_transient):
@@ -89,11 +90,19 @@ long_windows, corr = [], []  # the window ratios at w >= 0.4, and each series' c
 cases = [  # (label, series, the committed campaign run: its transient, and its log for a rerun)
     ("N = 4000, seed 1 (the campaign run)", os.path.join(t3, "D_N4000_k39000_s1_I3.2e-05.series.csv"),
      os.path.join(t3, "D_N4000_k39000_s1_I3.2e-05"), False),
+    ("N = 4000, seed 2 (the campaign run)", os.path.join(t3, "D_N4000_k39000_s2_I3.2e-05.series.csv"),
+     os.path.join(t3, "D_N4000_k39000_s2_I3.2e-05"), False),
     ("N = 500, seed 1 (rerun with a series)", os.path.join(fl, "D_N500_k39000_s1_I3.2e-05.series.csv"),
      os.path.join(t3, "D_N500_k39000_s1_I3.2e-05"), True),
     ("N = 500, seed 2 (rerun with a series)", os.path.join(fl, "D_N500_k39000_s2_I3.2e-05.series.csv"),
      os.path.join(t3, "D_N500_k39000_s2_I3.2e-05"), True),
 ]
+ctrl = os.path.join(here, "docs", "data", "campaign_control")
+for f in sorted(os.listdir(ctrl)) if os.path.isdir(ctrl) else []:  # the N = 500 control study's variants (strain 1)
+    m = re.match(r"(D_N500_k39000_s(\d+)_I3\.2e-05_(.+))\.series\.csv$", f)
+    if m and os.path.exists(os.path.join(ctrl, m.group(1) + ".json")):
+        cases.append((f"N = 500, seed {m.group(2)}, control variant {m.group(3)} (docs/data/campaign_control)",
+                      os.path.join(ctrl, f), os.path.join(ctrl, m.group(1)), False))
 p("Time series at I = 3.2e-5 (kappa1): mu's correlation strain and Delta mu / mu* over strain windows "
   "(the windows' mean, relative to the whole steady window).")
 p("")
