@@ -76,17 +76,23 @@ def null_scatter(pt, key):
     return math.sqrt(sum(d * d for d in ds) / len(ds)) if ds else float("nan")
 
 
+def pack_mean(values, errors, scatter=float("nan")):
+    """the mean over packs of one value per pack, and its error: the larger of the packs' errors combined
+    (none when a pack lacks one), the between-pack standard error and a per-pack run-to-run scatter / sqrt(packs)"""
+    n = len(values)
+    m = sum(values) / n
+    within = math.sqrt(sum(e * e for e in errors)) / n if all(math.isfinite(e) for e in errors) else float("nan")
+    between = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
+    errs = [x for x in (within, between, scatter / math.sqrt(n)) if math.isfinite(x)]
+    return m, (max(errs) if errs else float("nan"))
+
+
 def difference(pairs, key, ek, scatter=float("nan")):
     """mean over packs of x(variant) - x(default), its error (see the header), the default's mean"""
-    ds = [v[key] - r[key] for _, v, r in pairs]
-    n = len(ds)
-    mean = sum(ds) / n
-    within = (math.sqrt(sum(v[ek] ** 2 + r[ek] ** 2 for _, v, r in pairs)) / n
-              if ek and all(has_number(v, ek) and has_number(r, ek) for _, v, r in pairs) else float("nan"))
-    between = math.sqrt(sum((d - mean) ** 2 for d in ds) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
-    errs = [x for x in (within, between, scatter / math.sqrt(n)) if math.isfinite(x)]
-    base = sum(r[key] for _, _, r in pairs) / n
-    return mean, (max(errs) if errs else float("nan")), base
+    both = ek and all(has_number(v, ek) and has_number(r, ek) for _, v, r in pairs)
+    mean, err = pack_mean([v[key] - r[key] for _, v, r in pairs],
+                          [math.sqrt(v[ek] ** 2 + r[ek] ** 2) if both else float("nan") for _, v, r in pairs], scatter)
+    return mean, err, sum(r[key] for _, _, r in pairs) / len(pairs)
 
 
 out = []
@@ -156,17 +162,6 @@ for pt in sorted({k[0] for k in variants}, key=lambda pt: (-pt[0], -pt[2])):
 # control parameter bring it there? (the variant's packs averaged; error the larger of their blocking
 # errors combined and their between-pack standard error)
 table3 = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))["table_III"]["rows"]
-
-
-def pack_mean(values, errors):
-    n = len(values)
-    m = sum(values) / n
-    within = math.sqrt(sum(e * e for e in errors)) / n if all(math.isfinite(e) for e in errors) else float("nan")
-    between = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1)) / math.sqrt(n) if n > 1 else float("nan")
-    errs = [x for x in (within, between) if math.isfinite(x)]
-    return m, (max(errs) if errs else float("nan"))
-
-
 for pt in sorted({k[0] for k in variants}, key=lambda q: (-q[0], -q[2])):
     row = next((r for r in table3 if r["N"] == pt[0] and pt[1] == 39000 and math.isclose(r["I"], pt[2], rel_tol=1e-6)), None)
     if not row:
