@@ -172,9 +172,9 @@ if tails:
     p("| N | I | k, paper | k, ours (packs) | paper - ours |")
     p("|---|---|---|---|---|")
     for row, kp, ours in tails:
-        note = " (the paper's run is shear-ordered)" if row["N"] == 500 and math.isclose(row["I"], 3.2e-4) else ""
+        note = " (the paper's run is shear-ordered)" if row.get("ordered") else ""
         p(f"| {row['N']} | {row['I']:g} | {kp:.2f}{note} | {', '.join(f'{k:.2f}' for k in ours)} | {kp - mean(ours):+.2f} |")
-    cmp = [(kp - mean(o), row) for row, kp, o in tails if not (row["N"] == 500 and math.isclose(row["I"], 3.2e-4))]
+    cmp = [(kp - mean(o), row) for row, kp, o in tails if not row.get("ordered")]
     d, row = max(cmp, key=lambda c: abs(c[0]))
     rest = max(abs(c[0]) for c in cmp if c[1] is not row)
     spread = max(max(o) - min(o) for _, _, o in tails if len(o) > 1)

@@ -44,13 +44,13 @@ def parse_tex(path):
         if I is None or len(cells) != 8:
             continue
         n = re.match(r"(\d+)", cells[1])
-        if n:
-            rows[(I, int(n.group(1)))] = tuple(float(c) for c in cells[2:])
+        if n:  # a footnote mark on N is footnote a, shear-induced ordering (App. C)
+            rows[(I, int(n.group(1)))] = tuple(float(c) for c in cells[2:]) + ("\\footnotemark" in cells[1],)
     return rows
 
 
 pv = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))
-paper = {(r["I"], r["N"]): tuple(r[k] for k in ("mu", "dmu_rel", "mu_top1", "phi", "dphi_rel", "phi_top1"))
+paper = {(r["I"], r["N"]): tuple(r[k] for k in ("mu", "dmu_rel", "mu_top1", "phi", "dphi_rel", "phi_top1")) + (r.get("ordered", False),)
          for r in pv["table_III"]["rows"]}
 if os.path.exists(tex) and parse_tex(tex) != paper:
     sys.exit("docs/data/paper_values.json table_III differs from the paper's Table III in " + tex)
@@ -68,7 +68,7 @@ for f in sorted(glob.glob(os.path.join(d, "D_*.json"))):
 fit = granular_fit(granular_path(sys.argv), [d]) if runs else {"shear": []}
 
 
-PAPER_ORDERED = {(3.2e-4, 500)}  # Table III's footnote a: shear-induced ordering (App. C)
+PAPER_ORDERED = {key for key, row in paper.items() if row[-1]}  # Table III's footnote a: shear-induced ordering (App. C)
 cols = [("mu*", "mu", "mu_err", 4), ("dmu/mu*", "mu_rel_fluct", "mu_rel_fluct_err", 4), ("mu*,100", "mu_top1", "mu_top1_err", 4),
         ("Phi", "phi", "phi_err", 5), ("dPhi/Phi", "phi_rel_fluct", "phi_rel_fluct_err", 5), ("Phi,100", "phi_top1", "phi_top1_err", 5)]
 out = [f"Table III (`docs/data/paper_values.json`, as in the paper's tex) against `{os.path.relpath(d, here)}` "
