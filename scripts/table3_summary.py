@@ -131,6 +131,45 @@ if verdicts:
                "read those columns' z as indicative.")
 else:
     out.append("Verdicts: no run of the campaign has finished yet.")
+# The paper gives Table III no error bars and may have run one pack per entry: then its entry is one draw
+# from the spread of packs, and the z above (the paper's value taken as exact) is the strictest reading.
+# Where we have >= 3 packs, a disagreeing entry is also placed in our packs' spread: the Student-t
+# prediction of one more pack, t = (paper - mean) / (s sqrt(1 + 1/n)) with n - 1 degrees of freedom
+# (s: the packs' sample standard deviation, each pack's run-length noise included; a paper run longer
+# than ours would scatter less, so this is the lenient reading). Descriptive: the verdicts stay the z's.
+def t_crit(nu, p=0.975):
+    """the p-quantile of Student's t with NU degrees of freedom (bisection on its CDF, Simpson's rule)"""
+    pdf = lambda x: math.gamma((nu + 1) / 2) / (math.sqrt(nu * math.pi) * math.gamma(nu / 2)) * (1 + x * x / nu) ** (-(nu + 1) / 2)
+    def cdf(t, m=2000):
+        h = t / m
+        return 0.5 + h / 3 * sum((1 if k in (0, m) else 4 if k % 2 else 2) * pdf(k * h) for k in range(m + 1))
+    lo, hi = 0.0, 100.0
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if cdf(mid) < p else (lo, mid)
+    return (lo + hi) / 2
+
+
+spread = []
+for I, N, lab, z, rel in verdicts:
+    rs = [r for r in runs if r["_I"] == I and r["_N"] == N and abs(r["kappa"] - 3.9e4) < 1]
+    q, k, dig = next((q, c[1], c[3]) for q, c in enumerate(cols) if c[0] == lab)
+    vals = [r[k] for r in rs if isinstance(r.get(k), (int, float))]
+    if abs(z) <= 2 or len(vals) < 3:
+        continue
+    n = len(vals)
+    mean = sum(vals) / n
+    sd = math.sqrt(sum((v - mean) ** 2 for v in vals) / (n - 1))
+    ref = paper[next(key for key in paper if abs(math.log(key[0] / I)) < 1e-6 and key[1] == N)][q]
+    t, tc = (ref - mean) / (sd * math.sqrt(1 + 1 / n)), t_crit(n - 1)
+    spread.append(f"I = {I:g} N = {N} {lab}: packs " + ", ".join(f"{v:.{dig}f}" for v in vals) +
+                  f" (s = {sd:.{dig}f}), paper {ref:.{dig}f}: t = {t:+.1f} against +-{tc:.2f} ({n - 1} dof, 95 %): " +
+                  ("inside the packs' spread" if abs(t) <= tc else "outside the packs' spread"))
+if spread:
+    out.append("")
+    out.append("The paper's entry as one more pack (Table III has no error bars; if an entry is one run, it is one draw "
+               "from the packs' spread; Student-t prediction from our packs, descriptive, the verdicts stay the z's): " +
+               "; ".join(spread) + ".")
 if not_compared:
     out.append("")
     out.append("Not compared (one state shear-ordered, the other not: different materials, paper App. C): " +
