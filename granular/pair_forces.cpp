@@ -3,31 +3,52 @@
 #include "simd_target.hpp"
 
 #include <algorithm>
+#if defined(FL_MULTI_TARGET)
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd(): a known false -Wmaybe-uninitialized
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+#endif
 #include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
 namespace fl::granular {
 
-PairKernel parse_pair_kernel(const std::string& s) {
+namespace {
+// "simd-rsqrt" exists only where its AVX-512 loop was compiled and the CPU runs it
+bool rsqrt_available() {
+#if defined(FL_MULTI_TARGET)
+  return simd_target() == SimdTarget::Avx512;
+#else
+  return false;
+#endif
+}
+PairKernel kernel_named(const std::string& s, const char* what) {
   if (s == "scalar") return PairKernel::Scalar;
   if (s == "simd") return PairKernel::Simd;
+  if (s == "simd-rsqrt") {
+    if (!rsqrt_available())
+      throw std::invalid_argument(std::string(what) + " simd-rsqrt needs the AVX-512 loops (this CPU or build has none)");
+    return PairKernel::SimdRsqrt;
+  }
   if (s == "auto") return simd_target() == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar;
-  throw std::invalid_argument("--kernel must be 'auto', 'scalar' or 'simd', got '" + s + "'");
+  throw std::invalid_argument(std::string(what) + " must be 'auto', 'scalar', 'simd' or 'simd-rsqrt', got '" + s + "'");
 }
+}  // namespace
+
+PairKernel parse_pair_kernel(const std::string& s) { return kernel_named(s, "--kernel"); }
 PairKernel default_pair_kernel() {
   static const PairKernel k = [] {
     const char* env = std::getenv("FRICTIONLESS_KERNEL");
-    const std::string want = env ? env : "auto";
-    if (want == "scalar") return PairKernel::Scalar;
-    if (want == "simd") return PairKernel::Simd;
-    if (want != "auto")
-      throw std::invalid_argument("FRICTIONLESS_KERNEL must be auto, scalar or simd, got '" + want + "'");
-    return simd_target() == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar;
+    return kernel_named(env ? env : "auto", "FRICTIONLESS_KERNEL");
   }();
   return k;
 }
-const char* to_string(PairKernel k) { return k == PairKernel::Simd ? "simd" : "scalar"; }
+const char* to_string(PairKernel k) {
+  return k == PairKernel::SimdRsqrt ? "simd-rsqrt" : k == PairKernel::Simd ? "simd" : "scalar";
+}
 
 namespace {
 
@@ -96,7 +117,71 @@ struct ChunkBuffers {
   double *fx, *fy, *fz, *rx, *ry, *rz;
 };
 
+#if defined(FL_MULTI_TARGET)
+// The force stage of one block with the three square roots and the division replaced by the AVX-512
+// reciprocal square root (vrsqrt14pd, 14 bits) and Newton steps r <- r (3/2 - x r^2 / 2) (two: ~2^-56):
+// 1/d = r(d^2), d = d^2 r with one residual correction d += r (d^2 - d d) / 2 (an FMA residual: d as
+// accurate as a rounded square root, so h = 1 - d loses no more than with sqrt), sqrt(h) = h r(h),
+// h^{1/4} = sqrt(h) r(sqrt(h)). On CPUs whose 512-bit divide/square-root unit is slow (docs/performance.md).
+// vrsqrt14pd is specified only to 2^-14: its bits, and so the run's, may differ between CPU makers.
+FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d rsqrt(__m512d x) {  // 1/sqrt(x), x > 0
+  const __m512d hx = _mm512_mul_pd(_mm512_set1_pd(0.5), x), three_halves = _mm512_set1_pd(1.5);
+  __m512d r = _mm512_rsqrt14_pd(x);
+  for (int it = 0; it < 2; ++it) r = _mm512_mul_pd(r, _mm512_fnmadd_pd(hx, _mm512_mul_pd(r, r), three_halves));
+  return r;
+}
+FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d image(__m512d v) {  // minimum image: |ds| < 1.5 (wrapped)
+  const __m512d one = _mm512_set1_pd(1.0);
+  v = _mm512_mask_sub_pd(v, _mm512_cmp_pd_mask(v, _mm512_set1_pd(0.5), _CMP_GT_OQ), v, one);
+  return _mm512_mask_add_pd(v, _mm512_cmp_pd_mask(v, _mm512_set1_pd(-0.5), _CMP_LT_OQ), v, one);
+}
 template <bool Damping, bool Clamp>
+FL_TARGET_AVX512 void force_block_rsqrt(const double* DX, const double* DY, const double* DZ, const double* WX,
+                                        const double* WY, const double* WZ, int m, const CellFrame& P, double ke,
+                                        double cv, double* fx, double* fy, double* fz, double* ox, double* oy,
+                                        double* oz, double& nc) {
+  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), quarter = _mm512_set1_pd(0.25);
+  const __m512d L1 = _mm512_set1_pd(P.L1), L2 = _mm512_set1_pd(P.L2), L3 = _mm512_set1_pd(P.L3);
+  const __m512d tilt = _mm512_set1_pd(P.tilt), e1 = _mm512_set1_pd(P.e1), e2 = _mm512_set1_pd(P.e2);
+  const __m512d e3 = _mm512_set1_pd(P.e3), gd = _mm512_set1_pd(P.gd), kev = _mm512_set1_pd(ke), cvv = _mm512_set1_pd(cv);
+  __m512d cnt = _mm512_setzero_pd();
+  for (int l = 0; l < m; l += 8) {
+    const __mmask8 live = m - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l)) - 1);
+    const __m512d dx = image(_mm512_maskz_load_pd(live, DX + l)), dy = image(_mm512_maskz_load_pd(live, DY + l));
+    const __m512d dz = image(_mm512_maskz_load_pd(live, DZ + l));
+    const __m512d rx = _mm512_fmadd_pd(L1, dx, _mm512_mul_pd(tilt, dy)), ry = _mm512_mul_pd(L2, dy), rz = _mm512_mul_pd(L3, dz);
+    const __m512d d2 = _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz)));
+    const __mmask8 in = _mm512_mask_cmp_pd_mask(live, d2, one, _CMP_LT_OQ);
+    const __m512d x = _mm512_mask_blend_pd(in, quarter, d2);  // a lane out of contact: a harmless distance
+    const __m512d inv = rsqrt(x);
+    __m512d d = _mm512_mul_pd(x, inv);
+    d = _mm512_fmadd_pd(_mm512_fnmadd_pd(d, d, x), _mm512_mul_pd(half, inv), d);
+    const __m512d h = _mm512_sub_pd(one, d), sh = _mm512_mul_pd(h, rsqrt(h));
+    const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
+    __m512d F = _mm512_mul_pd(_mm512_mul_pd(kev, h), sh);
+    if constexpr (Damping) {
+      const __m512d q = _mm512_mul_pd(sh, rsqrt(sh));  // h^{1/4}
+      const __m512d wx = _mm512_add_pd(_mm512_add_pd(_mm512_maskz_load_pd(live, WX + l), _mm512_mul_pd(e1, rx)), _mm512_mul_pd(gd, ry));
+      const __m512d wy = _mm512_add_pd(_mm512_maskz_load_pd(live, WY + l), _mm512_mul_pd(e2, ry));
+      const __m512d wz = _mm512_add_pd(_mm512_maskz_load_pd(live, WZ + l), _mm512_mul_pd(e3, rz));
+      const __m512d wn = _mm512_fmadd_pd(wx, nx, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wz, nz)));
+      F = _mm512_fnmadd_pd(_mm512_mul_pd(cvv, q), wn, F);
+    }
+    if constexpr (Clamp) F = _mm512_max_pd(F, _mm512_setzero_pd());
+    F = _mm512_maskz_mov_pd(in, F);
+    _mm512_mask_storeu_pd(fx + l, live, _mm512_mul_pd(F, nx));
+    _mm512_mask_storeu_pd(fy + l, live, _mm512_mul_pd(F, ny));
+    _mm512_mask_storeu_pd(fz + l, live, _mm512_mul_pd(F, nz));
+    _mm512_mask_storeu_pd(ox + l, live, rx);
+    _mm512_mask_storeu_pd(oy + l, live, ry);
+    _mm512_mask_storeu_pd(oz + l, live, rz);
+    cnt = _mm512_mask_add_pd(cnt, in, cnt, one);
+  }
+  nc += _mm512_reduce_add_pd(cnt);  // an integer count: exact in any lane order
+}
+#endif
+
+template <bool Damping, bool Clamp, bool Rsqrt = false>
 [[gnu::always_inline]] inline void simd_loop(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& ncont) {
   constexpr int B = 64;
   alignas(64) double DX[B], DY[B], DZ[B], WX[B], WY[B], WZ[B];
@@ -133,6 +218,13 @@ template <bool Damping, bool Clamp>
       DX[q] = rj[0] - ri[0]; DY[q] = rj[1] - ri[1]; DZ[q] = rj[2] - ri[2];
       WX[q] = rj[4] - ri[4]; WY[q] = rj[5] - ri[5]; WZ[q] = rj[6] - ri[6];
     }
+#if defined(FL_MULTI_TARGET)
+    if constexpr (Rsqrt) {
+      force_block_rsqrt<Damping, Clamp>(DX, DY, DZ, WX, WY, WZ, m, P, ke, cv, fbx + kb, fby + kb, fbz + kb,
+                                        brx + kb, bry + kb, brz + kb, nc);
+      continue;
+    }
+#endif
 #pragma omp simd reduction(+ : nc)
     for (int l = 0; l < m; ++l) {
       double dx = DX[l], dy = DY[l], dz = DZ[l];
@@ -162,9 +254,9 @@ template <bool Damping, bool Clamp>
 }
 
 
-template <bool Damping>
+template <bool Damping, bool Rsqrt = false>
 [[gnu::always_inline]] inline void simd_pass(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
-  if (L.clamp) simd_loop<Damping, true>(L, ia, ib, cb, n); else simd_loop<Damping, false>(L, ia, ib, cb, n);
+  if (L.clamp) simd_loop<Damping, true, Rsqrt>(L, ia, ib, cb, n); else simd_loop<Damping, false, Rsqrt>(L, ia, ib, cb, n);
 }
 void simd_pass_baseline(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
   if (L.damping) simd_pass<true>(L, ia, ib, cb, n); else simd_pass<false>(L, ia, ib, cb, n);
@@ -176,6 +268,9 @@ FL_TARGET_AVX2 void simd_pass_avx2(const PairLoop& L, int ia, int ib, const Chun
 FL_TARGET_AVX512 void simd_pass_avx512(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
   if (L.damping) simd_pass<true>(L, ia, ib, cb, n); else simd_pass<false>(L, ia, ib, cb, n);
 }
+FL_TARGET_AVX512 void simd_pass_avx512_rsqrt(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
+  if (L.damping) simd_pass<true, true>(L, ia, ib, cb, n); else simd_pass<false, true>(L, ia, ib, cb, n);
+}
 #endif
 
 // Grains in chunks of at most kChunkEntries list entries (a grain's row never split): the force
@@ -184,14 +279,18 @@ FL_TARGET_AVX512 void simd_pass_avx512(const PairLoop& L, int ia, int ib, const 
 constexpr std::size_t kChunkEntries = 512;
 
 template <bool Full>
-void simd_kernel(const PairLoop& L, double* S, SimdTarget target) {
+void simd_kernel(const PairLoop& L, double* S, SimdTarget target, bool rsqrt) {
   using PassFn = void (*)(const PairLoop&, int, int, const ChunkBuffers&, double&);
   PassFn pass = simd_pass_baseline;
 #if defined(FL_MULTI_TARGET)
-  if (target == SimdTarget::Avx512) pass = simd_pass_avx512;
+  if (rsqrt) {
+    if (target != SimdTarget::Avx512) throw std::invalid_argument("the simd-rsqrt force loop needs AVX-512");
+    pass = simd_pass_avx512_rsqrt;
+  } else if (target == SimdTarget::Avx512) pass = simd_pass_avx512;
   else if (target == SimdTarget::Avx2) pass = simd_pass_avx2;
 #else
   (void)target;
+  if (rsqrt) throw std::invalid_argument("the simd-rsqrt force loop is not in this build (GCC on x86-64 only)");
 #endif
   const std::size_t* __restrict start = L.start;
   thread_local std::vector<double> buf;  // 6 blocks of stride entries; grows to the longest chunk
@@ -256,8 +355,9 @@ void scalar_kernel(const PairLoop& L, double* S) {
 }  // namespace
 
 void pair_forces(PairKernel kernel, const PairLoop& L, double* S, SimdTarget target) {
-  if (kernel == PairKernel::Simd) {
-    if (L.sigma22_only) simd_kernel<false>(L, S, target); else simd_kernel<true>(L, S, target);
+  if (kernel != PairKernel::Scalar) {
+    const bool rsqrt = kernel == PairKernel::SimdRsqrt;
+    if (L.sigma22_only) simd_kernel<false>(L, S, target, rsqrt); else simd_kernel<true>(L, S, target, rsqrt);
   } else {
     if (L.sigma22_only) scalar_kernel<false>(L, S); else scalar_kernel<true>(L, S);
   }

@@ -21,9 +21,11 @@ namespace fl::granular {
 
 struct ForeignForce { int j; double fx, fy, fz; };  // a force on another thread's grain
 
-enum class PairKernel { Scalar, Simd };
+enum class PairKernel { Scalar, Simd, SimdRsqrt };
 // "scalar" | "simd" | "auto": Simd where it is the faster (AVX-512: measured 2.3x the scalar loop),
 // else Scalar (AVX2 ties with it, the SSE2 baseline is 2x slower; docs/performance.md).
+// "simd-rsqrt": Simd with the square roots and the division by vrsqrt14pd and Newton steps (AVX-512
+// only; for CPUs whose 512-bit square roots are slow, docs/performance.md).
 PairKernel parse_pair_kernel(const std::string& s);
 // The engine's default: FRICTIONLESS_KERNEL (auto | scalar | simd; unset: auto).
 PairKernel default_pair_kernel();

@@ -172,6 +172,21 @@ for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_probe_
         p(f"**Timing probe: square roots and division removed from the pair loop** (`{os.path.relpath(path, here)}`; "
           "A the kernel, B without the dashpot's square root, C also without the division, D also without sqrt(h); medians): "
           + "; ".join(parts) + ".")
+# the simd-rsqrt loop against simd and LAMMPS, interleaved rounds: docs/data/granular_rsqrt*.txt (scripts/bench_rsqrt.sh)
+for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_rsqrt*.txt"))):
+    head = [line[2:].strip() for line in open(path) if line.startswith("# ")]
+    v = read_variants(path).get("", {})
+    if {"simd", "rsqrt", "lammps"} <= set(v) and len(v["simd"]) == len(v["rsqrt"]) == len(v["lammps"]):
+        n = len(v["lammps"])
+        ratio = {k: [l / x for l, x in zip(v["lammps"], v[k])] for k in ("simd", "rsqrt")}
+        gain = [100 * (a - b) / a for a, b in zip(v["simd"], v["rsqrt"])]
+        p("")
+        p(f"**The simd-rsqrt loop** (`{os.path.relpath(path, here)}`, `scripts/bench_rsqrt.sh`; {head[0]}; medians of {n} "
+          f"interleaved rounds, [range]): simd {med(v['simd']):.1f} [{rng(v['simd'])}], simd-rsqrt {med(v['rsqrt']):.1f} "
+          f"[{rng(v['rsqrt'])}], LAMMPS {med(v['lammps']):.1f} [{rng(v['lammps'])}] ns per particle-step; simd-rsqrt saves "
+          f"{med(gain):.0f} % of the step (median of the rounds' gains, [{min(gain):.0f}, {max(gain):.0f}] %); LAMMPS / ours per round: "
+          f"simd {med(ratio['simd']):.2f}x ({sum(r >= 5 for r in ratio['simd'])} of {n} rounds at 5x or more), "
+          f"simd-rsqrt {med(ratio['rsqrt']):.2f}x ({sum(r >= 5 for r in ratio['rsqrt'])} of {n}).")
 # the schedule's first hold (team_schedule.hpp), before and after, under load: docs/data/granular_underload_*.txt
 for path in sorted(glob.glob(os.path.join(here, "docs", "data", "granular_underload_*.txt"))):
     head = [line[2:].strip() for line in open(path) if line.startswith("# ")]

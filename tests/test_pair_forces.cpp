@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <utility>
 #include <random>
 #include <vector>
 
@@ -26,6 +27,16 @@ std::vector<SimdTarget> targets_here() {
   if (__builtin_cpu_supports("x86-64-v4")) t.push_back(SimdTarget::Avx512);
 #endif
   return t;
+}
+
+// the vectorised loops this CPU runs: simd on every target, simd-rsqrt on AVX-512
+std::vector<std::pair<PairKernel, SimdTarget>> vector_loops_here() {
+  std::vector<std::pair<PairKernel, SimdTarget>> v;
+  for (SimdTarget t : targets_here()) {
+    v.push_back({PairKernel::Simd, t});
+    if (t == SimdTarget::Avx512) v.push_back({PairKernel::SimdRsqrt, t});
+  }
+  return v;
 }
 
 struct Evaluation {
@@ -117,9 +128,8 @@ std::vector<double> rounding_scale(const PairScene& sc, bool damping) {
   return w;
 }
 
-TEST_CASE("the vectorised force loop gives the scalar reference's forces to the rounding of the overlaps, and its stress to 1e-12, on every instruction set here") {
+TEST_CASE("the vectorised force loops give the scalar reference's forces to the rounding of the overlaps, and its stress to 1e-12, on every instruction set here") {
   const PairScene scene;
-  const auto targets = targets_here();
   for (bool damping : {true, false})
     for (bool clamp : {true, false}) {
       const Evaluation ref = scene.run(PairKernel::Scalar, SimdTarget::Baseline, damping, clamp);
@@ -129,8 +139,8 @@ TEST_CASE("the vectorised force loop gives the scalar reference's forces to the 
       REQUIRE(ref.S[6] > 2.0 * scene.s.size());  // a contact network: > 2 contacts per grain (z > 4)
       REQUIRE(std::abs(scene.cell.tilt) > 0.05 * scene.cell.L1);
       const double sscale = std::max({std::abs(ref.S[0]), std::abs(ref.S[1]), std::abs(ref.S[2])});
-      for (SimdTarget t : targets) {
-        const Evaluation v = scene.run(PairKernel::Simd, t, damping, clamp);
+      for (auto [k, t] : vector_loops_here()) {
+        const Evaluation v = scene.run(k, t, damping, clamp);
         double worst = 0, worst_ratio = 0;
         for (std::size_t i = 0; i < ref.f.size(); ++i) {
           const double dfi = std::max({std::abs(v.f[i].x - ref.f[i].x), std::abs(v.f[i].y - ref.f[i].y),
@@ -138,7 +148,7 @@ TEST_CASE("the vectorised force loop gives the scalar reference's forces to the 
           worst = std::max(worst, dfi);
           worst_ratio = std::max(worst_ratio, w[i] > 0 ? dfi / w[i] : (dfi > 0 ? 1e300 : 0.0));
         }
-        INFO(to_string(t) << ", damping " << damping << ", clamp " << clamp << ": largest force difference " << worst
+        INFO(to_string(k) << " on " << to_string(t) << ", damping " << damping << ", clamp " << clamp << ": largest force difference " << worst
                           << " (" << worst / fscale << " of the largest force component " << fscale
                           << "; largest ratio to the rounding bound " << worst_ratio << ")");
         CHECK(worst_ratio <= 1.0);
@@ -148,11 +158,11 @@ TEST_CASE("the vectorised force loop gives the scalar reference's forces to the 
     }
 }
 
-TEST_CASE("the vectorised force loop over two grain ranges sends the forces on the other range to the foreign list") {
+TEST_CASE("the vectorised force loops over two grain ranges send the forces on the other range to the foreign list") {
   const PairScene scene;
   const int n = static_cast<int>(scene.s.size()), half = n / 2;
   const Evaluation ref = scene.run(PairKernel::Scalar, SimdTarget::Baseline, true, true);
-  for (SimdTarget t : targets_here()) {
+  for (auto [k, t] : vector_loops_here()) {
     // grains [0, half) with jsplit = half: forces on j >= half go to the foreign list
     std::vector<Vec3> f(n, {0, 0, 0});
     std::vector<ForeignForce> foreign;
@@ -162,19 +172,19 @@ TEST_CASE("the vectorised force loop over two grain ranges sends the forces on t
     PairLoop A{scene.s.data(), scene.u.data(), f.data(), scene.nl.start().data(), scene.nl.neighbors().data(),
                scene.nl.owners().data(), r, 0, half, half, &foreign,
                scene.frame, scene.k, true, true};
-    pair_forces(PairKernel::Simd, A, S, t);
+    pair_forces(k, A, S, t);
     for (const Vec3& fj : std::vector<Vec3>(f.begin() + half, f.end())) CHECK((fj.x == 0 && fj.y == 0 && fj.z == 0));
     REQUIRE(!foreign.empty());
     PairLoop B = A;
     B.i0 = half; B.i1 = n; B.jsplit = n; B.foreign = nullptr;
-    pair_forces(PairKernel::Simd, B, S, t);
+    pair_forces(k, B, S, t);
     for (const ForeignForce& ff : foreign) { f[ff.j].x += ff.fx; f[ff.j].y += ff.fy; f[ff.j].z += ff.fz; }
     double worst = 0, scale = 0;
     for (int i = 0; i < n; ++i) {
       worst = std::max({worst, std::abs(f[i].x - ref.f[i].x), std::abs(f[i].y - ref.f[i].y), std::abs(f[i].z - ref.f[i].z)});
       scale = std::max({scale, std::abs(ref.f[i].x), std::abs(ref.f[i].y), std::abs(ref.f[i].z)});
     }
-    INFO(to_string(t) << ": largest force difference " << worst << " (largest force " << scale << ")");
+    INFO(to_string(k) << " on " << to_string(t) << ": largest force difference " << worst << " (largest force " << scale << ")");
     CHECK(worst <= 1e-10 * scale);  // the split changes no rounding but the other loop's (test above)
     CHECK(S[6] == ref.S[6]);
   }
@@ -198,8 +208,15 @@ TEST_CASE("a sheared run with the vectorised kernel follows the scalar one (same
 }
 
 TEST_CASE("FRICTIONLESS_SIMD names the instruction set; parse_pair_kernel refuses an unknown kernel") {
-  CHECK_THROWS_WITH(parse_pair_kernel("fast"), Catch::Contains("'auto', 'scalar' or 'simd'"));
+  CHECK_THROWS_WITH(parse_pair_kernel("fast"), Catch::Contains("'auto', 'scalar', 'simd' or 'simd-rsqrt'"));
   CHECK(parse_pair_kernel("scalar") == PairKernel::Scalar);
+  // simd-rsqrt where the AVX-512 loops run, a clear refusal elsewhere (never a silent fallback)
+  bool avx512_loops = false;
+#if defined(FL_MULTI_TARGET)
+  avx512_loops = simd_target() == SimdTarget::Avx512;
+#endif
+  if (avx512_loops) CHECK(parse_pair_kernel("simd-rsqrt") == PairKernel::SimdRsqrt);
+  else CHECK_THROWS_WITH(parse_pair_kernel("simd-rsqrt"), Catch::Contains("needs the AVX-512 loops"));
   if (!std::getenv("FRICTIONLESS_KERNEL")) CHECK(parse_pair_kernel("auto") == default_pair_kernel());
   const std::string t = to_string(simd_target());
   CHECK((t == "baseline" || t == "avx2" || t == "avx512"));
@@ -210,7 +227,11 @@ TEST_CASE("the Verlet skin changes no bit of a sheared trajectory (out-of-contac
   CellControl ctl;
   ctl.shear_rate = 0.05;
   ctl.stress_axis[1] = true;
-  for (PairKernel k : {PairKernel::Scalar, PairKernel::Simd}) {
+  std::vector<PairKernel> kernels{PairKernel::Scalar, PairKernel::Simd};
+#if defined(FL_MULTI_TARGET)
+  if (simd_target() == SimdTarget::Avx512) kernels.push_back(PairKernel::SimdRsqrt);
+#endif
+  for (PairKernel k : kernels) {
     EngineOptions a, b;
     a.kernel = b.kernel = k;
     a.skin = 0.1;

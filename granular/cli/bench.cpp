@@ -8,6 +8,7 @@
 #include <sys/resource.h>
 
 #include "common/io.hpp"
+#include "common/provenance.hpp"
 #include "common/statistics.hpp"
 #include "granular/simd_target.hpp"
 #include "subcommand.hpp"
@@ -43,6 +44,8 @@ int run_bench(const BenchArgs& a) {
   eo.threads = static_cast<int>(a.threads);
   eo.skin = a.skin;
   eo.kernel = parse_pair_kernel(a.kernel);
+  // the provenance names the loop this run used (main set the environment's default)
+  set_provenance_field("engine", {{"kernel", to_string(eo.kernel)}, {"simd_target", to_string(simd_target())}});
   c.control = ctl;
   Engine e(Model{c.contact, eo}, c);
   e.set_control(ctl);  // shear at --I whatever the file's own control (a held shear takes its rate now)
@@ -91,7 +94,7 @@ Subcommand bench_command() {
             app.add_option("--steps", a->steps, "steps to time")->capture_default_str();
             app.add_option("--threads", a->threads, "threads (a team per run; pays only for N >~ 100000: docs/performance.md)")->capture_default_str();
             app.add_option("--skin", a->skin, "Verlet skin")->capture_default_str();
-            app.add_option("--kernel", a->kernel, "force loop: auto (simd on AVX-512, else scalar), simd (vectorised) or scalar (the reference)")
+            app.add_option("--kernel", a->kernel, "force loop: auto (simd on AVX-512, else scalar), simd (vectorised), simd-rsqrt (simd with reciprocal square roots by vrsqrt14pd + Newton steps; AVX-512) or scalar (the reference)")
                 ->capture_default_str();
             app.add_option("--replicate", a->replicate, "replicate the configuration R x R x R times")->capture_default_str();
             add_material_flags(app, a->material, "tangent");  // the peer deck's default variant A
