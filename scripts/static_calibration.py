@@ -131,14 +131,14 @@ def mean_error(row):
 
 def fit_at_fail_strain(g, d, gf):
     """`granular fit` of the runs in DIR at fail strain gf (N >= 500 for Eq. 13): the default runs where they
-    reach (gf <= their 0.5) and the fail2 runs for the sizes the default runs lack (exact replays at gf <= 2),
-    one protocol; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9). Each size's
+    reach (gf <= their 0.5) and the fail2 runs on packs the default runs did not use (exact replays at gf <= 2;
+    a pack is its N, kappa, seed and phi_iso: a seed prepared again by a later engine is another pack), one protocol; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9). Each size's
     mu_stat_sem is the error Eq. 13 weighs it with (mean_error)."""
     default = glob.glob(os.path.join(d, "S_N*.json"))
     fail2 = glob.glob(os.path.join(d, "S_fail2N*.json"))
-    size_of = lambda f: int(re.search(r"N(\d+)_k", os.path.basename(f)).group(1))
-    dN = {size_of(f) for f in default}
-    files = (default if gf <= 0.5 else []) + [f for f in fail2 if gf > 0.5 or size_of(f) not in dN]
+    pack = lambda f: (lambda j: (j["N"], j["kappa"], j["seed"], j["phi_iso"]))(json.load(open(f)))  # as `granular fit`
+    used = {pack(f) for f in default}
+    files = (default if gf <= 0.5 else []) + [f for f in fail2 if gf > 0.5 or pack(f) not in used]
     if not files:
         return None
     r = subprocess.run([g, "fit"] + sorted(files) + ["--fail-strain", repr(gf), "--N-min", "500", "--json"],
@@ -155,9 +155,9 @@ def fit_at_fail_strain(g, d, gf):
 
 def size_law(d, by_variant, paper, g, here):
     """Eq. 13 and Fig. 9 at each fail strain: the default runs where they reach (g <= their 0.5), the fail2
-    runs for the sizes the default runs lack (exact replays at g <= 2), through `granular fit`."""
+    runs on packs the default runs did not use (exact replays at g <= 2), through `granular fit`."""
     out = ["", "## Eq. 13 and Fig. 9: mu_stat(N) at each fail strain (`granular fit --fail-strain g --N-min 500`; default",
-           "## runs, and the fail2 runs for the sizes the default runs lack; replays are exact, so both are one protocol)"]
+           "## runs, and the fail2 runs on packs the default runs did not use; replays are exact, so both are one protocol)"]
     eq = paper["eq_13"]
     mu0 = paper["mu_star_0"]
     top = d_top1(here)

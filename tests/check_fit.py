@@ -7,9 +7,11 @@ independent computation from the same committed JSON files:
   chi2 of its multi-pack points' packs about their weighted means over their n - 1 dof, pooled; runs
   that differ in the cell mass or the cell law are never pooled; runs whose sigma_22 control failed are
   left out;
-- procedure S (docs/data/static_creep, the default protocol): mu_stat at a smaller fail strain is
-  the run's own replay (mu_stat_by_fail_strain), the per-N mean pools both kappa, and Eq. 13 is the
-  weighted straight line in N^-1/2 (closed form here) through the sizes N >= 500.
+- procedure S (docs/data/static_creep, the default protocol, and the fail2 runs on other packs): mu_stat
+  at a smaller fail strain is the run's own replay (mu_stat_by_fail_strain), a pack is its N, kappa,
+  seed and phi_iso (the same seed prepared by another engine is another pack), the per-N mean pools
+  both kappa, and Eq. 13 is the weighted straight line in N^-1/2 (closed form here) through the sizes
+  N >= 500.
 
     check_fit.py GRANULAR
 """
@@ -87,6 +89,15 @@ def check_shear(g):
 
 def check_static(g):
     files = sorted(f for f in glob.glob(os.path.join(DATA, "static_creep", "S_N*_k*_s*.json")))
+    # a pack is (N, kappa, seed, phi_iso): the fail2 runs on packs a later engine prepared from the
+    # default runs' seeds are other packs (their replays at g_f = 0.2 the same protocol), while the
+    # same pack twice is refused (tests/bad_inputs.txt)
+    pack = lambda f: (lambda j: (j["N"], j["kappa"], j["seed"], j["phi_iso"]))(json.load(open(f)))
+    used = {pack(f) for f in files}
+    other = [f for f in sorted(glob.glob(os.path.join(DATA, "static_creep", "S_fail2N*_k*_s*.json"))) if pack(f) not in used]
+    if not any(pack(f)[:3] == pack(d)[:3] for f in other for d in files):
+        sys.exit("no fail2 run on another pack of a default run's seed: the pack identity is not exercised")
+    files += other
     g_f = 0.2
     out = fit(g, files + ["--fail-strain", str(g_f)])
     if len(out["static"]) != 1:

@@ -274,8 +274,11 @@ json static_groups(const std::vector<Input>& in, const FitArgs& a) {
     std::set<std::string> packs;
     int ordered = 0;
     for (const auto* r : runs) {
-      char id[80];
-      std::snprintf(id, sizeof id, "N=%ld kappa=%.6g seed=%ld", r->j.value("N", 0L), num(r->j, "kappa"), r->j.value("seed", -1L));
+      // a pack is its seed and its isotropic state: the same seed prepared by another engine version
+      // is another pack (its rounding differs), the same pack twice has the same phi_iso to the bit
+      char id[120];
+      std::snprintf(id, sizeof id, "N=%ld kappa=%.6g seed=%ld phi_iso=%.17g", r->j.value("N", 0L), num(r->j, "kappa"),
+                    r->j.value("seed", -1L), num(r->j, "phi_iso"));
       if (!packs.insert(id).second)
         throw std::runtime_error(r->path + ": the pack " + id + " appears twice in one procedure-S group (" + key + ")");
       StaticSample s;
