@@ -30,7 +30,8 @@ PairKernel kernel_named(const std::string& s, const char* what) {
   if (s == "simd") return PairKernel::Simd;
   if (s == "simd-rsqrt") {
     if (!rsqrt_available())
-      throw std::invalid_argument(std::string(what) + " simd-rsqrt needs the AVX-512 loops (this CPU or build has none)");
+      throw std::invalid_argument(std::string(what) + " simd-rsqrt needs the AVX-512 loops; this run's are " +
+                                  to_string(simd_target()) + " (the CPU, the build or FRICTIONLESS_SIMD)");
     return PairKernel::SimdRsqrt;
   }
   if (s == "auto") return simd_target() == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar;
