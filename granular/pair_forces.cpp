@@ -11,6 +11,7 @@
 #pragma GCC diagnostic pop
 #endif
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -157,18 +158,21 @@ FL_TARGET_AVX512 void force_block_rsqrt(const double* DX, const double* DY, cons
     const __m512d inv = rsqrt(x);
     __m512d d = _mm512_mul_pd(x, inv);
     d = _mm512_fmadd_pd(_mm512_fnmadd_pd(d, d, x), _mm512_mul_pd(half, inv), d);
-    const __m512d h = _mm512_sub_pd(one, d), sh = _mm512_mul_pd(h, rsqrt(h));
+    // d is an estimate, not a correctly rounded sqrt: should it round to 1 or above where d^2 < 1, h is
+    // held at >= 0 and the estimates' arguments above 0 (rsqrt(0) = inf, and 0 * inf = NaN)
+    const __m512d tiny = _mm512_set1_pd(std::numeric_limits<double>::min()), zero = _mm512_setzero_pd();
+    const __m512d h = _mm512_max_pd(_mm512_sub_pd(one, d), zero), sh = _mm512_mul_pd(h, rsqrt(_mm512_max_pd(h, tiny)));
     const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
     __m512d F = _mm512_mul_pd(_mm512_mul_pd(kev, h), sh);
     if constexpr (Damping) {
-      const __m512d q = _mm512_mul_pd(sh, rsqrt(sh));  // h^{1/4}
+      const __m512d q = _mm512_mul_pd(sh, rsqrt(_mm512_max_pd(sh, tiny)));  // h^{1/4}
       const __m512d wx = _mm512_add_pd(_mm512_add_pd(_mm512_maskz_load_pd(live, WX + l), _mm512_mul_pd(e1, rx)), _mm512_mul_pd(gd, ry));
       const __m512d wy = _mm512_add_pd(_mm512_maskz_load_pd(live, WY + l), _mm512_mul_pd(e2, ry));
       const __m512d wz = _mm512_add_pd(_mm512_maskz_load_pd(live, WZ + l), _mm512_mul_pd(e3, rz));
       const __m512d wn = _mm512_fmadd_pd(wx, nx, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wz, nz)));
       F = _mm512_fnmadd_pd(_mm512_mul_pd(cvv, q), wn, F);
     }
-    if constexpr (Clamp) F = _mm512_max_pd(F, _mm512_setzero_pd());
+    if constexpr (Clamp) F = _mm512_max_pd(F, zero);
     F = _mm512_maskz_mov_pd(in, F);
     _mm512_mask_storeu_pd(fx + l, live, _mm512_mul_pd(F, nx));
     _mm512_mask_storeu_pd(fy + l, live, _mm512_mul_pd(F, ny));

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <utility>
@@ -156,6 +157,45 @@ TEST_CASE("the vectorised force loops give the scalar reference's forces to the 
         CHECK(v.S[6] == ref.S[6]);
       }
     }
+}
+
+TEST_CASE("every force loop gives a finite force to a pair whose distance rounds to the contact distance (h = 0 to a few ulps)") {
+  // two grains approaching along x at r_x = 1 - k 2^-53 (k = 0 .. 63: scaled 0.5 - k 2^-54 times L1 = 2,
+  // exact), with r_y = 0 or 2^-27 (then d^2 = 1 - 2^-53 is reached too, whose square root a correctly
+  // rounded sqrt gives below 1 and an estimate may round to 1): the overlap is 0 or a few ulps, where
+  // 1/sqrt(h) is huge or infinite - an estimate of it must not turn into NaN
+  const ContactCoeffs k = fl::granular::testing::fixture_pack(64, 4).contact.coeffs();
+  const CellFrame frame{2.0, 2.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  const std::size_t start[3] = {0, 1, 1};
+  const int nb[1] = {1}, pi[1] = {0};
+  std::vector<std::pair<PairKernel, SimdTarget>> loops = vector_loops_here();
+  loops.push_back({PairKernel::Scalar, SimdTarget::Baseline});
+  int touching = 0;
+  for (double yoff : {0.0, std::ldexp(1.0, -28)}) {
+    std::vector<Vec3> s{{0.0, 0.2, 0.3}, {0.5, 0.2 + yoff, 0.3}}, u{{0.01, 0, 0}, {-0.01, 0, 0}};
+    for (int step = 0; step < 64; ++step, s[1].x = std::nextafter(s[1].x, 0.0)) {
+      std::vector<double> store(8 * 2 + 8, 0.0);
+      double* r = store.data() + (8 - (reinterpret_cast<std::uintptr_t>(store.data()) / sizeof(double)) % 8) % 8;
+      for (int i = 0; i < 2; ++i) {
+        r[8 * i] = s[i].x; r[8 * i + 1] = s[i].y; r[8 * i + 2] = s[i].z;
+        r[8 * i + 4] = u[i].x; r[8 * i + 5] = u[i].y; r[8 * i + 6] = u[i].z;
+      }
+      for (auto [kern, t] : loops)
+        for (bool clamp : {true, false}) {
+          std::vector<Vec3> f(2, {0, 0, 0});
+          double S[7] = {0, 0, 0, 0, 0, 0, 0};
+          PairLoop L{s.data(), u.data(), f.data(), start, nb, pi, r, 0, 2, 2, nullptr, frame, k, true, clamp};
+          pair_forces(kern, L, S, t);
+          INFO(to_string(kern) << " on " << to_string(t) << ", clamp " << clamp << ", r_y " << 2 * yoff << ", step " << step);
+          CHECK(std::isfinite(f[0].x));
+          CHECK(std::isfinite(f[1].x));
+          CHECK(std::isfinite(S[0]));
+          if (clamp) CHECK(f[1].x >= 0);  // repulsive or nothing
+          touching += kern == PairKernel::Scalar && S[6] > 0;
+        }
+    }
+  }
+  CHECK(touching > 0);  // the sweep really reached overlapping pairs
 }
 
 TEST_CASE("the vectorised force loops over two grain ranges send the forces on the other range to the foreign list") {
