@@ -97,6 +97,10 @@ cases = [  # (label, series, the committed campaign run: its transient, and its 
     ("N = 500, seed 2 (rerun with a series)", os.path.join(fl, "D_N500_k39000_s2_I3.2e-05.series.csv"),
      os.path.join(t3, "D_N500_k39000_s2_I3.2e-05"), True),
 ]
+for f in sorted(os.listdir(t3)):  # N = 500 campaign runs that kept their series (seeds 3, 4)
+    m = re.match(r"(D_N500_k39000_s(\d+)_I3\.2e-05)\.series\.csv$", f)
+    if m and os.path.exists(os.path.join(t3, m.group(1) + ".json")):
+        cases.append((f"N = 500, seed {m.group(2)} (the campaign run)", os.path.join(t3, f), os.path.join(t3, m.group(1)), False))
 ctrl = os.path.join(here, "docs", "data", "campaign_control")
 for f in sorted(os.listdir(ctrl)) if os.path.isdir(ctrl) else []:  # the N = 500 control study's variants (strain 1)
     m = re.match(r"(D_N500_k39000_s(\d+)_I3\.2e-05_(.+))\.series\.csv$", f)
@@ -180,7 +184,7 @@ if tails:
     spread = max(max(o) - min(o) for _, _, o in tails if len(o) > 1)
     p("")
     p(f"The largest difference is at N = {row['N']}, I = {row['I']:g} ({d:+.2f}; at the other {len(cmp) - 1} disordered rows "
-      f"at most {rest:.2f}; two packs of ours differ by up to {spread:.2f}): "
+      f"at most {rest:.2f}; packs of ours at one row differ by up to {spread:.2f}): "
       + (f"there the paper's top percentile stands further above its mean than ours does, by more than our packs differ — "
          f"a hint, not a finding, that the paper's series held rarer, larger upward excursions than ours rather than a "
          f"broader distribution of the same shape" if abs(d) > spread else
