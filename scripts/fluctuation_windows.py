@@ -157,14 +157,14 @@ if long_windows:
 # (Table III); descriptive, not a verdict: a run's top percentile spans few independent excursions.
 paper = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))["table_III"]["rows"]
 tails = []
+results = []  # (N, I, result) of every campaign_table3 run, read once
+for f in sorted(os.listdir(t3)):
+    m = re.match(r"D_N(\d+)_k39000_s\d+_I([0-9.e-]+)\.json$", f)
+    if m:
+        results.append((int(m.group(1)), float(m.group(2)), json.load(open(os.path.join(t3, f)))))
 for row in sorted(paper, key=lambda r: (r["N"], -r["I"])):
-    ours = []
-    for f in sorted(os.listdir(t3)):
-        m = re.match(rf"D_N{row['N']}_k39000_s\d+_I([0-9.e-]+)\.json$", f)
-        if m and math.isclose(float(m.group(1)), row["I"], rel_tol=1e-6):
-            r = json.load(open(os.path.join(t3, f)))
-            if r.get("mu_top1") and r.get("mu_rel_fluct"):
-                ours.append((r["mu_top1"] / r["mu"] - 1) / r["mu_rel_fluct"])
+    ours = [(r["mu_top1"] / r["mu"] - 1) / r["mu_rel_fluct"] for N, I, r in results
+            if N == row["N"] and math.isclose(I, row["I"], rel_tol=1e-6) and r.get("mu_top1") and r.get("mu_rel_fluct")]
     if ours:
         tails.append((row, (row["mu_top1"] / row["mu"] - 1) / row["dmu_rel"], ours))
 if tails:
