@@ -4,7 +4,7 @@
 #   granular bench --kernel simd, granular bench --kernel simd-rsqrt, LAMMPS on 1 rank,
 # on the peer's sheared N = 4000 state (I = 0.03, sigma_yy controlled, 5000 steps, 1 thread) - the
 # comparison of issue 13's 5x, on CPUs whose 512-bit square roots are slow (docs/performance.md).
-# Not a test: run it on an otherwise idle machine (about 30 s per round). Needs AVX-512 and `lmp`.
+# Not a test: run it on an otherwise idle machine (about 7 s per round). Needs AVX-512 and `lmp`.
 # Output: OUT (default docs/data/granular_rsqrt.txt): lines "variant ns_per_particle_step";
 # scripts/bench_summary.py --update summarises every docs/data/granular_rsqrt*.txt.
 set -euo pipefail
