@@ -188,6 +188,6 @@ if tails:
       + (f"there the paper's top percentile stands further above its mean than ours does, by more than our packs differ — "
          f"a hint, not a finding, that the paper's series held rarer, larger upward excursions than ours rather than a "
          f"broader distribution of the same shape" if abs(d) > spread else
-         "within what two of our packs differ by: the tail's shape does not tell the two apart") + ".")
+         "within what our packs at one row differ by: the tail's shape does not tell the two apart") + ".")
 publish("fluctuation_windows.py", "\n".join(lines) + "\n", sys.argv, "the time series of docs/data/campaign_table3 and docs/data/fluctuations",
         "scripts/fluctuation_windows.py")
