@@ -131,9 +131,10 @@ def mean_error(row):
 
 def fit_at_fail_strain(g, d, gf):
     """`granular fit` of the runs in DIR at fail strain gf (N >= 500 for Eq. 13): the default runs where they
-    reach (gf <= their 0.5) and the fail2 runs on packs the default runs did not use (exact replays at gf <= 2;
-    a pack is its N, kappa, seed and phi_iso: a seed prepared again by a later engine is another pack), one protocol; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9). Each size's
-    mu_stat_sem is the error Eq. 13 weighs it with (mean_error)."""
+    reach (gf <= their 0.5) and the fail2 runs on packs the default runs did not use (exact replays at
+    gf <= 2; a pack is its N, kappa, seed and phi_iso: a seed prepared again by a later engine is another
+    pack), one protocol; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9).
+    Each size's mu_stat_sem is the error Eq. 13 weighs it with (mean_error)."""
     default = glob.glob(os.path.join(d, "S_N*.json"))
     fail2 = glob.glob(os.path.join(d, "S_fail2N*.json"))
     pack = lambda f: (lambda j: (j["N"], j["kappa"], j["seed"], j["phi_iso"]))(json.load(open(f)))  # as `granular fit`
