@@ -2,7 +2,8 @@
 # granular engine benchmark (not a test; run it on an otherwise idle machine). Writes
 # docs/data/granular_bench.txt: particle-steps per second of the shear step (I = 0.03, sigma_22
 # controlled, dt = 1e-3, kappa2, the peer deck's state and contact law):
-#   1. the force loops: scalar reference vs vectorised (every instruction set this CPU has), N = 4000;
+#   1. the force loops: scalar reference vs vectorised (every instruction set this CPU has, and the
+#      simd-rsqrt loop where it has AVX-512), N = 4000;
 #   2. O(N): N = 500 ... 256000 (the sheared N = 4000 state replicated), 1 and 2 threads, with the
 #      peak memory of the process;
 #   3. side by side with LAMMPS (Debian lammps, peer deck shared/peers/lammps), interleaved
@@ -38,6 +39,7 @@ row() {  # label, then bench arguments: one line "label N threads kernel simd ns
     for t in baseline avx2 avx512; do
       FRICTIONLESS_SIMD=$t row kernel --from "$sheared" --I 0.03 --steps 5000 --kernel simd 2>/dev/null || true
     done
+    row kernel --from "$sheared" --I 0.03 --steps 5000 --kernel simd-rsqrt 2>/dev/null || true  # AVX-512 only
   done
   echo "## 2. O(N), default kernel"
   for spec in "$tmp/p500.cfg:1:5000" "$peers/iso/packing_N1372.data:1:5000" "$sheared:1:5000" "$sheared:2:1000" "$sheared:4:200"; do

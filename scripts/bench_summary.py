@@ -82,7 +82,7 @@ def summarize(group):
     p("")
     p("| kernel | instruction set | ns/particle-step | runs |")
     p("|---|---|---|---|")
-    for kernel, simd in [("scalar", None), ("simd", "baseline"), ("simd", "avx2"), ("simd", "avx512")]:
+    for kernel, simd in [("scalar", None), ("simd", "baseline"), ("simd", "avx2"), ("simd", "avx512"), ("simd-rsqrt", "avx512")]:
         xs = [r["ns"] for r in rows if r["what"] == "kernel" and r["kernel"] == kernel and (simd is None or r["simd"] == simd)]
         if xs:
             p(f"| {kernel} | {simd or 'baseline (the reference)'} | {med(xs):.1f} [{rng(xs)}] | {len(xs)} |")
