@@ -230,21 +230,27 @@ TEST_CASE("the vectorised force loops over two grain ranges send the forces on t
   }
 }
 
-TEST_CASE("a sheared run with the vectorised kernel follows the scalar one (same contacts, stress within 1e-9 after 100 steps)") {
+TEST_CASE("a sheared run with a vectorised kernel follows the scalar one (same contacts, stress within 1e-9 after 100 steps)") {
   const Configuration& c = fl::granular::testing::fixture_pack(256, 1);
   CellControl ctl;
   ctl.shear_rate = 0.03;
   ctl.stress_axis[1] = true;
-  EngineOptions a, b;
-  a.kernel = PairKernel::Scalar;
-  b.kernel = PairKernel::Simd;
-  Engine A(c.contact, c.cell, c.s, c.u, ctl, a), B(c.contact, c.cell, c.s, c.u, ctl, b);
-  A.run(100);
-  B.run(100);
-  INFO("sigma_12: scalar " << A.stress()(0, 1) << ", simd " << B.stress()(0, 1));
-  CHECK(B.overlapping_pairs() == A.overlapping_pairs());
-  CHECK(std::abs(B.stress()(0, 1) - A.stress()(0, 1)) < 1e-9);
-  CHECK(std::abs(B.stress()(1, 1) - A.stress()(1, 1)) < 1e-9);
+  std::vector<PairKernel> kernels{PairKernel::Simd};
+#if defined(FL_MULTI_TARGET)
+  if (simd_target() == SimdTarget::Avx512) kernels.push_back(PairKernel::SimdRsqrt);
+#endif
+  for (PairKernel k : kernels) {
+    EngineOptions a, b;
+    a.kernel = PairKernel::Scalar;
+    b.kernel = k;
+    Engine A(c.contact, c.cell, c.s, c.u, ctl, a), B(c.contact, c.cell, c.s, c.u, ctl, b);
+    A.run(100);
+    B.run(100);
+    INFO("sigma_12: scalar " << A.stress()(0, 1) << ", " << to_string(k) << " " << B.stress()(0, 1));
+    CHECK(B.overlapping_pairs() == A.overlapping_pairs());
+    CHECK(std::abs(B.stress()(0, 1) - A.stress()(0, 1)) < 1e-9);
+    CHECK(std::abs(B.stress()(1, 1) - A.stress()(1, 1)) < 1e-9);
+  }
 }
 
 TEST_CASE("FRICTIONLESS_SIMD names the instruction set; parse_pair_kernel refuses an unknown kernel") {
