@@ -149,3 +149,18 @@ def pack_point(rs, key, err_key=None, source=False):
     else:
         err, how = between, ("between packs" if n > 1 else None)
     return (mean, err, n) + ((how,) if source else ())
+
+
+def t_crit(nu, p=0.975):
+    """the p-quantile of Student's t with NU (> 0, not necessarily whole) degrees of freedom: bisection on
+    its CDF, integrated by Simpson's rule"""
+    pdf = lambda x: math.gamma((nu + 1) / 2) / (math.sqrt(nu * math.pi) * math.gamma(nu / 2)) * (1 + x * x / nu) ** (-(nu + 1) / 2)
+
+    def cdf(t, m=2000):
+        h = t / m
+        return 0.5 + h / 3 * sum((1 if k in (0, m) else 4 if k % 2 else 2) * pdf(k * h) for k in range(m + 1))
+    lo, hi = 0.0, 100.0
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if cdf(mid) < p else (lo, mid)
+    return (lo + hi) / 2

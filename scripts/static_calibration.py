@@ -22,7 +22,7 @@ import re
 import subprocess
 import sys
 
-from generated_block import check_or_update, granular_path, pack_point
+from generated_block import check_or_update, granular_path, pack_point, t_crit
 
 
 def stats(xs):
@@ -197,6 +197,38 @@ def size_law(d, by_variant, paper, g, here):
     return out
 
 
+def pack_sets(by_variant, gf=0.5):
+    """Do two sets of packs of one protocol agree? At fail strain gf (the default runs' own), per N and kappa,
+    the default runs' packs against the fail2 runs' own packs (those the default runs did not use: prepared
+    again from the same seeds by a later engine; their replays at gf are the default protocol)."""
+    default, fail2 = by_variant.get("", []), by_variant.get("fail2", [])
+    used = {(r["N"], r["kappa"], r["seed"], r["phi_iso"]) for r in default}
+    value = lambda r: r["mu_stat"] if r["fail_strain"] == gf else next(
+        (c["mu_stat"] for c in r["mu_stat_by_fail_strain"] if c["fail_strain"] == gf), None)
+    lines = []
+    for N, k in sorted({(r["N"], r["kappa"]) for r in default}):
+        a = [value(r) for r in default if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")]
+        b = [value(r) for r in fail2 if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")
+             and (r["N"], r["kappa"], r["seed"], r["phi_iso"]) not in used]
+        if None in a + b or len(a) < 2 or len(b) < 2:
+            continue
+        sa, sb = stats(a), stats(b)
+        se = math.hypot(sa[2], sb[2])
+        if not se > 0:
+            continue
+        # Welch's t: with a few packs a set's standard error is itself uncertain
+        nu = se ** 4 / (sa[2] ** 4 / (sa[3] - 1) + sb[2] ** 4 / (sb[3] - 1))
+        t, tc = (sb[0] - sa[0]) / se, t_crit(nu)
+        lines.append(f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}: the default runs' packs {sa[0]:.4f} +- {sa[2]:.4f} "
+                     f"(n={sa[3]}), the fail2 runs' own packs {sb[0]:.4f} +- {sb[2]:.4f} (n={sb[3]}): difference "
+                     f"{sb[0] - sa[0]:+.4f}, {t:+.1f} standard errors; Welch's t against +-{tc:.2f} ({nu:.1f} dof, 95 %): "
+                     f"{'the two sets agree' if abs(t) <= tc else 'the two sets of packs differ'}")
+    if not lines:
+        return []
+    return ["", "## two sets of packs, one protocol: the default runs' packs against the fail2 runs' own (prepared again",
+            "## from the same seeds by a later engine), at the default runs' fail strain"] + lines
+
+
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--") and a != granular_path(sys.argv)]
     d = args[0]
@@ -217,6 +249,7 @@ def main():
             r0["max_rate"])
         out.append("")
         out += table(runs, fails, table4, label)
+    out += pack_sets(by_variant)
     out += size_law(d, by_variant, paper, granular_path(sys.argv), here)
     text = "\n".join(out) + "\n"
     doc = os.path.join(here, "docs", "validation.md")

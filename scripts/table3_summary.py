@@ -21,7 +21,7 @@ import os
 import re
 import sys
 
-from generated_block import positional, fit_point, pack_point, granular_fit, granular_path, publish, scatter_text, wall_text
+from generated_block import positional, fit_point, pack_point, granular_fit, granular_path, publish, scatter_text, t_crit, wall_text
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 args = positional(sys.argv[1:])
@@ -137,19 +137,6 @@ else:
 # prediction of one more pack, t = (paper - mean) / (s sqrt(1 + 1/n)) with n - 1 degrees of freedom
 # (s: the packs' sample standard deviation, each pack's run-length noise included; a paper run longer
 # than ours would scatter less, so this is the lenient reading). Descriptive: the verdicts stay the z's.
-def t_crit(nu, p=0.975):
-    """the p-quantile of Student's t with NU degrees of freedom (bisection on its CDF, Simpson's rule)"""
-    pdf = lambda x: math.gamma((nu + 1) / 2) / (math.sqrt(nu * math.pi) * math.gamma(nu / 2)) * (1 + x * x / nu) ** (-(nu + 1) / 2)
-    def cdf(t, m=2000):
-        h = t / m
-        return 0.5 + h / 3 * sum((1 if k in (0, m) else 4 if k % 2 else 2) * pdf(k * h) for k in range(m + 1))
-    lo, hi = 0.0, 100.0
-    for _ in range(60):
-        mid = (lo + hi) / 2
-        lo, hi = (mid, hi) if cdf(mid) < p else (lo, mid)
-    return (lo + hi) / 2
-
-
 spread = []
 for I, N, lab, z, rel in verdicts:
     rs = [r for r in runs if r["_I"] == I and r["_N"] == N and abs(r["kappa"] - 3.9e4) < 1]
