@@ -40,6 +40,18 @@ std::vector<std::pair<PairKernel, SimdTarget>> vector_loops_here() {
   return v;
 }
 
+// the packed rows {s, 0, u, 0} the vectorised loops read, 64-byte aligned inside `store`
+double* packed_rows(const std::vector<Vec3>& s, const std::vector<Vec3>& u, std::vector<double>& store) {
+  store.assign(8 * s.size() + 8, 0.0);
+  double* r = store.data();
+  r += (8 - (reinterpret_cast<std::uintptr_t>(r) / sizeof(double)) % 8) % 8;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    r[8 * i] = s[i].x; r[8 * i + 1] = s[i].y; r[8 * i + 2] = s[i].z;
+    r[8 * i + 4] = u[i].x; r[8 * i + 5] = u[i].y; r[8 * i + 6] = u[i].z;
+  }
+  return r;
+}
+
 struct Evaluation {
   std::vector<Vec3> f;
   double S[7] = {0, 0, 0, 0, 0, 0, 0};
@@ -76,17 +88,7 @@ struct PairScene {
     frame = {cell.L1, cell.L2, cell.L3, cell.tilt, 1e-3, -2e-3, 5e-4, 0.03};
     k = c.contact.coeffs();
   }
-  // the packed rows {s, 0, u, 0} the vectorised loop reads, 64-byte aligned inside `store`
-  double* pack_rows(std::vector<double>& store) const {
-    store.assign(8 * s.size() + 8, 0.0);
-    double* r = store.data();
-    r += (8 - (reinterpret_cast<std::uintptr_t>(r) / sizeof(double)) % 8) % 8;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      r[8 * i] = s[i].x; r[8 * i + 1] = s[i].y; r[8 * i + 2] = s[i].z;
-      r[8 * i + 4] = u[i].x; r[8 * i + 5] = u[i].y; r[8 * i + 6] = u[i].z;
-    }
-    return r;
-  }
+  double* pack_rows(std::vector<double>& store) const { return packed_rows(s, u, store); }
   Evaluation run(PairKernel kernel, SimdTarget target, bool damping, bool clamp, int i0 = 0, int i1 = -1) const {
     const int n = static_cast<int>(s.size());
     if (i1 < 0) i1 = n;
@@ -174,12 +176,8 @@ TEST_CASE("every force loop gives a finite force to a pair whose distance rounds
   for (double yoff : {0.0, std::ldexp(1.0, -28)}) {
     std::vector<Vec3> s{{0.0, 0.2, 0.3}, {0.5, 0.2 + yoff, 0.3}}, u{{0.01, 0, 0}, {-0.01, 0, 0}};
     for (int step = 0; step < 64; ++step, s[1].x = std::nextafter(s[1].x, 0.0)) {
-      std::vector<double> store(8 * 2 + 8, 0.0);
-      double* r = store.data() + (8 - (reinterpret_cast<std::uintptr_t>(store.data()) / sizeof(double)) % 8) % 8;
-      for (int i = 0; i < 2; ++i) {
-        r[8 * i] = s[i].x; r[8 * i + 1] = s[i].y; r[8 * i + 2] = s[i].z;
-        r[8 * i + 4] = u[i].x; r[8 * i + 5] = u[i].y; r[8 * i + 6] = u[i].z;
-      }
+      std::vector<double> store;
+      const double* r = packed_rows(s, u, store);
       for (auto [kern, t] : loops)
         for (bool clamp : {true, false}) {
           std::vector<Vec3> f(2, {0, 0, 0});
