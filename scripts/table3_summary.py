@@ -80,10 +80,12 @@ out.append("| I | N | packs | " + " | ".join(c[0] for c in cols) + " | <sigma22>
 out.append("|---|---|---|" + "---|" * (len(cols) + 1))
 verdicts, not_compared = [], []
 groups = {}  # N -> its `granular fit` group
+points = {}  # (I, N) -> (its runs, the paper's row or None)
 for (I, N) in sorted({(r["_I"], r["_N"]) for r in runs}, reverse=True):
     rs = [r for r in runs if r["_I"] == I and r["_N"] == N and abs(r["kappa"] - 3.9e4) < 1]
     key = min(paper, key=lambda k: abs(math.log(k[0] / I)) + abs(k[1] - N)) if paper else None
     ref = paper.get(key) if key and abs(math.log(key[0] / I)) < 1e-6 and key[1] == N else None
+    points[(I, N)] = (rs, ref)
     cells = []
     # an ordered and a disordered state are different materials: no z between them (App. C)
     ours_ordered = any(r.get("ordered") for r in rs)
@@ -139,7 +141,7 @@ else:
 # than ours would scatter less, so this is the lenient reading). Descriptive: the verdicts stay the z's.
 spread = []
 for I, N, lab, z, rel in verdicts:
-    rs = [r for r in runs if r["_I"] == I and r["_N"] == N and abs(r["kappa"] - 3.9e4) < 1]
+    rs, row = points[(I, N)]
     q, k, dig = next((q, c[1], c[3]) for q, c in enumerate(cols) if c[0] == lab)
     vals = [r[k] for r in rs if isinstance(r.get(k), (int, float))]
     if abs(z) <= 2 or len(vals) < 3:
@@ -147,7 +149,7 @@ for I, N, lab, z, rel in verdicts:
     n = len(vals)
     mean = sum(vals) / n
     sd = math.sqrt(sum((v - mean) ** 2 for v in vals) / (n - 1))
-    ref = paper[next(key for key in paper if abs(math.log(key[0] / I)) < 1e-6 and key[1] == N)][q]
+    ref = row[q]
     t, tc = (ref - mean) / (sd * math.sqrt(1 + 1 / n)), t_crit(n - 1)
     spread.append(f"I = {I:g} N = {N} {lab}: packs " + ", ".join(f"{v:.{dig}f}" for v in vals) +
                   f" (s = {sd:.{dig}f}), paper {ref:.{dig}f}: t = {t:+.1f} against +-{tc:.2f} ({n - 1} dof, 95 %): " +
