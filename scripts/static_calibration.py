@@ -129,6 +129,12 @@ def mean_error(row):
     return max(sem, row.get("mu_stat_resolution", 0.0) / math.sqrt(12.0 * n))
 
 
+def pack_id(j):
+    """a procedure-S run's pack, as `granular fit` tells packs apart: N, kappa, seed and phi_iso (the same
+    seed prepared by another engine revision is another pack; the same pack has the same phi_iso to the bit)"""
+    return j["N"], j["kappa"], j["seed"], j["phi_iso"]
+
+
 def fit_at_fail_strain(g, d, gf):
     """`granular fit` of the runs in DIR at fail strain gf (N >= 500 for Eq. 13): the default runs where they
     reach (gf <= their 0.5) and the fail2 runs on packs the default runs did not use (exact replays at
@@ -137,9 +143,9 @@ def fit_at_fail_strain(g, d, gf):
     Each size's mu_stat_sem is the error Eq. 13 weighs it with (mean_error)."""
     default = glob.glob(os.path.join(d, "S_N*.json"))
     fail2 = glob.glob(os.path.join(d, "S_fail2N*.json"))
-    pack = lambda f: (lambda j: (j["N"], j["kappa"], j["seed"], j["phi_iso"]))(json.load(open(f)))  # as `granular fit`
-    used = {pack(f) for f in default}
-    files = (default if gf <= 0.5 else []) + [f for f in fail2 if gf > 0.5 or pack(f) not in used]
+    pack = {f: pack_id(json.load(open(f))) for f in default + fail2}
+    used = {pack[f] for f in default}
+    files = (default if gf <= 0.5 else []) + [f for f in fail2 if gf > 0.5 or pack[f] not in used]
     if not files:
         return None
     r = subprocess.run([g, "fit"] + sorted(files) + ["--fail-strain", repr(gf), "--N-min", "500", "--json"],
@@ -202,14 +208,14 @@ def pack_sets(by_variant, gf=0.5):
     the default runs' packs against the fail2 runs' own packs (those the default runs did not use: prepared
     again from the same seeds by a later engine; their replays at gf are the default protocol)."""
     default, fail2 = by_variant.get("", []), by_variant.get("fail2", [])
-    used = {(r["N"], r["kappa"], r["seed"], r["phi_iso"]) for r in default}
+    used = {pack_id(r) for r in default}
     value = lambda r: r["mu_stat"] if r["fail_strain"] == gf else next(
         (c["mu_stat"] for c in r["mu_stat_by_fail_strain"] if c["fail_strain"] == gf), None)
     lines = []
     for N, k in sorted({(r["N"], r["kappa"]) for r in default}):
         a = [value(r) for r in default if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")]
         b = [value(r) for r in fail2 if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")
-             and (r["N"], r["kappa"], r["seed"], r["phi_iso"]) not in used]
+             and pack_id(r) not in used]
         if None in a + b or len(a) < 2 or len(b) < 2:
             continue
         sa, sb = stats(a), stats(b)
