@@ -146,9 +146,10 @@ Campaign read_campaign(const std::string& path) {
   return c;
 }
 
-CostTable read_cost_table(const std::string& path) {
+CostTable read_cost_table(const std::string& path, const char* required_by) {
   CostTable t;
   std::ifstream in(path);
+  if (!in && required_by) throw std::invalid_argument(std::string(required_by) + ": cannot read '" + path + "'");
   std::string line;
   while (std::getline(in, line)) {
     if (const auto at = line.find("cores: "); line.rfind("# granular cost table", 0) == 0 && at != std::string::npos) {
@@ -179,21 +180,24 @@ std::string this_cpu() {
   return "";
 }
 
-CostTable choose_cost_table(const std::vector<std::string>& paths, const std::string& cpu, std::string& chosen) {
-  CostTable first;
-  chosen.clear();
-  std::string first_path;
-  for (const auto& p : paths) {
-    CostTable t = read_cost_table(p);
+CostTable choose_cost_table(const std::vector<std::string>& paths, const std::string& cpu, std::string& chosen,
+                            const char* required_by) {
+  CostTable first, mine;
+  std::string first_path, mine_path;
+  for (const auto& p : paths) {  // every path read, so that each required one is checked
+    CostTable t = read_cost_table(p, required_by);
     if (t.rows.empty()) continue;
-    if (!cpu.empty() && t.machine == cpu) {
-      chosen = p;
-      return t;
-    }
-    if (first.rows.empty()) {
+    if (!cpu.empty() && t.machine == cpu && mine.rows.empty()) {
+      mine = std::move(t);
+      mine_path = p;
+    } else if (first.rows.empty()) {
       first = std::move(t);
       first_path = p;
     }
+  }
+  if (!mine.rows.empty()) {
+    chosen = mine_path;
+    return mine;
   }
   chosen = first_path;
   return first;

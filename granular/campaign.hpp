@@ -55,13 +55,16 @@ struct CostTable {
   // strain it has left.)
   double seconds(const CampaignRun& r, int threads, double dt = 0) const;
 };
-CostTable read_cost_table(const std::string& path);  // empty when the file is missing
+// Empty when the file is missing, unless `required_by` names who asked for it (an option): then a
+// missing file is an error naming it (a typo is not "no estimates").
+CostTable read_cost_table(const std::string& path, const char* required_by = nullptr);
 // This machine's CPU as the cost table's header names one (/proc/cpuinfo's model name; "" elsewhere).
 std::string this_cpu();
 // Of several tables (one per machine that measured one), the first whose header names `cpu`, else
 // the first with rows (then the estimates are another machine's: the campaign says so); `chosen`
-// gets its path ("" when none has rows).
-CostTable choose_cost_table(const std::vector<std::string>& paths, const std::string& cpu, std::string& chosen);
+// gets its path ("" when none has rows); `required_by` as read_cost_table's, for each path.
+CostTable choose_cost_table(const std::vector<std::string>& paths, const std::string& cpu, std::string& chosen,
+                            const char* required_by = nullptr);
 
 // The runs of MPI-style rank `rank` of `size` (runs grouped by pack, groups dealt round-robin, so a
 // pack is prepared by one rank only).

@@ -95,3 +95,15 @@ execute_process(COMMAND ${GRANULAR} campaign ${SRC}/tests/data/campaign_dt_estim
 if(rc EQUAL 0 OR NOT err4 MATCHES "--cost-table: cannot read '.*no_such_table.csv'")
   message(FATAL_ERROR "a missing --cost-table was not an error naming it (${rc}):\n${out4}${err4}")
 endif()
+# A missing table after one that this CPU measured (the choice is made by then) is still an error.
+if(cpu)
+  file(STRINGS ${SRC}/docs/data/cost_table.csv rows REGEX "^[^#]")
+  string(REPLACE ";" "\n" rows "${rows}")
+  file(WRITE ${WORK}/cost_table_mine.csv "# granular cost table, 2026-01-01, test, 2 cores: ${cpu}, 3000 steps per point\n${rows}\n")
+  execute_process(COMMAND ${GRANULAR} campaign ${SRC}/tests/data/campaign_dt_estimate.toml --dry-run
+                          --cost-table ${WORK}/cost_table_mine.csv --cost-table ${WORK}/no_such_table.csv
+                  WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc OUTPUT_VARIABLE out5 ERROR_VARIABLE err5)
+  if(rc EQUAL 0 OR NOT err5 MATCHES "--cost-table: cannot read '.*no_such_table.csv'")
+    message(FATAL_ERROR "a missing --cost-table after this CPU's table was not an error naming it (${rc}):\n${out5}${err5}")
+  endif()
+endif()

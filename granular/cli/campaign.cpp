@@ -222,10 +222,9 @@ int run_campaign(const CampaignArgs& a) {
   Campaign c = read_campaign(a.plan);
   if (a.jobs < 0) throw std::invalid_argument("--jobs must be >= 0 (0: the plan's campaign.jobs)");
   if (a.jobs > 0) c.jobs = a.jobs;
-  for (const auto& p : a.cost_tables)  // a table named on the command line must be there (a typo is not "no estimates")
-    if (std::ifstream probe(p); !probe) throw std::invalid_argument("--cost-table: cannot read '" + p + "'");
-  std::string cost_path;
-  const CostTable cost = choose_cost_table(a.cost_tables.empty() ? default_cost_tables() : a.cost_tables, this_cpu(), cost_path);
+  std::string cost_path;  // a table named on the command line must be there; the default ones may be absent
+  const CostTable cost = a.cost_tables.empty() ? choose_cost_table(default_cost_tables(), this_cpu(), cost_path)
+                                               : choose_cost_table(a.cost_tables, this_cpu(), cost_path, "--cost-table");
   const int rank = env_int("OMPI_COMM_WORLD_RANK", "PMI_RANK", 0), size = env_int("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 1);
   if (size < 1 || rank < 0 || rank >= size) throw std::invalid_argument("bad MPI rank " + std::to_string(rank) + " of " + std::to_string(size));
   fs::create_directories(c.out);
