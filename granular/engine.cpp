@@ -224,7 +224,7 @@ void Engine::advance_cell(double dt) {
 void Engine::compute_forces(const std::vector<Vec3>& uu) {
   const int n = static_cast<int>(st_.s.size());
   const double* rows = nullptr;
-  if (model_.options.kernel != PairKernel::Scalar) {
+  if (reads_packed_rows(model_.options.kernel)) {
     if (&uu != &ws_.upred || !ws_.rows_fresh) pack_rows(uu);  // else kick_drift packed them
     rows = ws_.rows;
   }
@@ -381,7 +381,7 @@ DriftStage Engine::begin_drift(double dt) {
   // mid-step tilt in the (possibly flipped) current scaled frame: the old tilt seen in the new frame
   const double tilt_mid = 0.5 * (c0.tilt - (c.flips - c0.flips) * c0.L1 + c.tilt);
   return {st_.u.data(), st_.s.data(), st_.a.data(), ws_.upred.data(), ws_.disp.data(),
-          model_.options.kernel != PairKernel::Scalar ? ws_.rows : nullptr, dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid};
+          reads_packed_rows(model_.options.kernel) ? ws_.rows : nullptr, dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid};
 }
 
 // Stage 2: neighbours (rebuilt when the skin may be crossed, or after a flip), contact forces

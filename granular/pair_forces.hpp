@@ -27,9 +27,11 @@ enum class PairKernel { Scalar, Simd, SimdRsqrt };
 // "simd-rsqrt": Simd with the square roots and the division by vrsqrt14pd and Newton steps (AVX-512
 // only; for CPUs whose 512-bit square roots are slow, docs/performance.md).
 PairKernel parse_pair_kernel(const std::string& s);
-// The engine's default: FRICTIONLESS_KERNEL (auto | scalar | simd; unset: auto).
+// The engine's default: FRICTIONLESS_KERNEL (auto | scalar | simd | simd-rsqrt; unset: auto).
 PairKernel default_pair_kernel();
 const char* to_string(PairKernel k);
+// The vectorised loops read each grain's position and velocity from the packed rows (PairLoop::rows).
+inline bool reads_packed_rows(PairKernel k) { return k != PairKernel::Scalar; }
 
 struct PairLoop {
   const Vec3* s;          // scaled positions (wrapped: |s_j - s_i| < 1.5 per axis)
