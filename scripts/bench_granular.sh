@@ -17,11 +17,12 @@ peers="$(cd "$here/../shared/peers/lammps" && pwd)"
 "$here/scripts/setup.sh" "$here/build" >/dev/null
 g="$here/build/granular/granular"
 py="$("$here/scripts/find_python.sh")"
+source "$here/scripts/lammps_peer.sh"
 out="${OUT:-$here/docs/data/granular_bench.txt}"
 repeat="${REPEAT:-3}"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"; [ -n "${hog:-}" ] && kill "$hog" 2>/dev/null || true' EXIT
-sheared="$peers/shear/sheared_N4000_I0.03_A.data"
+sheared="$lammps_peer_state"
 "$g" prepare --N 500 --seed 1 --out "$tmp/p500.cfg" >/dev/null 2>&1
 row() {  # label, then bench arguments: one line "label N threads kernel simd ns rss_kB builds"
   local label="$1"; shift
@@ -48,14 +49,12 @@ row() {  # label, then bench arguments: one line "label N threads kernel simd ns
   done
   if command -v lmp >/dev/null; then
     echo "## 3. interleaved with LAMMPS ($(lmp -h | grep -m1 'Large-scale' || true)): N = 4000 sheared state, 5000 steps, sigma_yy controller (pctl 1)"
-    cp -r "$peers"/* "$tmp/"
+    lammps_peer_setup "$tmp"
     for r in $(seq "$repeat"); do
       for t in 1 2; do
         row granular --from "$sheared" --I 0.03 --steps 5000 --threads "$t"
-        (cd "$tmp/perf" && mpirun --allow-run-as-root --oversubscribe -np "$t" lmp -in ../shear/in.shear -var N 4000 -var I 0.03 \
-          -var data "$sheared" -var vinit 0 -var sample 0 -var nsteps 5000 -var tag b$t -var pctl 1 -log log.b$t -screen none)
-        loop=$(grep "Loop time" "$tmp/perf/log.b$t" | awk '{print $4}')
-        "$py" -c "import sys; print('lammps 4000', sys.argv[1], '- -', round(float(sys.argv[2])/(5000*4000)*1e9,1))" "$t" "$loop"
+        lns=$(lammps_peer_ns "$tmp" "$t" "b$t")
+        echo "lammps 4000 $t - - $lns"
       done
     done
   else

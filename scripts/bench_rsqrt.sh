@@ -9,16 +9,16 @@
 # scripts/bench_summary.py --update summarises every docs/data/granular_rsqrt*.txt.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-peers="$(cd "$here/../shared/peers/lammps" && pwd)"
 g="${GRANULAR:-$here/build/granular/granular}"
 py="$("$here/scripts/find_python.sh")"
+source "$here/scripts/lammps_peer.sh"
 out="${OUT:-$here/docs/data/granular_rsqrt.txt}"
 rounds="${ROUNDS:-6}"
 command -v lmp >/dev/null || { echo "bench_rsqrt.sh: lmp not installed (apt-get install -y lammps)" >&2; exit 1; }
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-cp -r "$peers"/* "$tmp/"
-sheared="$peers/shear/sheared_N4000_I0.03_A.data"
+lammps_peer_setup "$tmp"
+sheared="$lammps_peer_state"
 ns() { "$g" bench --from "$sheared" --I 0.03 --steps 5000 --kernel "$1" --json | "$py" -c "import json,sys; print(round(json.load(sys.stdin)['ns_per_particle_step'], 2))"; }
 {
   echo "# simd, simd-rsqrt and LAMMPS interleaved, $(date -u +%F), $(git -C "$here" describe --always --dirty), $(nproc) cores: $(lscpu | grep 'Model name' | sed 's/.*: *//')"
@@ -27,8 +27,7 @@ ns() { "$g" bench --from "$sheared" --I 0.03 --steps 5000 --kernel "$1" --json |
   for _ in $(seq "$rounds"); do
     echo "simd $(ns simd)"
     echo "rsqrt $(ns simd-rsqrt)"
-    (cd "$tmp/perf" && mpirun --allow-run-as-root --oversubscribe -np 1 lmp -in ../shear/in.shear -var N 4000 -var I 0.03 \
-      -var data "$sheared" -var vinit 0 -var sample 0 -var nsteps 5000 -var tag r -var pctl 1 -log log.r -screen none)
-    "$py" -c "import sys; print('lammps', round(float(sys.argv[1]) / (5000 * 4000) * 1e9, 1))" "$(grep 'Loop time' "$tmp/perf/log.r" | awk '{print $4}')"
+    lns=$(lammps_peer_ns "$tmp" 1 r)
+    echo "lammps $lns"
   done
 } | tee "$out"
