@@ -11,33 +11,36 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 arrays are read as flat 
 template <bool Rows>
 [[gnu::always_inline]] inline double drift_loop(const DriftStage& d, long i0, long i1) {
   const double hdt = 0.5 * d.dt, dt = d.dt, iL1 = d.iL1, iL2 = d.iL2, iL3 = d.iL3, tm = d.tilt_mid;
-  // the component-wise updates over flat arrays of 3n doubles: they vectorise without shuffles
   double* __restrict u = &d.u[0].x;
   const double* __restrict a = &d.a[0].x;
   double* __restrict up = &d.upred[0].x;
   double* __restrict disp = &d.disp[0].x;
-  for (long k = 3 * i0; k < 3 * i1; ++k) {
-    const double v = u[k] + hdt * a[k];
-    u[k] = v;
-    up[k] = v + hdt * a[k];
-    disp[k] = disp[k] + dt * v;
-  }
-  // the scaled positions (the shear couples x to y), the list's rows and the largest displacement
-  const Vec3* __restrict uv = d.u;
-  const Vec3* __restrict upv = d.upred;
-  const Vec3* __restrict dv = d.disp;
-  Vec3* __restrict s = d.s;
+  double* __restrict s = &d.s[0].x;
   double dmax2 = 0;
-  for (long i = i0; i < i1; ++i) {
-    const double sy = uv[i].y * iL2;
-    s[i].x += dt * (uv[i].x - tm * sy) * iL1;
-    s[i].y += dt * sy;
-    s[i].z += dt * uv[i].z * iL3;
-    if constexpr (Rows) {
-      double* r = d.rows + 8 * i;
-      r[0] = s[i].x; r[1] = s[i].y; r[2] = s[i].z; r[4] = upv[i].x; r[5] = upv[i].y; r[6] = upv[i].z;
+  // in blocks of grains whose arrays fit in L1, so that the second pass reads the first's writes there
+  constexpr long kBlock = 128;
+  for (long b0 = i0; b0 < i1; b0 += kBlock) {
+    const long b1 = std::min(i1, b0 + kBlock);
+    // the component-wise updates over flat arrays of 3n doubles: they vectorise without shuffles
+    for (long k = 3 * b0; k < 3 * b1; ++k) {
+      const double v = u[k] + hdt * a[k];
+      u[k] = v;
+      up[k] = v + hdt * a[k];
+      disp[k] = disp[k] + dt * v;
     }
-    dmax2 = std::max(dmax2, dv[i].x * dv[i].x + dv[i].y * dv[i].y + dv[i].z * dv[i].z);
+    // the scaled positions (the shear couples x to y), the list's rows and the largest displacement
+    for (long i = b0; i < b1; ++i) {
+      const long x = 3 * i, y = x + 1, z = x + 2;
+      const double sy = u[y] * iL2;
+      s[x] += dt * (u[x] - tm * sy) * iL1;
+      s[y] += dt * sy;
+      s[z] += dt * u[z] * iL3;
+      if constexpr (Rows) {
+        double* r = d.rows + 8 * i;
+        r[0] = s[x]; r[1] = s[y]; r[2] = s[z]; r[4] = up[x]; r[5] = up[y]; r[6] = up[z];
+      }
+      dmax2 = std::max(dmax2, disp[x] * disp[x] + disp[y] * disp[y] + disp[z] * disp[z]);
+    }
   }
   return dmax2;
 }
