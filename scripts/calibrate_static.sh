@@ -4,7 +4,8 @@
 # with the kappa-free creep law and the paper's 5e7-step budget. A run is deterministic, so its
 # per-tau table gives mu_stat for every smaller fail strain exactly (procedure_s.hpp); the JSON lists
 # them (mu_stat_by_fail_strain) and scripts/static_calibration.py tabulates the plateau question.
-# Usage: scripts/calibrate_static.sh [N:S ...]   (default: 256:4 500:4)
+# Usage: scripts/calibrate_static.sh [N:S ...]   (default: 256:4 500:4); KAPPAS (default "8.4e3 3.9e4")
+# restricts the stiffness levels (e.g. KAPPAS=8.4e3 for more packs at the cheaper one).
 # Resumable: a run whose JSON exists is skipped; an unfinished one resumes from its checkpoint
 # (ck_<tag>.cfg, .static and .at_max: after every equilibrated tau and every 1e6 steps inside one). JOBS (default: all cores).
 # The packs are procedure O with the first-order cell law (the calibration began before procedure O's
@@ -24,6 +25,10 @@ method="${METHOD:-dynamics}"
 extra="${EXTRA:-}"
 vtag="${TAG:-}"
 prep="${PREP_OPTS:---cell-law first-order}"
+kappas="${KAPPAS:-8.4e3 3.9e4}"
+for kappa in $kappas; do
+  case "$kappa" in 8.4e3|3.9e4) ;; *) echo "calibrate_static.sh: KAPPAS: '$kappa' is not 8.4e3 or 3.9e4 (the paper's two levels)" >&2; exit 2;; esac
+done
 [ "$method" = dynamics ] || [ -n "$vtag" ] || vtag="${method}_"
 mkdir -p "$d"
 specs=("$@")
@@ -31,7 +36,7 @@ specs=("$@")
 cmds=()
 for spec in "${specs[@]}"; do
   N="${spec%%:*}"; S="${spec##*:}"
-  for kappa in 8.4e3 3.9e4; do
+  for kappa in $kappas; do
     for ((seed = 1; seed <= S; ++seed)); do
       pt="N${N}_k${kappa}_s${seed}"
       tag="${vtag}$pt"
