@@ -61,6 +61,58 @@ def verdict(zv):
     return f"z = {zv:+.1f}, " + ("agrees" if abs(zv) <= 2 else "disagrees")
 
 
+def power_law_fit(pts):
+    """weighted least squares of log y = log c - beta log N over PTS [(N, y, err)]: (beta, its error,
+    chi2, dof); the error from the points' errors alone (the caller scales it by chi2 as the fits do)"""
+    X = [math.log(n) for n, _, _ in pts]
+    Y = [math.log(y) for _, y, _ in pts]
+    W = [(y / e) ** 2 for _, y, e in pts]  # the error of log y is e / y
+    S, Sx, Sy = sum(W), sum(w * x for w, x in zip(W, X)), sum(w * y for w, y in zip(W, Y))
+    Sxx, Sxy = sum(w * x * x for w, x in zip(W, X)), sum(w * x * y for w, x, y in zip(W, X, Y))
+    D = S * Sxx - Sx * Sx
+    b, a = (S * Sxy - Sx * Sy) / D, (Sxx * Sy - Sx * Sxy) / D
+    chi2 = sum(w * (y - a - b * x) ** 2 for w, x, y in zip(W, X, Y))
+    return -b, math.sqrt(S / D), chi2, len(pts) - 2
+
+
+def free_exponent_lines(fl_points, pv):
+    """Eq. 10's exponent left free (Delta mu/mu* = B N^-beta): ours over every size with an error, and
+    without the smallest; the paper's own Table III entries at I = 3.2e-5 (no errors: a value only).
+    Descriptive: the paper's 1/2 rests on five sizes (two of them, 2048 and 2916, not in its tables)."""
+    lines = []
+    paper = {r["N"]: r for r in pv["table_III"]["rows"] if abs(math.log10(r["I"] / 3.2e-5)) < 1e-3}
+    for key, pkey, name in (("mu_rel_fluct", "dmu_rel", "Delta mu / mu*"), ("phi_rel_fluct", "dphi_rel", "Delta Phi / Phi")):
+        pts = sorted(fl_points[key])
+        if len(pts) < 3:
+            continue
+        parts = []
+        for sub, what in ((pts, "all %d sizes" % len(pts)), (pts[1:], "without N = %d" % pts[0][0])):
+            if len(sub) < 2:
+                continue
+            beta, eb, chi2, dof = power_law_fit([(n, m, e) for n, _, m, e in sub])
+            sizes = f"{what} (N = {', '.join(str(n) for n, _, _, _ in sub)})"
+            if dof > 0 and chi2 / dof > 4:  # the fits' rule (docstring): the form does not describe the points
+                parts.append(f"{sizes}: one power law does not describe them (chi2 = {chi2:.1f} for {dof} dof; "
+                             f"its beta {beta:.3f})")
+                continue
+            if dof > 0 and chi2 / dof > 1:
+                eb *= math.sqrt(chi2 / dof)
+            fit = f"chi2 = {chi2:.1f} for {dof} dof" if dof > 0 else "two points"
+            parts.append(f"{sizes}: beta = {beta:.3f} ± {eb:.3f} ({fit}; {(beta - 0.5) / eb:+.1f} errors from 1/2)")
+        pn = sorted(n for n in paper if n in {q[0] for q in pts})
+        if len(pn) >= 2:
+            X = [math.log(n) for n in pn]
+            Y = [math.log(paper[n][pkey]) for n in pn]
+            mx, my = sum(X) / len(X), sum(Y) / len(Y)
+            pb = -sum((x - mx) * (y - my) for x, y in zip(X, Y)) / sum((x - mx) ** 2 for x in X)
+            parts.append(f"the paper's Table III entries at the same sizes (unweighted, no errors): beta = {pb:.3f}")
+        lines.append(f"- {name} = c N^-beta, the exponent free: " + "; ".join(parts) + ".")
+    if lines:
+        lines = ["", "The exponent of Eq. 10 left free (descriptive, not a verdict: the paper's 1/2 is fitted on five sizes, "
+                     "two of them not in its tables; our N = 1372 point is kappa2):"] + lines
+    return lines
+
+
 def main(argv):
     g = granular_path(argv)
     pv = json.load(open(os.path.join(HERE, "docs", "data", "paper_values.json")))
@@ -177,6 +229,7 @@ def main(argv):
                "Delta Phi / Phi = A N^-1/2, A = %g ± %g; kappa1 in the paper):" % (
                    pv["eq_flucrelmu"]["B"], pv["eq_flucrelmu"]["B_err"], pv["eq_flucrelphi"]["A"], pv["eq_flucrelphi"]["A_err"]))
     fl_rows = []
+    fl_points = {"mu_rel_fluct": [], "phi_rel_fluct": []}  # (N, kappa, value, error) for the free exponent
     for (N, kappa), grp in sorted(groups.items()):
         if not grp:
             continue
@@ -188,6 +241,8 @@ def main(argv):
                 # the larger of the runs' own blocking errors of the fluctuation (combined as a mean's) and
                 # the packs' standard error, both times sqrt(N)
                 m, se, n, how = pack_point(js, key, key + "_err", source=True)
+                if how is not None:
+                    fl_points[key].append((N, kappa, m, se))
                 m, se = m * math.sqrt(N), se * math.sqrt(N)
                 packs = f"{n} packs" if n > 1 else "one pack"
                 if how is None:
@@ -199,6 +254,7 @@ def main(argv):
                 verdicts.append((f"N = {N}, kappa = {kappa:.3g}", "I = 3.2e-5", f"{name} sqrt(N)", zv))
     if fl_rows:
         out += ["", "| N | kappa | prefactor | ours: (relative fluctuation) sqrt(N) | paper | verdict |", "|---|---|---|---|---|---|"] + fl_rows
+        out += free_exponent_lines(fl_points, pv)
     else:
         out.append("no run at I = 3.2e-5 has finished yet.")
     # Eq. 12: Phi*_0 = Phi_0 (kappa1, N = 4000 fit) corrected for the finite N by eq_fitphiN
