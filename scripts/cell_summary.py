@@ -39,11 +39,11 @@ for f in sorted(glob.glob(os.path.join(d, "D_*.json"))):
     runs.append(j)
 
 K2, K1 = "8.4e3", "3.9e4"
-PAPER_1372 = {  # Table III, N = 1372 (kappa1, zeta = 0.98): mu*, dmu/mu*, mu*100, Phi, dPhi/Phi, Phi100
-    3.2e-4: (0.1209, 0.1689, 0.1779, 0.6365, 0.0016, 0.6390),
-    3.2e-3: (0.1457, 0.1293, 0.1966, 0.6322, 0.0016, 0.6346),
-    3.2e-2: (0.2123, 0.1197, 0.2802, 0.6197, 0.0015, 0.6223),
-}
+# Table III, N = 1372 (kappa1, zeta = 0.98): mu*, dmu/mu*, mu*100, Phi, dPhi/Phi, Phi100, by I, from
+# docs/data/paper_values.json (scripts/table3_summary.py checks it against the paper's tex)
+PAPER_1372 = {round(r["I"], 12): tuple(r[k] for k in ("mu", "dmu_rel", "mu_top1", "phi", "dphi_rel", "phi_top1"))
+              for r in json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))["table_III"]["rows"]
+              if r["N"] == 1372}
 
 
 def pick(kappa, I, tag):
@@ -147,11 +147,11 @@ p("### 4. Table III, N = 1372, against the paper (kappa1; our kappa2 rows for co
 p("| kappa | I | packs | mu* (paper) | Delta mu/mu* (paper) | mu*,100 (paper) | Phi (paper) | Delta Phi/Phi (paper) | Phi,100 (paper) |")
 p("|---|---|---|---|---|---|---|---|---|")
 for k in (K1, K2):
-    for I, tag in ((3.2e-4, ""), (3.2e-3, ""), (3.2e-2, "m0.01")):
+    for I, tag in ((3.2e-5, ""), (3.2e-4, ""), (3.2e-3, ""), (3.2e-2, "m0.01")):
         rs = pick(k, I, tag)
         if not rs:
             continue
-        pp = PAPER_1372[I]
+        pp = PAPER_1372[round(I, 12)]
         cells = []
         for (key, ek), ref in zip((("mu", "mu_err"), ("mu_rel_fluct", "mu_rel_fluct_err"), ("mu_top1", "mu_top1_err"), ("phi", "phi_err"),
                                     ("phi_rel_fluct", "phi_rel_fluct_err"), ("phi_top1", "phi_top1_err")), pp):
