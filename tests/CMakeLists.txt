@@ -177,6 +177,11 @@ set_tests_properties("docs: the sigma_22-law verdicts in validation.md are up to
                      "docs: the performance numbers and verdicts in performance.md are up to date with the benchmark data"
                      "docs: the bad-input suite's size in reliability.md is what tests/bad_inputs.txt holds"
                      PROPERTIES LABELS docs)
+add_test(NAME "docs: every option of slider and of each granular subcommand is in the docs' options reference, as the program's --help describes it"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/options_reference.py
+                 --granular $<TARGET_FILE:granular> --slider $<TARGET_FILE:slider> --check)
+set_tests_properties("docs: every option of slider and of each granular subcommand is in the docs' options reference, as the program's --help describes it"
+                     PROPERTIES LABELS docs)
 
 # The fuzz harnesses replayed over their committed corpus (tests/fuzz; scripts/fuzz.sh fuzzes).
 add_subdirectory(fuzz)
