@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """One command for every computed block of the docs: runs each summary script that turns committed
 data (docs/data/) and the paper's values (docs/data/paper_values.json) into the tables and verdicts
-of docs/validation.md, docs/performance.md, docs/reliability.md and tutorials/TEACHER.md, then the README and provenance
-checks.
+of docs/validation.md, docs/performance.md, docs/reliability.md and tutorials/TEACHER.md, and the
+options reference of docs/granular.md and docs/slider.md from the programs' --help, then the README
+and provenance checks.
 
     validation_page.py --check     # exit 1 if any block is out of date or a claim is not computed
     validation_page.py --update    # rewrite every block from the data
@@ -26,6 +27,7 @@ GENERATORS = [  # (script, its arguments); each takes --check / --update
     ("scripts/bench_summary.py", []),
     ("scripts/bad_input_summary.py", []),
     ("tutorials/check_tutorials.py", []),
+    ("scripts/options_reference.py", []),  # the options reference of docs/granular.md, docs/slider.md (--help)
 ]
 CHECKS = ["scripts/readme_claims.py", "scripts/data_provenance.py", "scripts/figure_inputs.py"]  # they only check
 
