@@ -43,6 +43,7 @@ TAGS = {  # tag -> what it changes (the plan's options)
     "m0.1": "c_W 0.01 -> 0.1",
     "cap0.01": "rate cap 1e-3 -> 1e-2",
     "dt0.5": "dt -> dt/2",
+    "cd0.5": "zeta_c 0.05 -> 0.5",
     "null": "none (dt x (1 + 1e-9))",
 }
 KEYS = [("mu", "mu_err", "mu*", 4), ("phi", "phi_err", "Phi", 5), ("mu_rel_fluct", "mu_rel_fluct_err", "Delta mu/mu*", 3),
