@@ -137,15 +137,17 @@ def pack_id(j):
 
 def fit_at_fail_strain(g, d, gf):
     """`granular fit` of the runs in DIR at fail strain gf (N >= 500 for Eq. 13): the default runs where they
-    reach (gf <= their 0.5) and the fail2 runs on packs the default runs did not use (exact replays at
+    reach (gf <= their 0.5), beyond it the fail2old runs (the default runs' packs, regenerated bit for bit,
+    to a fail strain of 2), and the fail2 runs on packs the default runs did not use (exact replays at
     gf <= 2; a pack is its N, kappa, seed and phi_iso: a seed prepared again by a later engine is another
-    pack), one protocol; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9).
+    pack), one protocol, each pack once; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9).
     Each size's mu_stat_sem is the error Eq. 13 weighs it with (mean_error)."""
     default = glob.glob(os.path.join(d, "S_N*.json"))
     fail2 = glob.glob(os.path.join(d, "S_fail2N*.json"))
+    fail2old = glob.glob(os.path.join(d, "S_fail2oldN*.json"))  # the default runs' packs, to g_f = 2
     pack = {f: pack_id(json.load(open(f))) for f in default + fail2}
     used = {pack[f] for f in default}
-    files = (default if gf <= 0.5 else []) + [f for f in fail2 if gf > 0.5 or pack[f] not in used]
+    files = (default if gf <= 0.5 else fail2old) + [f for f in fail2 if gf > 0.5 or pack[f] not in used]
     if not files:
         return None
     r = subprocess.run([g, "fit"] + sorted(files) + ["--fail-strain", repr(gf), "--N-min", "500", "--json"],
@@ -232,7 +234,50 @@ def pack_sets(by_variant, gf=0.5):
     if not lines:
         return []
     return ["", "## two sets of packs, one protocol: the default runs' packs against the fail2 runs' own (prepared again",
-            "## from the same seeds by a later engine), at the default runs' fail strain"] + lines
+            "## from the same seeds by a later engine), at the default runs' fail strain"] + lines + same_packs(by_variant, gf)
+
+
+def same_packs(by_variant, gf=0.5):
+    """Packs or engine? The fail2old runs are this engine's runs on the default runs' own packs (regenerated
+    bit for bit by the revisions that made them): pack by pack against the default runs (the earlier engine,
+    the same pack: a chaotic run on another engine is another trajectory of it), and, with this engine, the
+    default runs' packs against the fail2 runs' own."""
+    value = lambda r: r["mu_stat"] if r["fail_strain"] == gf else next(
+        (c["mu_stat"] for c in r["mu_stat_by_fail_strain"] if c["fail_strain"] == gf), None)
+    default, old, fail2 = by_variant.get("", []), by_variant.get("fail2old", []), by_variant.get("fail2", [])
+    by_pack = {pack_id(r): r for r in default}
+    used = set(by_pack)
+    lines = []
+    for N, k in sorted({(r["N"], r["kappa"]) for r in old}):
+        pairs = [(by_pack[pack_id(r)], r) for r in old if (r["N"], r["kappa"]) == (N, k) and pack_id(r) in by_pack
+                 and not r.get("ordered") and not by_pack[pack_id(r)].get("ordered")]
+        if not pairs:
+            continue
+        a = [value(x) for x, _ in pairs]
+        b = [value(y) for _, y in pairs]
+        if None in a + b:
+            continue
+        diffs = [y - x for x, y in zip(a, b)]
+        each = ", ".join(f"seed {y['seed']} {x:.3f} -> {v:.3f}" for (x, y), v in zip(zip(a, (q for _, q in pairs)), b))
+        line = (f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}, the same packs on the earlier engine -> this one: {each}; "
+                f"mean difference {sum(diffs) / len(diffs):+.4f}")
+        if len(diffs) >= 2:
+            sd = stats(diffs)
+            line += f" +- {sd[2]:.4f} ({sd[0] / sd[2]:+.1f} standard errors)" if sd[2] else " (no spread)"
+        new = [value(r) for r in fail2 if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered") and pack_id(r) not in used]
+        if len(b) >= 2 and len(new) >= 2 and None not in new:
+            sa, sb = stats(b), stats(new)
+            se = math.hypot(sa[2], sb[2])
+            if se > 0:
+                nu = se ** 4 / (sa[2] ** 4 / (sa[3] - 1) + sb[2] ** 4 / (sb[3] - 1))
+                t, tc = (sb[0] - sa[0]) / se, t_crit(nu)
+                line += (f"; this engine, the default runs' packs {sa[0]:.4f} +- {sa[2]:.4f} (n={sa[3]}) against the fail2 runs' "
+                         f"own {sb[0]:.4f} +- {sb[2]:.4f} (n={sb[3]}): {t:+.1f} standard errors, Welch's t against +-{tc:.2f} "
+                         f"({nu:.1f} dof): {'the two sets agree' if abs(t) <= tc else 'the two sets of packs differ'}")
+        lines.append(line)
+    if not lines:
+        return []
+    return ["## packs or engine: the default runs' packs, regenerated bit for bit, run again by this engine (fail2old)"] + lines
 
 
 def main():
