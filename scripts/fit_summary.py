@@ -241,7 +241,7 @@ def main(argv):
                 # the larger of the runs' own blocking errors of the fluctuation (combined as a mean's) and
                 # the packs' standard error, both times sqrt(N)
                 m, se, n, how = pack_point(js, key, key + "_err", source=True)
-                if how is not None:
+                if how is not None and m > 0 and se > 0 and math.isfinite(se):  # a power-law point: log m, weight (m/se)^2
                     fl_points[key].append((N, kappa, m, se))
                 m, se = m * math.sqrt(N), se * math.sqrt(N)
                 packs = f"{n} packs" if n > 1 else "one pack"
