@@ -24,7 +24,7 @@ import os
 import re
 import sys
 
-from generated_block import positional, check_or_update, pack_point, fit_point, granular_fit, granular_path, wall_text
+from generated_block import TABLE_III_KEYS, positional, check_or_update, pack_point, fit_point, granular_fit, granular_path, wall_text
 
 args = positional(sys.argv[1:])
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
@@ -41,7 +41,7 @@ for f in sorted(glob.glob(os.path.join(d, "D_*.json"))):
 K2, K1 = "8.4e3", "3.9e4"
 # Table III, N = 1372 (kappa1, zeta = 0.98): mu*, dmu/mu*, mu*100, Phi, dPhi/Phi, Phi100, by I, from
 # docs/data/paper_values.json (scripts/table3_summary.py checks it against the paper's tex)
-PAPER_1372 = {round(r["I"], 12): tuple(r[k] for k in ("mu", "dmu_rel", "mu_top1", "phi", "dphi_rel", "phi_top1"))
+PAPER_1372 = {round(r["I"], 12): tuple(r[k] for k in TABLE_III_KEYS)
               for r in json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))["table_III"]["rows"]
               if r["N"] == 1372}
 

@@ -100,11 +100,8 @@ def free_exponent_lines(fl_points, pv):
             fit = f"chi2 = {chi2:.1f} for {dof} dof" if dof > 0 else "two points"
             parts.append(f"{sizes}: beta = {beta:.3f} ± {eb:.3f} ({fit}; {(beta - 0.5) / eb:+.1f} errors from 1/2)")
         pn = sorted(n for n in paper if n in {q[0] for q in pts})
-        if len(pn) >= 2:
-            X = [math.log(n) for n in pn]
-            Y = [math.log(paper[n][pkey]) for n in pn]
-            mx, my = sum(X) / len(X), sum(Y) / len(Y)
-            pb = -sum((x - mx) * (y - my) for x, y in zip(X, Y)) / sum((x - mx) ** 2 for x in X)
+        if len(pn) >= 2:  # equal weights: each entry's "error" its value, so every log has weight 1
+            pb = power_law_fit([(n, paper[n][pkey], paper[n][pkey]) for n in pn])[0]
             parts.append(f"the paper's Table III entries at the same sizes (unweighted, no errors): beta = {pb:.3f}")
         lines.append(f"- {name} = c N^-beta, the exponent free: " + "; ".join(parts) + ".")
     if lines:

@@ -52,13 +52,23 @@ def positional(argv):
     return out
 
 
-def granular_path(argv):
-    """The granular binary the generators run `granular fit` with: --granular PATH, $FRICTIONLESS_GRANULAR,
-    or build/granular/granular."""
-    if "--granular" in argv:
-        return argv[argv.index("--granular") + 1]
+def program_path(argv, name):
+    """One of the programs (granular, slider) a generator runs: --NAME PATH, $FRICTIONLESS_NAME, or
+    build/NAME/NAME."""
+    if "--" + name in argv:
+        return argv[argv.index("--" + name) + 1]
     here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-    return os.environ.get("FRICTIONLESS_GRANULAR", os.path.join(here, "build", "granular", "granular"))
+    return os.environ.get("FRICTIONLESS_" + name.upper(), os.path.join(here, "build", name, name))
+
+
+def granular_path(argv):
+    """The granular binary the generators run `granular fit` with (program_path)."""
+    return program_path(argv, "granular")
+
+
+# Table III's columns in docs/data/paper_values.json (table_III rows), in the paper's order:
+# mu*, Delta mu / mu*, mu*,100, Phi, Delta Phi / Phi, Phi,100
+TABLE_III_KEYS = ("mu", "dmu_rel", "mu_top1", "phi", "dphi_rel", "phi_top1")
 
 
 def whole_run(j):

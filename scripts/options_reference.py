@@ -8,20 +8,11 @@ Usage: scripts/options_reference.py [--granular PATH] [--slider PATH] [--update 
 --update writes the blocks between the options_reference.py markers; --check (ctest label docs)
 fails when a block differs from what the programs print (an option added, renamed or re-described).
 """
-import os
 import re
 import subprocess
 import sys
 
-from generated_block import granular_path, publish
-
-HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-
-
-def slider_path(argv):
-    if "--slider" in argv:
-        return argv[argv.index("--slider") + 1]
-    return os.environ.get("FRICTIONLESS_SLIDER", os.path.join(HERE, "build", "slider", "slider"))
+from generated_block import program_path, publish
 
 
 def help_text(binary, name, args):
@@ -59,7 +50,7 @@ def block(entries):
 
 
 def main(argv):
-    g, s = granular_path(argv), slider_path(argv)
+    g, s = program_path(argv, "granular"), program_path(argv, "slider")
     entries = [("granular", help_text(g, "granular", []))]
     entries += [(f"granular {sc}", help_text(g, "granular", [sc])) for sc in subcommands(g)]
     publish("options_reference.py", block(entries), argv, "`granular --help`", "scripts/options_reference.py",

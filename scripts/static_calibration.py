@@ -205,28 +205,40 @@ def size_law(d, by_variant, paper, g, here):
     return out
 
 
+def mu_stat_at(r, gf):
+    """a run's mu_stat at fail strain gf (its own, or the exact replay at a smaller one); None beyond its reach"""
+    return r["mu_stat"] if r["fail_strain"] == gf else next(
+        (c["mu_stat"] for c in r["mu_stat_by_fail_strain"] if c["fail_strain"] == gf), None)
+
+
+def welch(a, b):
+    """b's mean against a's, Welch's t (with a few packs a set's standard error is itself uncertain):
+    (stats(a), stats(b), t, its 95 % critical value, dof), or None when the two have no spread"""
+    sa, sb = stats(a), stats(b)
+    se = math.hypot(sa[2], sb[2])
+    if not se > 0:
+        return None
+    nu = se ** 4 / (sa[2] ** 4 / (sa[3] - 1) + sb[2] ** 4 / (sb[3] - 1))
+    return sa, sb, (sb[0] - sa[0]) / se, t_crit(nu), nu
+
+
 def pack_sets(by_variant, gf=0.5):
     """Do two sets of packs of one protocol agree? At fail strain gf (the default runs' own), per N and kappa,
     the default runs' packs against the fail2 runs' own packs (those the default runs did not use: prepared
     again from the same seeds by a later engine; their replays at gf are the default protocol)."""
     default, fail2 = by_variant.get("", []), by_variant.get("fail2", [])
     used = {pack_id(r) for r in default}
-    value = lambda r: r["mu_stat"] if r["fail_strain"] == gf else next(
-        (c["mu_stat"] for c in r["mu_stat_by_fail_strain"] if c["fail_strain"] == gf), None)
     lines = []
     for N, k in sorted({(r["N"], r["kappa"]) for r in default}):
-        a = [value(r) for r in default if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")]
-        b = [value(r) for r in fail2 if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")
+        a = [mu_stat_at(r, gf) for r in default if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")]
+        b = [mu_stat_at(r, gf) for r in fail2 if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")
              and pack_id(r) not in used]
         if None in a + b or len(a) < 2 or len(b) < 2:
             continue
-        sa, sb = stats(a), stats(b)
-        se = math.hypot(sa[2], sb[2])
-        if not se > 0:
+        w = welch(a, b)
+        if w is None:
             continue
-        # Welch's t: with a few packs a set's standard error is itself uncertain
-        nu = se ** 4 / (sa[2] ** 4 / (sa[3] - 1) + sb[2] ** 4 / (sb[3] - 1))
-        t, tc = (sb[0] - sa[0]) / se, t_crit(nu)
+        sa, sb, t, tc, nu = w
         lines.append(f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}: the default runs' packs {sa[0]:.4f} +- {sa[2]:.4f} "
                      f"(n={sa[3]}), the fail2 runs' own packs {sb[0]:.4f} +- {sb[2]:.4f} (n={sb[3]}): difference "
                      f"{sb[0] - sa[0]:+.4f}, {t:+.1f} standard errors; Welch's t against +-{tc:.2f} ({nu:.1f} dof, 95 %): "
@@ -234,7 +246,7 @@ def pack_sets(by_variant, gf=0.5):
     if not lines:
         return []
     return ["", "## two sets of packs, one protocol: the default runs' packs against the fail2 runs' own (prepared again",
-            "## from the same seeds by a later engine), at the default runs' fail strain"] + lines + same_packs(by_variant, gf)
+            "## from the same seeds by a later engine), at the default runs' fail strain"] + lines
 
 
 def same_packs(by_variant, gf=0.5):
@@ -242,8 +254,6 @@ def same_packs(by_variant, gf=0.5):
     bit for bit by the revisions that made them): pack by pack against the default runs (the earlier engine,
     the same pack: a chaotic run on another engine is another trajectory of it), and, with this engine, the
     default runs' packs against the fail2 runs' own."""
-    value = lambda r: r["mu_stat"] if r["fail_strain"] == gf else next(
-        (c["mu_stat"] for c in r["mu_stat_by_fail_strain"] if c["fail_strain"] == gf), None)
     default, old, fail2 = by_variant.get("", []), by_variant.get("fail2old", []), by_variant.get("fail2", [])
     by_pack = {pack_id(r): r for r in default}
     used = set(by_pack)
@@ -253,27 +263,25 @@ def same_packs(by_variant, gf=0.5):
                  and not r.get("ordered") and not by_pack[pack_id(r)].get("ordered")]
         if not pairs:
             continue
-        a = [value(x) for x, _ in pairs]
-        b = [value(y) for _, y in pairs]
+        a = [mu_stat_at(x, gf) for x, _ in pairs]
+        b = [mu_stat_at(y, gf) for _, y in pairs]
         if None in a + b:
             continue
         diffs = [y - x for x, y in zip(a, b)]
-        each = ", ".join(f"seed {y['seed']} {x:.3f} -> {v:.3f}" for (x, y), v in zip(zip(a, (q for _, q in pairs)), b))
+        each = ", ".join(f"seed {y['seed']} {va:.3f} -> {vb:.3f}" for (_, y), va, vb in zip(pairs, a, b))
         line = (f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}, the same packs on the earlier engine -> this one: {each}; "
                 f"mean difference {sum(diffs) / len(diffs):+.4f}")
         if len(diffs) >= 2:
             sd = stats(diffs)
             line += f" +- {sd[2]:.4f} ({sd[0] / sd[2]:+.1f} standard errors)" if sd[2] else " (no spread)"
-        new = [value(r) for r in fail2 if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered") and pack_id(r) not in used]
-        if len(b) >= 2 and len(new) >= 2 and None not in new:
-            sa, sb = stats(b), stats(new)
-            se = math.hypot(sa[2], sb[2])
-            if se > 0:
-                nu = se ** 4 / (sa[2] ** 4 / (sa[3] - 1) + sb[2] ** 4 / (sb[3] - 1))
-                t, tc = (sb[0] - sa[0]) / se, t_crit(nu)
-                line += (f"; this engine, the default runs' packs {sa[0]:.4f} +- {sa[2]:.4f} (n={sa[3]}) against the fail2 runs' "
-                         f"own {sb[0]:.4f} +- {sb[2]:.4f} (n={sb[3]}): {t:+.1f} standard errors, Welch's t against +-{tc:.2f} "
-                         f"({nu:.1f} dof): {'the two sets agree' if abs(t) <= tc else 'the two sets of packs differ'}")
+        new = [mu_stat_at(r, gf) for r in fail2 if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")
+               and pack_id(r) not in used]
+        w = welch(b, new) if len(b) >= 2 and len(new) >= 2 and None not in new else None
+        if w is not None:
+            sa, sb, t, tc, nu = w
+            line += (f"; this engine, the default runs' packs {sa[0]:.4f} +- {sa[2]:.4f} (n={sa[3]}) against the fail2 runs' "
+                     f"own {sb[0]:.4f} +- {sb[2]:.4f} (n={sb[3]}): {t:+.1f} standard errors, Welch's t against +-{tc:.2f} "
+                     f"({nu:.1f} dof): {'the two sets agree' if abs(t) <= tc else 'the two sets of packs differ'}")
         lines.append(line)
     if not lines:
         return []
@@ -300,7 +308,7 @@ def main():
             r0["max_rate"])
         out.append("")
         out += table(runs, fails, table4, label)
-    out += pack_sets(by_variant)
+    out += pack_sets(by_variant) + same_packs(by_variant)
     out += size_law(d, by_variant, paper, granular_path(sys.argv), here)
     text = "\n".join(out) + "\n"
     doc = os.path.join(here, "docs", "validation.md")

@@ -21,7 +21,7 @@ import os
 import re
 import sys
 
-from generated_block import positional, fit_point, pack_point, granular_fit, granular_path, publish, scatter_text, t_crit, wall_text
+from generated_block import TABLE_III_KEYS, positional, fit_point, pack_point, granular_fit, granular_path, publish, scatter_text, t_crit, wall_text
 
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 args = positional(sys.argv[1:])
@@ -50,7 +50,7 @@ def parse_tex(path):
 
 
 pv = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))
-paper = {(r["I"], r["N"]): tuple(r[k] for k in ("mu", "dmu_rel", "mu_top1", "phi", "dphi_rel", "phi_top1")) + (r.get("ordered", False),)
+paper = {(r["I"], r["N"]): tuple(r[k] for k in TABLE_III_KEYS) + (r.get("ordered", False),)
          for r in pv["table_III"]["rows"]}
 if os.path.exists(tex) and parse_tex(tex) != paper:
     sys.exit("docs/data/paper_values.json table_III differs from the paper's Table III in " + tex)
