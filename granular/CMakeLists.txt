@@ -10,7 +10,7 @@ if(OpenMP_CXX_FOUND)
 endif()
 target_compile_options(granular_engine PRIVATE $<$<CONFIG:Release>:-O3>)
 # the vectorised force loop: sqrt without errno (so it vectorises), omp simd even without OpenMP
-set_source_files_properties(pair_forces.cpp grain_kernels.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fopenmp-simd;-Wno-psabi")
+set_source_files_properties(pair_forces.cpp grain_kernels.cpp neighbor_list.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fopenmp-simd;-Wno-psabi")
 set_source_files_properties(scene.cpp PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)
 
 add_executable(granular main.cpp cli/registry.cpp cli/report.cpp cli/prepare.cpp cli/collide.cpp

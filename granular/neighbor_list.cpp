@@ -4,7 +4,51 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "simd_target.hpp"
+#if defined(FL_MULTI_TARGET)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#pragma GCC diagnostic pop
+#endif
+
 namespace fl::granular {
+
+namespace {
+#if defined(FL_MULTI_TARGET)
+FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d image(__m512d half, __m512d mhalf, __m512d one, __m512d v) {
+  v = _mm512_mask_sub_pd(v, _mm512_cmp_pd_mask(v, half, _CMP_GT_OQ), v, one);  // minimum image: |ds| < 1.5 (wrapped)
+  return _mm512_mask_add_pd(v, _mm512_cmp_pd_mask(v, mhalf, _CMP_LT_OQ), v, one);
+}
+// A row's candidates q0 .. q1 eight at a time, the kept ones compressed into cand[kept ..] (one store
+// of eight, so cand has 8 slots of room): the scalar scan's arithmetic, without fused multiply-adds,
+// so the same list. Returns the new count.
+FL_TARGET_AVX512 std::size_t scan_avx512(const double* X, const double* Y, const double* Z, const int* items, int q0,
+                                         int q1, int i, const Vec3& si, const LeesEdwardsCell& c, double rc2,
+                                         int* cand, std::size_t kept) {
+  const __m512d sx = _mm512_set1_pd(si.x), sy = _mm512_set1_pd(si.y), sz = _mm512_set1_pd(si.z);
+  const __m512d half = _mm512_set1_pd(0.5), mhalf = _mm512_set1_pd(-0.5), one = _mm512_set1_pd(1.0);
+  const __m512d L1 = _mm512_set1_pd(c.L1), L2 = _mm512_set1_pd(c.L2), L3 = _mm512_set1_pd(c.L3);
+  const __m512d tilt = _mm512_set1_pd(c.tilt), r2 = _mm512_set1_pd(rc2);
+  const __m256i iv = _mm256_set1_epi32(i);
+  for (int q = q0; q < q1; q += 8) {
+    const __mmask8 live = q1 - q >= 8 ? __mmask8(0xFF) : __mmask8((1u << (q1 - q)) - 1);
+    const __m512d dx = image(half, mhalf, one, _mm512_sub_pd(_mm512_maskz_loadu_pd(live, X + q), sx));
+    const __m512d dy = image(half, mhalf, one, _mm512_sub_pd(_mm512_maskz_loadu_pd(live, Y + q), sy));
+    const __m512d dz = image(half, mhalf, one, _mm512_sub_pd(_mm512_maskz_loadu_pd(live, Z + q), sz));
+    const __m512d rx = _mm512_add_pd(_mm512_mul_pd(L1, dx), _mm512_mul_pd(tilt, dy));
+    const __m512d ry = _mm512_mul_pd(L2, dy), rz = _mm512_mul_pd(L3, dz);
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)), _mm512_mul_pd(rz, rz));
+    const __mmask8 near = _mm512_mask_cmp_pd_mask(live, d2, r2, _CMP_LT_OQ);
+    const __m256i j = _mm256_maskz_loadu_epi32(live, items + q);
+    const __mmask8 keep = _mm256_mask_cmpgt_epi32_mask(near, j, iv);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(cand + kept), _mm256_maskz_compress_epi32(keep, j));
+    kept += static_cast<std::size_t>(__builtin_popcount(keep));
+  }
+  return kept;
+}
+#endif
+}  // namespace
 
 void NeighborList::build_brute(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double rc) {
   const int n = static_cast<int>(s.size());
@@ -58,12 +102,12 @@ void NeighborList::bin(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, 
   }
   for (int b = 0; b < nbins; ++b) bin_start_[b + 1] += bin_start_[b];
   bin_items_.resize(n);
-  bin_s_.resize(n);
+  bin_x_.resize(n); bin_y_.resize(n); bin_z_.resize(n);
   std::vector<int> fill(bin_start_.begin(), bin_start_.end() - 1);
   for (int i = 0; i < n; ++i) {
     const int q = fill[bin_of_[i]]++;
     bin_items_[q] = i;
-    bin_s_[q] = s[i];
+    bin_x_[q] = s[i].x; bin_y_[q] = s[i].y; bin_z_[q] = s[i].z;
   }
   start_.assign(n + 1, 0);
   part_j_.resize(parts);
@@ -92,13 +136,23 @@ void NeighborList::rows(int part) {
   for (int c = -1; c <= nb[1]; ++c) wy[c + 1] = (c + nb[1]) % nb[1];
   for (int c = -1; c <= nb[2]; ++c) wz[c + 1] = (c + nb[2]) % nb[2];
   // the candidates in bins [q0, q1) of the binned order, each written and kept by advancing the count
+#if defined(FL_MULTI_TARGET)
+  const bool avx512 = simd_target() == SimdTarget::Avx512;
+#endif
   auto scan = [&](int q0, int q1, int i, const Vec3& si, std::size_t& kept) {
-    if (kept + std::size_t(q1 - q0) > cand.size()) cand.resize(2 * (kept + std::size_t(q1 - q0)));
+    if (kept + std::size_t(q1 - q0) + 8 > cand.size()) cand.resize(2 * (kept + std::size_t(q1 - q0) + 8));
+#if defined(FL_MULTI_TARGET)
+    if (avx512) {
+      kept = scan_avx512(bin_x_.data(), bin_y_.data(), bin_z_.data(), bin_items_.data(), q0, q1, i, si, cell_, rc2,
+                         cand.data(), kept);
+      return;
+    }
+#endif
     for (int q = q0; q < q1; ++q) {
       const int j = bin_items_[q];
       // minimum image without a rounding call, as the force loop: |ds| < 1.5 (positions
       // wrapped every 500 steps)
-      double dx = bin_s_[q].x - si.x, dy = bin_s_[q].y - si.y, dz = bin_s_[q].z - si.z;
+      double dx = bin_x_[q] - si.x, dy = bin_y_[q] - si.y, dz = bin_z_[q] - si.z;
       dx -= double(dx > 0.5) - double(dx < -0.5);
       dy -= double(dy > 0.5) - double(dy < -0.5);
       dz -= double(dz > 0.5) - double(dz < -0.5);

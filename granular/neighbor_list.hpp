@@ -38,7 +38,7 @@ private:
   std::vector<std::size_t> start_;   // CSR: neighbours of i are j_[start_[i] .. start_[i+1])
   std::vector<int> j_, i_;
   std::vector<int> bin_start_, bin_items_, bin_of_;  // bin b holds bin_items_[bin_start_[b] .. bin_start_[b+1])
-  std::vector<Vec3> bin_s_;                           // their positions, in the same order
+  std::vector<double> bin_x_, bin_y_, bin_z_;         // their positions, in the same order (arrays: the AVX-512 scan's loads)
   std::vector<int> bin_xyz_;                          // grain i's bin coordinates (3 i .. 3 i + 2)
   // between bin() and assemble(): the binned positions and each part's rows (start_[i + 1] holds
   // the length of row i until assemble() turns the lengths into offsets)

@@ -3,6 +3,7 @@
 #include "simd_target.hpp"
 
 #include <algorithm>
+#include <bit>
 #if defined(FL_MULTI_TARGET)
 // GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd(): a known false -Wmaybe-uninitialized
 #pragma GCC diagnostic push
@@ -10,6 +11,7 @@
 #include <immintrin.h>
 #pragma GCC diagnostic pop
 #endif
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -186,6 +188,260 @@ FL_TARGET_AVX512 void force_block_rsqrt(const double* DX, const double* DY, cons
 }
 #endif
 
+#if defined(FL_MULTI_TARGET)
+// ---------------------------------------------------------------- AVX-512: contacts compacted
+// About half the entries of the half list are out of contact (the skin: at the sheared N = 4000
+// state 8687 contacts of 16983 entries). Here each block's entries are first reduced to their
+// separations r and d^2 < 1, the lanes in contact compressed (vcompresspd into a register, then one
+// store: fast on Zen and Intel alike) into the chunk's contact arrays, and only those go through
+// the square roots and the scatter. Per contact the arithmetic is the full loop's, and an entry out
+// of contact added exact zeros there, so the bits are the same.
+constexpr std::size_t kCompactChunk = 256;
+
+struct CompactBuffers {
+  double *rx, *ry, *rz, *d2, *wx, *wy, *wz;  // per contact; wx.. are overwritten by the force F n
+  std::int64_t* i;                      // the contact's grain i (one slot more: the scatter's sentinel)
+  std::int64_t* j;                      // and its neighbour j
+};
+
+FL_TARGET_AVX512 [[gnu::always_inline]] inline void compress8(__mmask8 m, __m512d v, double* to) {
+  _mm512_storeu_pd(to, _mm512_maskz_compress_pd(m, v));
+}
+
+// The m entries of one block (pi, nb from its first): their gathered position differences DX.. to the
+// contacts among them, appended at n; returns the new count.
+template <bool Rsqrt>
+FL_TARGET_AVX512 [[gnu::always_inline]] inline int select_block(const double* DX, const double* DY, const double* DZ,
+                                                                 const int* pi, const int* nb, int m, const CellFrame& P,
+                                                                 const CompactBuffers& c, int n) {
+  constexpr int B = 64;
+  alignas(64) double RX[B], RY[B], RZ[B], D2[B];
+  if constexpr (Rsqrt) {
+    const __m512d L1 = _mm512_set1_pd(P.L1), L2 = _mm512_set1_pd(P.L2), L3 = _mm512_set1_pd(P.L3);
+    const __m512d tilt = _mm512_set1_pd(P.tilt);
+    for (int l = 0; l < m; l += 8) {
+      const __mmask8 live = m - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l)) - 1);
+      const __m512d dx = image(_mm512_maskz_load_pd(live, DX + l)), dy = image(_mm512_maskz_load_pd(live, DY + l));
+      const __m512d dz = image(_mm512_maskz_load_pd(live, DZ + l));
+      const __m512d rx = _mm512_fmadd_pd(L1, dx, _mm512_mul_pd(tilt, dy)), ry = _mm512_mul_pd(L2, dy), rz = _mm512_mul_pd(L3, dz);
+      _mm512_store_pd(RX + l, rx); _mm512_store_pd(RY + l, ry); _mm512_store_pd(RZ + l, rz);
+      _mm512_store_pd(D2 + l, _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz))));
+    }
+  } else {
+#pragma omp simd
+    for (int l = 0; l < m; ++l) {
+      double dx = DX[l], dy = DY[l], dz = DZ[l];
+      dx -= (dx > 0.5 ? 1.0 : 0.0) - (dx < -0.5 ? 1.0 : 0.0);
+      dy -= (dy > 0.5 ? 1.0 : 0.0) - (dy < -0.5 ? 1.0 : 0.0);
+      dz -= (dz > 0.5 ? 1.0 : 0.0) - (dz < -0.5 ? 1.0 : 0.0);
+      const double rx = P.L1 * dx + P.tilt * dy, ry = P.L2 * dy, rz = P.L3 * dz;
+      RX[l] = rx; RY[l] = ry; RZ[l] = rz;
+      D2[l] = rx * rx + ry * ry + rz * rz;
+    }
+  }
+  const __m512d one = _mm512_set1_pd(1.0);
+  for (int l = 0; l < m; l += 8) {
+    const __mmask8 live = m - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l)) - 1);
+    const __mmask8 in = _mm512_mask_cmp_pd_mask(live, _mm512_load_pd(D2 + l), one, _CMP_LT_OQ);
+    compress8(in, _mm512_load_pd(RX + l), c.rx + n);
+    compress8(in, _mm512_load_pd(RY + l), c.ry + n);
+    compress8(in, _mm512_load_pd(RZ + l), c.rz + n);
+    compress8(in, _mm512_load_pd(D2 + l), c.d2 + n);
+    const __m512i owner = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, pi + l));
+    _mm512_storeu_si512(c.i + n, _mm512_maskz_compress_epi64(in, owner));
+    const __m512i other = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, nb + l));
+    _mm512_storeu_si512(c.j + n, _mm512_maskz_compress_epi64(in, other));
+    n += __builtin_popcount(in);
+  }
+  return n;
+}
+
+// The force F n of contacts 0 .. n (every one with d^2 < 1) into c.wx, c.wy, c.wz.
+template <bool Damping, bool Clamp, bool Rsqrt>
+FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const CompactBuffers& c, int n, const CellFrame& P,
+                                                                   double ke, double cv) {
+  const double* __restrict cx = c.rx; const double* __restrict cy = c.ry; const double* __restrict cz = c.rz;
+  const double* __restrict cd2 = c.d2;
+  double* __restrict wxs = c.wx; double* __restrict wys = c.wy; double* __restrict wzs = c.wz;
+  if constexpr (Rsqrt) {
+    const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
+    const __m512d e1 = _mm512_set1_pd(P.e1), e2 = _mm512_set1_pd(P.e2), e3 = _mm512_set1_pd(P.e3);
+    const __m512d gd = _mm512_set1_pd(P.gd), kev = _mm512_set1_pd(ke), cvv = _mm512_set1_pd(cv);
+    const __m512d tiny = _mm512_set1_pd(std::numeric_limits<double>::min()), zero = _mm512_setzero_pd();
+    for (int l = 0; l < n; l += 8) {  // the lanes past n compute junk into the buffers' padding
+      const __m512d rx = _mm512_loadu_pd(cx + l), ry = _mm512_loadu_pd(cy + l), rz = _mm512_loadu_pd(cz + l);
+      const __m512d d2 = _mm512_loadu_pd(cd2 + l);
+      const __mmask8 live = n - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - l)) - 1);
+      const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25), d2);  // lanes past n: junk, but no rsqrt(0)
+      const __m512d inv = rsqrt(x);
+      __m512d d = _mm512_mul_pd(x, inv);
+      d = _mm512_fmadd_pd(_mm512_fnmadd_pd(d, d, x), _mm512_mul_pd(half, inv), d);
+      const __m512d h = _mm512_max_pd(_mm512_sub_pd(one, d), zero), sh = _mm512_mul_pd(h, rsqrt(_mm512_max_pd(h, tiny)));
+      const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
+      __m512d F = _mm512_mul_pd(_mm512_mul_pd(kev, h), sh);
+      if constexpr (Damping) {
+        const __m512d q = _mm512_mul_pd(sh, rsqrt(_mm512_max_pd(sh, tiny)));
+        const __m512d wx = _mm512_add_pd(_mm512_add_pd(_mm512_loadu_pd(wxs + l), _mm512_mul_pd(e1, rx)), _mm512_mul_pd(gd, ry));
+        const __m512d wy = _mm512_add_pd(_mm512_loadu_pd(wys + l), _mm512_mul_pd(e2, ry));
+        const __m512d wz = _mm512_add_pd(_mm512_loadu_pd(wzs + l), _mm512_mul_pd(e3, rz));
+        const __m512d wn = _mm512_fmadd_pd(wx, nx, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wz, nz)));
+        F = _mm512_fnmadd_pd(_mm512_mul_pd(cvv, q), wn, F);
+      }
+      if constexpr (Clamp) F = _mm512_max_pd(F, zero);
+      _mm512_storeu_pd(wxs + l, _mm512_mul_pd(F, nx));
+      _mm512_storeu_pd(wys + l, _mm512_mul_pd(F, ny));
+      _mm512_storeu_pd(wzs + l, _mm512_mul_pd(F, nz));
+    }
+  } else {
+#pragma omp simd
+    for (int l = 0; l < n; ++l) {
+      const double rx = cx[l], ry = cy[l], rz = cz[l];
+      const double d = std::sqrt(cd2[l]), inv = 1.0 / d;
+      const double h = 1.0 - d, sh = std::sqrt(h);
+      const double nx = rx * inv, ny = ry * inv, nz = rz * inv;
+      double F = ke * h * sh;
+      if constexpr (Damping) {
+        const double wx = wxs[l] + P.e1 * rx + P.gd * ry, wy = wys[l] + P.e2 * ry, wz = wzs[l] + P.e3 * rz;
+        const double cq = cv * std::sqrt(sh);
+        // the fused multiply-adds GCC 12 chose in the full loop (simd_loop), so that the bits are its
+        if constexpr (Clamp) {
+          F = std::fma(ke * h, sh, -(cq * (wx * nx + wy * ny + wz * nz)));
+        } else {
+          F = std::fma(-cq, std::fma(wz, nz, std::fma(wy, ny, wx * nx)), F);
+        }
+      }
+      if constexpr (Clamp) F = F > 0 ? F : 0.0;
+      wxs[l] = F * nx; wys[l] = F * ny; wzs[l] = F * nz;
+    }
+  }
+}
+
+// Grains [ia, ib): their list entries' contacts into c (positions gathered as in simd_loop for every
+// entry, velocities only for the contacts); returns their count.
+template <bool Damping, bool Clamp, bool Rsqrt>
+FL_TARGET_AVX512 int compact_chunk(const PairLoop& L, int ia, int ib, const CompactBuffers& c) {
+  constexpr int B = 64;
+  alignas(64) double DX[B], DY[B], DZ[B];
+  const CellFrame P = L.frame;
+  const double* __restrict rows = L.rows;
+  const int* __restrict nb = L.nb;
+  const int* __restrict pi = L.pi;
+  const std::size_t k0 = L.start[ia], k1 = L.start[ib];
+  int n = 0;
+  for (std::size_t kb = k0; kb < k1; kb += B) {
+    const int m = static_cast<int>(std::min<std::size_t>(B, k1 - kb));
+    int q = 0;
+    for (; q + 4 <= m; q += 4) {
+      v4d a[4];
+      for (int l = 0; l < 4; ++l) a[l] = load4(rows + 8 * std::size_t(nb[kb + q + l])) - load4(rows + 8 * std::size_t(pi[kb + q + l]));
+      transpose3(a, DX + q, DY + q, DZ + q);
+    }
+    for (; q < m; ++q) {
+      const double* rj = rows + 8 * std::size_t(nb[kb + q]);
+      const double* ri = rows + 8 * std::size_t(pi[kb + q]);
+      DX[q] = rj[0] - ri[0]; DY[q] = rj[1] - ri[1]; DZ[q] = rj[2] - ri[2];
+    }
+    n = select_block<Rsqrt>(DX, DY, DZ, pi + kb, nb + kb, m, P, c, n);
+  }
+  if constexpr (Damping) {  // the velocity differences u_j - u_i of the contacts
+    const std::int64_t* __restrict ci = c.i;
+    const std::int64_t* __restrict cj = c.j;
+    int q = 0;
+    for (; q + 4 <= n; q += 4) {
+      v4d w[4];
+      for (int l = 0; l < 4; ++l) w[l] = load4(rows + 8 * cj[q + l] + 4) - load4(rows + 8 * ci[q + l] + 4);
+      transpose3(w, c.wx + q, c.wy + q, c.wz + q);
+    }
+    for (; q < n; ++q) {
+      const double* rj = rows + 8 * cj[q];
+      const double* ri = rows + 8 * ci[q];
+      c.wx[q] = rj[4] - ri[4]; c.wy[q] = rj[5] - ri[5]; c.wz[q] = rj[6] - ri[6];
+    }
+  }
+  contact_forces<Damping, Clamp, Rsqrt>(c, n, P, L.coeffs.ke, L.coeffs.cv);
+  return n;
+}
+template <bool Rsqrt>
+FL_TARGET_AVX512 int compact_chunk_any(const PairLoop& L, int ia, int ib, const CompactBuffers& c) {
+  if (L.damping) return L.clamp ? compact_chunk<true, true, Rsqrt>(L, ia, ib, c) : compact_chunk<true, false, Rsqrt>(L, ia, ib, c);
+  return L.clamp ? compact_chunk<false, true, Rsqrt>(L, ia, ib, c) : compact_chunk<false, false, Rsqrt>(L, ia, ib, c);
+}
+
+// Branch-free selects on all-ones / all-zeros masks (a branch on the row's start mispredicts).
+inline double pick(std::uint64_t m, double a, double b) {  // m ? a : b
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
+}
+inline double keep(std::uint64_t m, double a) { return std::bit_cast<double>(std::bit_cast<std::uint64_t>(a) & ~m); }  // m ? +0 : a
+
+// Scatter and stress sums, contact by contact in list order and per grain as in simd_kernel; compiled
+// for the baseline like it (no fused multiply-adds: the same bits).
+template <bool Full>
+void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
+  const std::size_t* __restrict start = L.start;
+  Vec3* __restrict f = L.f;
+  const int jsplit = L.jsplit;
+  thread_local std::vector<double> buf;
+  thread_local std::vector<std::int64_t> kbuf;
+  double ncont = 0, sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
+  for (int ia = L.i0; ia < L.i1;) {
+    int ib = ia + 1;
+    while (ib < L.i1 && start[ib + 1] - start[ia] <= kCompactChunk) ++ib;
+    const std::size_t stride = start[ib] - start[ia] + 16;  // + 16: whole-vector stores past the last contact
+    if (buf.size() < 7 * stride) buf.resize(7 * std::max(stride, kCompactChunk + 16));
+    if (kbuf.size() < 2 * stride) kbuf.resize(2 * std::max(stride, kCompactChunk + 16));
+    double* b = buf.data();
+    const CompactBuffers c{b, b + stride, b + 2 * stride, b + 3 * stride, b + 4 * stride, b + 5 * stride, b + 6 * stride, kbuf.data(), kbuf.data() + stride};  // i, j
+    const int n = rsqrt ? compact_chunk_any<true>(L, ia, ib, c) : compact_chunk_any<false>(L, ia, ib, c);
+    ncont += n;
+    const double* __restrict fxs = c.wx;
+    const double* __restrict fys = c.wy;
+    const double* __restrict fzs = c.wz;
+    const double* __restrict rxs = c.rx;
+    const double* __restrict rys = c.ry;
+    const double* __restrict rzs = c.rz;
+    const std::int64_t* __restrict js = c.j;
+    // One flat loop over the contacts (a loop per grain mispredicts its exit on every grain: ~a fifth
+    // of the step), with the full loop's sums: a grain's contacts are consecutive, the running sums
+    // restart where its row starts (masks, not branches), and f_i and the stress sums take the row's
+    // sums at its last contact - stores elsewhere go to a scratch slot, so that f_i is never reloaded
+    // behind its own stores.
+    const std::int64_t* __restrict is = c.i;
+    c.i[n] = -1;  // sentinel: the last contact ends its row
+    Vec3 scratch;
+    double fix = 0, fiy = 0, fiz = 0, txx = 0, tyy = 0, tzz = 0, txy = 0, txz = 0, tyz = 0;
+    std::int64_t prev = -1;
+    for (int e = 0; e < n; ++e) {
+      const std::int64_t i = is[e];
+      const std::int64_t j = js[e];
+      const std::uint64_t fresh = std::uint64_t(0) - std::uint64_t(i != prev);  // all ones where the row starts
+      const std::uint64_t cont = std::uint64_t(0) - std::uint64_t(i == is[e + 1]);  // all ones unless it ends
+      prev = i;
+      const double cx = fxs[e], cy = fys[e], cz = fzs[e];
+      fix = keep(fresh, fix) - cx; fiy = keep(fresh, fiy) - cy; fiz = keep(fresh, fiz) - cz;
+      const Vec3 fi = f[i];
+      Vec3* to = cont ? &scratch : &f[i];
+      *to = {fi.x + fix, fi.y + fiy, fi.z + fiz};
+      tyy = keep(fresh, tyy) + cy * rys[e];
+      syy += keep(cont, tyy);  // + 0 before the row's end: no change
+      if constexpr (Full) {
+        txx = keep(fresh, txx) + cx * rxs[e]; tzz = keep(fresh, tzz) + cz * rzs[e];
+        txy = keep(fresh, txy) + cx * rys[e]; txz = keep(fresh, txz) + cx * rzs[e];
+        tyz = keep(fresh, tyz) + cy * rzs[e];
+        sxx += keep(cont, txx); szz += keep(cont, tzz); sxy += keep(cont, txy);
+        sxz += keep(cont, txz); syz += keep(cont, tyz);
+      }
+      if (j < jsplit) {
+        f[j].x += cx; f[j].y += cy; f[j].z += cz;
+      } else if (cx != 0 || cy != 0 || cz != 0) {
+        L.foreign->push_back({static_cast<int>(j), cx, cy, cz});
+      }
+    }
+    ia = ib;
+  }
+  S[0] += sxx; S[1] += syy; S[2] += szz; S[3] += sxy; S[4] += sxz; S[5] += syz; S[6] += ncont;
+}
+#endif
+
 template <bool Damping, bool Clamp, bool Rsqrt = false>
 [[gnu::always_inline]] inline void simd_loop(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& ncont) {
   constexpr int B = 64;
@@ -285,6 +541,12 @@ constexpr std::size_t kChunkEntries = 512;
 
 template <bool Full>
 void simd_kernel(const PairLoop& L, double* S, SimdTarget target, bool rsqrt) {
+#if defined(FL_MULTI_TARGET)
+  if (target == SimdTarget::Avx512 && L.compact_contacts) {
+    compact_kernel<Full>(L, S, rsqrt);
+    return;
+  }
+#endif
   using PassFn = void (*)(const PairLoop&, int, int, const ChunkBuffers&, double&);
   PassFn pass = simd_pass_baseline;
 #if defined(FL_MULTI_TARGET)

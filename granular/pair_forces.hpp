@@ -6,7 +6,9 @@
 //   Simd   - branch-free over the flattened list (row gathers, masked force, lane
 //            reductions), compiled for AVX-512, AVX2+FMA and the baseline and picked at run
 //            time (simd_target.hpp); the forces then scattered grain by grain, a chunk of
-//            grains (<= 512 entries) at a time so that the per-entry buffers stay in L1.
+//            grains (<= 512 entries) at a time so that the per-entry buffers stay in L1. On
+//            AVX-512 the entries in contact (about half) are first compressed out of each block,
+//            and only they go through the square roots and a branch-free scatter: the same bits.
 // They differ only in the order of the floating-point sums and in fused multiply-adds (the test
 // bounds the difference at 1e-12 of the largest contact force); a run is bit-reproducible for a
 // given kernel and instruction set (simd_target.hpp).
@@ -48,6 +50,9 @@ struct PairLoop {
   ContactCoeffs coeffs;
   bool damping, clamp;
   bool sigma22_only = false;  // sum only S[1] (yy): a step whose stress only the sigma_22 law reads
+  // AVX-512: the contacts compacted before the square roots and the scatter (the same bits as the
+  // loop over every entry, which a test runs with false)
+  bool compact_contacts = true;
 };
 
 // Accumulates forces into loop.f and sum F d n (x) n into S[0..5] (xx yy zz xy xz yz), the number of

@@ -45,7 +45,8 @@ README_WINDOW = 250   # characters before a z where its quantity and fail strain
 
 
 def norm(s):
-    return s.replace("−", "-").replace("+", "")
+    # "+-" (the blocks' plain-text ±) first: dropping the + of signs would leave "x - e"
+    return s.replace("+-", "±").replace("−", "-").replace("+", "")
 
 
 def last_subject(text, column):

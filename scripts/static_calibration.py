@@ -241,7 +241,7 @@ def pack_sets(by_variant, gf=0.5):
         sa, sb, t, tc, nu = w
         lines.append(f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}: the default runs' packs {sa[0]:.4f} +- {sa[2]:.4f} "
                      f"(n={sa[3]}), the fail2 runs' own packs {sb[0]:.4f} +- {sb[2]:.4f} (n={sb[3]}): difference "
-                     f"{sb[0] - sa[0]:+.4f}, {t:+.1f} standard errors; Welch's t against +-{tc:.2f} ({nu:.1f} dof, 95 %): "
+                     f"{sb[0] - sa[0]:+.4f}, {t:+.2f} standard errors; Welch's t against +-{tc:.2f} ({nu:.1f} dof, 95 %): "
                      f"{'the two sets agree' if abs(t) <= tc else 'the two sets of packs differ'}")
     if not lines:
         return []
@@ -280,7 +280,7 @@ def same_packs(by_variant, gf=0.5):
         if w is not None:
             sa, sb, t, tc, nu = w
             line += (f"; this engine, the default runs' packs {sa[0]:.4f} +- {sa[2]:.4f} (n={sa[3]}) against the fail2 runs' "
-                     f"own {sb[0]:.4f} +- {sb[2]:.4f} (n={sb[3]}): {t:+.1f} standard errors, Welch's t against +-{tc:.2f} "
+                     f"own {sb[0]:.4f} +- {sb[2]:.4f} (n={sb[3]}): {t:+.2f} standard errors, Welch's t against +-{tc:.2f} "
                      f"({nu:.1f} dof): {'the two sets agree' if abs(t) <= tc else 'the two sets of packs differ'}")
         lines.append(line)
     if not lines:

@@ -546,6 +546,26 @@ TEST_CASE("the neighbour list built in parts (one per thread) is the list built 
   CHECK(parts.owners() == whole.owners());
 }
 
+TEST_CASE("the binned neighbour list (its vectorised scan where the CPU has AVX-512) holds exactly the brute-force list's pairs in a sheared, tilted cell") {
+  auto pack = continue_engine(testing::fixture_pack(256, 1));
+  Engine* e = pack.get();
+  CellControl k = e->control();
+  k.shear_rate = 0.03;
+  k.stress_axis[1] = true;
+  e->set_control(k);
+  while (e->cell().gamma() < 0.3) e->run(100);
+  REQUIRE(std::abs(e->cell().tilt) > 0.05 * e->cell().L1);
+  for (double rc : {1.1, 1.2, 1.5}) {
+    NeighborList binned, brute;
+    binned.build(e->scaled(), e->cell(), rc);
+    brute.build_brute(e->scaled(), e->cell(), rc);
+    INFO("cutoff " << rc << ": " << binned.pairs() << " pairs binned, " << brute.pairs() << " brute force");
+    REQUIRE(brute.pairs() > 2 * 256);
+    CHECK(binned.start() == brute.start());
+    CHECK(binned.neighbors() == brute.neighbors());
+  }
+}
+
 TEST_CASE("stress-controlled shear: sigma_12 is driven to -tau with sigma_aa = P (procedure S control law)") {
   auto pack = continue_engine(testing::fixture_pack(128, 3));
   Engine* e = pack.get();
