@@ -367,11 +367,10 @@ FL_TARGET_AVX512 int compact_chunk_any(const PairLoop& L, int ia, int ib, const 
   return L.clamp ? compact_chunk<false, true, Rsqrt>(L, ia, ib, c) : compact_chunk<false, false, Rsqrt>(L, ia, ib, c);
 }
 
-// Branch-free selects on all-ones / all-zeros masks (a branch on the row's start mispredicts).
-inline double pick(std::uint64_t m, double a, double b) {  // m ? a : b
-  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & m) | (std::bit_cast<std::uint64_t>(b) & ~m));
-}
-inline double keep(std::uint64_t m, double a) { return std::bit_cast<double>(std::bit_cast<std::uint64_t>(a) & ~m); }  // m ? +0 : a
+// Branch-free: a on an all-zeros mask, +0 on all ones, in SSE registers (a branch on a row's start
+// mispredicts; a select through the integer registers puts two transfers on the sums' chains).
+[[gnu::always_inline]] inline __m128d mask_of(bool b) { return _mm_castsi128_pd(_mm_set1_epi64x(-static_cast<long long>(b))); }
+[[gnu::always_inline]] inline double keep(__m128d m, double a) { return _mm_cvtsd_f64(_mm_andnot_pd(m, _mm_set_sd(a))); }
 
 // Scatter and stress sums, contact by contact in list order and per grain as in simd_kernel; compiled
 // for the baseline like it (no fused multiply-adds: the same bits).
@@ -413,13 +412,14 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
     for (int e = 0; e < n; ++e) {
       const std::int64_t i = is[e];
       const std::int64_t j = js[e];
-      const std::uint64_t fresh = std::uint64_t(0) - std::uint64_t(i != prev);  // all ones where the row starts
-      const std::uint64_t cont = std::uint64_t(0) - std::uint64_t(i == is[e + 1]);  // all ones unless it ends
+      const __m128d fresh = mask_of(i != prev);  // all ones where the row starts
+      const bool continues = i == is[e + 1];
+      const __m128d cont = mask_of(continues);   // all ones unless it ends there
       prev = i;
       const double cx = fxs[e], cy = fys[e], cz = fzs[e];
       fix = keep(fresh, fix) - cx; fiy = keep(fresh, fiy) - cy; fiz = keep(fresh, fiz) - cz;
       const Vec3 fi = f[i];
-      Vec3* to = cont ? &scratch : &f[i];
+      Vec3* to = continues ? &scratch : &f[i];
       *to = {fi.x + fix, fi.y + fiy, fi.z + fiz};
       tyy = keep(fresh, tyy) + cy * rys[e];
       syy += keep(cont, tyy);  // + 0 before the row's end: no change
