@@ -192,9 +192,9 @@ FL_TARGET_AVX512 void force_block_rsqrt(const double* DX, const double* DY, cons
 // ---------------------------------------------------------------- AVX-512: contacts compacted
 // About half the entries of the half list are out of contact (the skin: at the sheared N = 4000
 // state 8687 contacts of 16983 entries). Here each block's entries are first reduced to their
-// separations r and d^2 < 1, the lanes in contact compressed (vcompresspd into a register, then one
-// store: fast on Zen and Intel alike) into the chunk's contact arrays, and only those go through
-// the square roots and the scatter. Per contact the arithmetic is the full loop's, and an entry out
+// separations r and d^2 < 1, the lanes in contact compressed (vcompresspd into a register, then a
+// plain store: the compress-to-memory form is microcoded on some AMD cores) into the chunk's contact
+// arrays, and only those get their velocity rows, the square roots and the scatter. Per contact the arithmetic is the full loop's, and an entry out
 // of contact added exact zeros there, so the bits are the same.
 constexpr std::size_t kCompactChunk = 256;
 

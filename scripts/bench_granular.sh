@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# granular engine benchmark (not a test; run it on an otherwise idle machine). Writes
+# granular engine benchmark (not a test; run it on an otherwise idle machine). Appends one full run to
 # docs/data/granular_bench.txt: particle-steps per second of the shear step (I = 0.03, sigma_22
 # controlled, dt = 1e-3, kappa2, the peer deck's state and contact law):
 #   1. the force loops: scalar reference vs vectorised (every instruction set this CPU has, and the
@@ -68,4 +68,4 @@ row() {  # label, then bench arguments: one line "label N threads kernel simd ns
     for t in 1 2; do row loaded --from "$sheared" --replicate 2 --I 0.03 --steps 500 --threads "$t"; done
   done
   kill "$hog"; hog=
-} | tee "$out"
+} | tee -a "$out"  # every full run is kept: the summary pools them per machine and revision
