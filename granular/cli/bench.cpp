@@ -92,7 +92,7 @@ Subcommand bench_command() {
             app.add_option("--dt", a->dt, "time step (0: the material's default, 1/40 of the contact period)")
                 ->capture_default_str();
             app.add_option("--steps", a->steps, "steps to time")->capture_default_str();
-            app.add_option("--threads", a->threads, "threads (a team per run; what a second thread gains depends on N and the machine: 1.1-1.6x at N = 4000, docs/performance.md)")->capture_default_str();
+            add_threads_option(app, a->threads);
             app.add_option("--skin", a->skin, "Verlet skin")->capture_default_str();
             app.add_option("--kernel", a->kernel, "force loop: auto (simd on AVX-512, else scalar), simd (vectorised), simd-rsqrt (simd with reciprocal square roots by vrsqrt14pd + Newton steps; AVX-512) or scalar (the reference)")
                 ->capture_default_str();

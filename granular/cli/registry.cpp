@@ -41,6 +41,13 @@ void MaterialFlags::refuse_for(const Configuration& c, const std::string& path,
                                     "; shear --set-zeta changes its damping)"}});
 }
 
+CLI::Option* add_threads_option(CLI::App& app, long& threads, const std::string& more) {
+  return app.add_option("--threads", threads,
+                        "threads (a team per run; what a second thread gains depends on N and the machine: 1.1-1.6x at "
+                        "N = 4000, 1.7-2.2x at N >= 32000 on two cores, docs/performance.md" + more + ")")
+      ->capture_default_str();
+}
+
 void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& default_convention) {
   m.app = &app;
   m.convention = default_convention;

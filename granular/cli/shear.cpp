@@ -135,7 +135,7 @@ Subcommand shear_command() {
             app.add_option("--sample-strain", so.sample_strain, "strain between samples (0: 1e-3, at least every 10 steps)")
                 ->capture_default_str();
             app.add_option("--dt", a->dt, "time step (0: default of the material)")->capture_default_str();
-            app.add_option("--threads", a->threads, "threads (a team per run; what a second thread gains depends on N and the machine: 1.1-1.6x at N = 4000, docs/performance.md)")->capture_default_str();
+            add_threads_option(app, a->threads);
             add_cell_law_flags(app, so, a->cell_law);
             app.add_flag("--allow-control-failure", a->allow_control_failure,
                          "exit 0 even when <sigma_22> misses P by more than --control-tol (a warning is printed)");

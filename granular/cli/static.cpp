@@ -195,7 +195,7 @@ Subcommand static_command() {
             app.add_option("--cell-mass", so.cell_mass, "inertial law: c_W in W = c_W N m L^2")->capture_default_str();
             app.add_option("--cell-damping", so.cell_damping, "inertial law: fraction of the critical damping")->capture_default_str();
             app.add_option("--dt", a->dt, "time step (0: default of the material)")->capture_default_str();
-            app.add_option("--threads", a->threads, "threads per run (1.1-1.6x at N = 4000 on two cores, docs/performance.md; several runs: --jobs)")->capture_default_str();
+            add_threads_option(app, a->threads, "; several runs at once: --jobs");
             app.add_option("--jobs", a->jobs, "runs in parallel (0: all cores)")->capture_default_str();
             app.add_option("--table", a->table, "write the per-tau table of every run (CSV, column 'sample' = seed)");
             app.add_option("--force-distribution", so.force_bins, "p(f) at tau_max with this many bins on [0, 6) (0: none)")

@@ -45,6 +45,9 @@ struct MaterialFlags {
   static const std::vector<std::string>& names();
 };
 void add_material_flags(CLI::App& app, MaterialFlags& m, const std::string& default_convention = "secant");
+// --threads: a thread team per run, with what a second thread measured (one text for every subcommand);
+// `more` is appended (e.g. how to run several runs at once).
+CLI::Option* add_threads_option(CLI::App& app, long& threads, const std::string& more = "");
 
 // Checks that need only the parsed options, not the files (an option the run would not use: a
 // cell-law option outside its law), run as the command line is parsed: by main, and by a campaign
