@@ -199,9 +199,9 @@ FL_TARGET_AVX512 void force_block_rsqrt(const double* DX, const double* DY, cons
 constexpr std::size_t kCompactChunk = 256;
 
 struct CompactBuffers {
-  double *rx, *ry, *rz, *d2, *wx, *wy, *wz;  // per contact; wx.. are overwritten by the force F n
-  std::int64_t* i;                      // the contact's grain i (one slot more: the scatter's sentinel)
-  std::int64_t* j;                      // and its neighbour j
+  double *rx, *ry, *rz, *wx, *wy, *wz;  // per contact; wx.. are overwritten by the force F n
+  int* i;                               // the contact's grain i (one slot more: the scatter's sentinel)
+  int* j;                               // and its neighbour j
 };
 
 FL_TARGET_AVX512 [[gnu::always_inline]] inline void compress8(__mmask8 m, __m512d v, double* to) {
@@ -234,9 +234,11 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline int select_block(const double* DX
       dx -= (dx > 0.5 ? 1.0 : 0.0) - (dx < -0.5 ? 1.0 : 0.0);
       dy -= (dy > 0.5 ? 1.0 : 0.0) - (dy < -0.5 ? 1.0 : 0.0);
       dz -= (dz > 0.5 ? 1.0 : 0.0) - (dz < -0.5 ? 1.0 : 0.0);
-      const double rx = P.L1 * dx + P.tilt * dy, ry = P.L2 * dy, rz = P.L3 * dz;
+      // the full loop's fused multiply-adds (GCC 12's choice there) written out: the force stage
+      // recomputes d^2 from r and must get these bits
+      const double rx = std::fma(P.L1, dx, P.tilt * dy), ry = P.L2 * dy, rz = P.L3 * dz;
       RX[l] = rx; RY[l] = ry; RZ[l] = rz;
-      D2[l] = rx * rx + ry * ry + rz * rz;
+      D2[l] = std::fma(rz, rz, std::fma(rx, rx, ry * ry));
     }
   }
   const __m512d one = _mm512_set1_pd(1.0);
@@ -246,11 +248,8 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline int select_block(const double* DX
     compress8(in, _mm512_load_pd(RX + l), c.rx + n);
     compress8(in, _mm512_load_pd(RY + l), c.ry + n);
     compress8(in, _mm512_load_pd(RZ + l), c.rz + n);
-    compress8(in, _mm512_load_pd(D2 + l), c.d2 + n);
-    const __m512i owner = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, pi + l));
-    _mm512_storeu_si512(c.i + n, _mm512_maskz_compress_epi64(in, owner));
-    const __m512i other = _mm512_cvtepi32_epi64(_mm256_maskz_loadu_epi32(live, nb + l));
-    _mm512_storeu_si512(c.j + n, _mm512_maskz_compress_epi64(in, other));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.i + n), _mm256_maskz_compress_epi32(in, _mm256_maskz_loadu_epi32(live, pi + l)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.j + n), _mm256_maskz_compress_epi32(in, _mm256_maskz_loadu_epi32(live, nb + l)));
     n += __builtin_popcount(in);
   }
   return n;
@@ -261,7 +260,6 @@ template <bool Damping, bool Clamp, bool Rsqrt>
 FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const CompactBuffers& c, int n, const CellFrame& P,
                                                                    double ke, double cv) {
   const double* __restrict cx = c.rx; const double* __restrict cy = c.ry; const double* __restrict cz = c.rz;
-  const double* __restrict cd2 = c.d2;
   double* __restrict wxs = c.wx; double* __restrict wys = c.wy; double* __restrict wzs = c.wz;
   if constexpr (Rsqrt) {
     const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
@@ -270,7 +268,7 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const Compact
     const __m512d tiny = _mm512_set1_pd(std::numeric_limits<double>::min()), zero = _mm512_setzero_pd();
     for (int l = 0; l < n; l += 8) {  // the lanes past n compute junk into the buffers' padding
       const __m512d rx = _mm512_loadu_pd(cx + l), ry = _mm512_loadu_pd(cy + l), rz = _mm512_loadu_pd(cz + l);
-      const __m512d d2 = _mm512_loadu_pd(cd2 + l);
+      const __m512d d2 = _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz)));  // as select_block
       const __mmask8 live = n - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - l)) - 1);
       const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25), d2);  // lanes past n: junk, but no rsqrt(0)
       const __m512d inv = rsqrt(x);
@@ -296,7 +294,7 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const Compact
 #pragma omp simd
     for (int l = 0; l < n; ++l) {
       const double rx = cx[l], ry = cy[l], rz = cz[l];
-      const double d = std::sqrt(cd2[l]), inv = 1.0 / d;
+      const double d = std::sqrt(std::fma(rz, rz, std::fma(rx, rx, ry * ry))), inv = 1.0 / d;  // d^2 as select_block
       const double h = 1.0 - d, sh = std::sqrt(h);
       const double nx = rx * inv, ny = ry * inv, nz = rz * inv;
       double F = ke * h * sh;
@@ -344,17 +342,17 @@ FL_TARGET_AVX512 int compact_chunk(const PairLoop& L, int ia, int ib, const Comp
     n = select_block<Rsqrt>(DX, DY, DZ, pi + kb, nb + kb, m, P, c, n);
   }
   if constexpr (Damping) {  // the velocity differences u_j - u_i of the contacts
-    const std::int64_t* __restrict ci = c.i;
-    const std::int64_t* __restrict cj = c.j;
+    const int* __restrict ci = c.i;
+    const int* __restrict cj = c.j;
     int q = 0;
     for (; q + 4 <= n; q += 4) {
       v4d w[4];
-      for (int l = 0; l < 4; ++l) w[l] = load4(rows + 8 * cj[q + l] + 4) - load4(rows + 8 * ci[q + l] + 4);
+      for (int l = 0; l < 4; ++l) w[l] = load4(rows + 8 * std::size_t(cj[q + l]) + 4) - load4(rows + 8 * std::size_t(ci[q + l]) + 4);
       transpose3(w, c.wx + q, c.wy + q, c.wz + q);
     }
     for (; q < n; ++q) {
-      const double* rj = rows + 8 * cj[q];
-      const double* ri = rows + 8 * ci[q];
+      const double* rj = rows + 8 * std::size_t(cj[q]);
+      const double* ri = rows + 8 * std::size_t(ci[q]);
       c.wx[q] = rj[4] - ri[4]; c.wy[q] = rj[5] - ri[5]; c.wz[q] = rj[6] - ri[6];
     }
   }
@@ -380,16 +378,16 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
   Vec3* __restrict f = L.f;
   const int jsplit = L.jsplit;
   thread_local std::vector<double> buf;
-  thread_local std::vector<std::int64_t> kbuf;
+  thread_local std::vector<int> kbuf;
   double ncont = 0, sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
   for (int ia = L.i0; ia < L.i1;) {
     int ib = ia + 1;
     while (ib < L.i1 && start[ib + 1] - start[ia] <= kCompactChunk) ++ib;
     const std::size_t stride = start[ib] - start[ia] + 16;  // + 16: whole-vector stores past the last contact
-    if (buf.size() < 7 * stride) buf.resize(7 * std::max(stride, kCompactChunk + 16));
+    if (buf.size() < 6 * stride) buf.resize(6 * std::max(stride, kCompactChunk + 16));
     if (kbuf.size() < 2 * stride) kbuf.resize(2 * std::max(stride, kCompactChunk + 16));
     double* b = buf.data();
-    const CompactBuffers c{b, b + stride, b + 2 * stride, b + 3 * stride, b + 4 * stride, b + 5 * stride, b + 6 * stride, kbuf.data(), kbuf.data() + stride};  // i, j
+    const CompactBuffers c{b, b + stride, b + 2 * stride, b + 3 * stride, b + 4 * stride, b + 5 * stride, kbuf.data(), kbuf.data() + stride};  // i, j
     const int n = rsqrt ? compact_chunk_any<true>(L, ia, ib, c) : compact_chunk_any<false>(L, ia, ib, c);
     ncont += n;
     const double* __restrict fxs = c.wx;
@@ -398,20 +396,19 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
     const double* __restrict rxs = c.rx;
     const double* __restrict rys = c.ry;
     const double* __restrict rzs = c.rz;
-    const std::int64_t* __restrict js = c.j;
+    const int* __restrict js = c.j;
     // One flat loop over the contacts (a loop per grain mispredicts its exit on every grain: ~a fifth
     // of the step), with the full loop's sums: a grain's contacts are consecutive, the running sums
     // restart where its row starts (masks, not branches), and f_i and the stress sums take the row's
     // sums at its last contact - stores elsewhere go to a scratch slot, so that f_i is never reloaded
     // behind its own stores.
-    const std::int64_t* __restrict is = c.i;
+    const int* __restrict is = c.i;
     c.i[n] = -1;  // sentinel: the last contact ends its row
     Vec3 scratch;
     double fix = 0, fiy = 0, fiz = 0, txx = 0, tyy = 0, tzz = 0, txy = 0, txz = 0, tyz = 0;
-    std::int64_t prev = -1;
+    int prev = -1;
     for (int e = 0; e < n; ++e) {
-      const std::int64_t i = is[e];
-      const std::int64_t j = js[e];
+      const int i = is[e], j = js[e];
       const __m128d fresh = mask_of(i != prev);  // all ones where the row starts
       const bool continues = i == is[e + 1];
       const __m128d cont = mask_of(continues);   // all ones unless it ends there
@@ -433,7 +430,7 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
       if (j < jsplit) {
         f[j].x += cx; f[j].y += cy; f[j].z += cz;
       } else if (cx != 0 || cy != 0 || cz != 0) {
-        L.foreign->push_back({static_cast<int>(j), cx, cy, cz});
+        L.foreign->push_back({j, cx, cy, cz});
       }
     }
     ia = ib;
