@@ -4,11 +4,14 @@
     check_golden.py BUILD_DIR [--update]
 
 Each run's command is run in a scratch folder (the runs in order: the pack of the first is the input
-of the next); its JSON on stdout is compared with tests/golden/<name>.json key by key. When the force
-loop and instruction set (provenance.engine) are the committed result's, every key must be identical
-(a run is reproducible bit for bit per seed); otherwise, and for the slider (whose libm may round
-otherwise on another CPU), within the key's tolerance. --update writes
-the results as the new golden ones (say why in the commit).
+of the next); its JSON on stdout is compared with a committed result key by key. Each engine (force
+loop and instruction set, provenance.engine) has its own: tests/golden/<name>.json for the one that
+made it, tests/golden/<name>@<kernel>-<simd_target>.json for the others committed (the default loop
+of CPUs without AVX-512: scalar on AVX2 or the baseline). Where the running engine has one, every key
+must be identical (a run is reproducible bit for bit per seed); on an engine with none, and for the
+slider (whose libm may round otherwise on another CPU), within the key's tolerance of the first.
+--update writes the results as the running engine's golden ones (say why in the commit; e.g.
+FRICTIONLESS_SIMD=avx2 check_golden.py build --update for that engine's).
 """
 import json
 import os
@@ -36,7 +39,12 @@ def main(argv):
             failures.append(f"{run['name']}: `{run['command']}` exited {r.returncode}: {r.stderr[-800:]}")
             continue
         got = json.loads(r.stdout)
+        engine = got.get("provenance", {}).get("engine")
         path = os.path.join(HERE, run["name"] + ".json")
+        if engine is not None and os.path.exists(path) and json.load(open(path)).get("provenance", {}).get("engine") != engine:
+            path = os.path.join(HERE, f"{run['name']}@{engine['kernel']}-{engine['simd_target']}.json")
+            if not update and not os.path.exists(path):
+                path = os.path.join(HERE, run["name"] + ".json")  # no result for this engine: within tolerance
         if update:
             keep = {k: got[k] for k in run["keys"]}
             keep["provenance"] = {k: got["provenance"][k] for k in ("version", "engine") if k in got.get("provenance", {})}
@@ -47,7 +55,6 @@ def main(argv):
         want = json.load(open(path))
         # identical only where the result names its engine (the slider's libm may round differently
         # on another CPU, so it is always checked within tolerance)
-        engine = got.get("provenance", {}).get("engine")
         exact = engine is not None and want.get("provenance", {}).get("engine") == engine
         for k, tol in run["keys"].items():
             a, b = got[k], want[k]
