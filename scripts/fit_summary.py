@@ -86,11 +86,11 @@ def free_exponent_lines(fl_points, pv):
         if len(pts) < 3:
             continue
         parts = []
-        for sub, what in ((pts, "all %d sizes" % len(pts)), (pts[1:], "without N = %d" % pts[0][0])):
+        for sub, what in ((pts, "all %d points" % len(pts)), (pts[1:], "without N = %d" % pts[0][0])):
             if len(sub) < 2:
                 continue
             beta, eb, chi2, dof = power_law_fit([(n, m, e) for n, _, m, e in sub])
-            sizes = f"{what} (N = {', '.join(str(n) for n, _, _, _ in sub)})"
+            sizes = f"{what} (N, kappa = {', '.join(f'{n} {k:.2g}' for n, k, _, _ in sub)})"  # a size may hold both kappas
             if dof > 0 and chi2 / dof > 4:  # the fits' rule (docstring): the form does not describe the points
                 parts.append(f"{sizes}: one power law does not describe them (chi2 = {chi2:.1f} for {dof} dof; "
                              f"its beta {beta:.3f})")
