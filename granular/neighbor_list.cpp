@@ -4,22 +4,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "avx512_image.hpp"
 #include "simd_target.hpp"
-#if defined(FL_MULTI_TARGET)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#pragma GCC diagnostic pop
-#endif
 
 namespace fl::granular {
 
 namespace {
 #if defined(FL_MULTI_TARGET)
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d image(__m512d half, __m512d mhalf, __m512d one, __m512d v) {
-  v = _mm512_mask_sub_pd(v, _mm512_cmp_pd_mask(v, half, _CMP_GT_OQ), v, one);  // minimum image: |ds| < 1.5 (wrapped)
-  return _mm512_mask_add_pd(v, _mm512_cmp_pd_mask(v, mhalf, _CMP_LT_OQ), v, one);
-}
 // A row's candidates q0 .. q1 eight at a time, the kept ones compressed into cand[kept ..] (one store
 // of eight, so cand has 8 slots of room): the scalar scan's arithmetic, without fused multiply-adds,
 // so the same list. Returns the new count.
@@ -27,15 +18,14 @@ FL_TARGET_AVX512 std::size_t scan_avx512(const double* X, const double* Y, const
                                          int q1, int i, const Vec3& si, const LeesEdwardsCell& c, double rc2,
                                          int* cand, std::size_t kept) {
   const __m512d sx = _mm512_set1_pd(si.x), sy = _mm512_set1_pd(si.y), sz = _mm512_set1_pd(si.z);
-  const __m512d half = _mm512_set1_pd(0.5), mhalf = _mm512_set1_pd(-0.5), one = _mm512_set1_pd(1.0);
   const __m512d L1 = _mm512_set1_pd(c.L1), L2 = _mm512_set1_pd(c.L2), L3 = _mm512_set1_pd(c.L3);
   const __m512d tilt = _mm512_set1_pd(c.tilt), r2 = _mm512_set1_pd(rc2);
   const __m256i iv = _mm256_set1_epi32(i);
   for (int q = q0; q < q1; q += 8) {
     const __mmask8 live = q1 - q >= 8 ? __mmask8(0xFF) : __mmask8((1u << (q1 - q)) - 1);
-    const __m512d dx = image(half, mhalf, one, _mm512_sub_pd(_mm512_maskz_loadu_pd(live, X + q), sx));
-    const __m512d dy = image(half, mhalf, one, _mm512_sub_pd(_mm512_maskz_loadu_pd(live, Y + q), sy));
-    const __m512d dz = image(half, mhalf, one, _mm512_sub_pd(_mm512_maskz_loadu_pd(live, Z + q), sz));
+    const __m512d dx = min_image(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, X + q), sx));
+    const __m512d dy = min_image(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, Y + q), sy));
+    const __m512d dz = min_image(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, Z + q), sz));
     const __m512d rx = _mm512_add_pd(_mm512_mul_pd(L1, dx), _mm512_mul_pd(tilt, dy));
     const __m512d ry = _mm512_mul_pd(L2, dy), rz = _mm512_mul_pd(L3, dz);
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)), _mm512_mul_pd(rz, rz));

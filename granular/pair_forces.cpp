@@ -3,14 +3,8 @@
 #include "simd_target.hpp"
 
 #include <algorithm>
-#include <bit>
-#if defined(FL_MULTI_TARGET)
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd(): a known false -Wmaybe-uninitialized
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#pragma GCC diagnostic pop
-#endif
+
+#include "avx512_image.hpp"
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
@@ -134,59 +128,82 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d rsqrt(__m512d x) {  // 1/
   for (int it = 0; it < 2; ++it) r = _mm512_mul_pd(r, _mm512_fnmadd_pd(hx, _mm512_mul_pd(r, r), three_halves));
   return r;
 }
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d image(__m512d v) {  // minimum image: |ds| < 1.5 (wrapped)
-  const __m512d one = _mm512_set1_pd(1.0);
-  v = _mm512_mask_sub_pd(v, _mm512_cmp_pd_mask(v, _mm512_set1_pd(0.5), _CMP_GT_OQ), v, one);
-  return _mm512_mask_add_pd(v, _mm512_cmp_pd_mask(v, _mm512_set1_pd(-0.5), _CMP_LT_OQ), v, one);
+FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d norm2(__m512d rx, __m512d ry, __m512d rz) {
+  return _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz)));
+}
+// r = h ds of eight scaled differences ds (their minimum image through the cell), and |r|^2
+struct Separation8 { __m512d rx, ry, rz, d2; };
+FL_TARGET_AVX512 [[gnu::always_inline]] inline Separation8 separation(__m512d dx, __m512d dy, __m512d dz, const CellFrame& P) {
+  dx = min_image(dx); dy = min_image(dy); dz = min_image(dz);
+  const __m512d rx = _mm512_fmadd_pd(_mm512_set1_pd(P.L1), dx, _mm512_mul_pd(_mm512_set1_pd(P.tilt), dy));
+  const __m512d ry = _mm512_mul_pd(_mm512_set1_pd(P.L2), dy), rz = _mm512_mul_pd(_mm512_set1_pd(P.L3), dz);
+  return {rx, ry, rz, norm2(rx, ry, rz)};
+}
+// The force F and normal n of eight pairs from r, x = |r|^2 (or a harmless 0.25 in a lane that is no
+// pair) and, with Damping, the peculiar velocity difference w0 = u_j - u_i: the equations above.
+struct Force8 { __m512d F, nx, ny, nz; };
+template <bool Damping, bool Clamp>
+FL_TARGET_AVX512 [[gnu::always_inline]] inline Force8 rsqrt_force(__m512d rx, __m512d ry, __m512d rz, __m512d x, __m512d w0x,
+                                                                  __m512d w0y, __m512d w0z, const CellFrame& P, double ke,
+                                                                  double cv) {
+  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
+  const __m512d inv = rsqrt(x);
+  __m512d d = _mm512_mul_pd(x, inv);
+  d = _mm512_fmadd_pd(_mm512_fnmadd_pd(d, d, x), _mm512_mul_pd(half, inv), d);
+  // d is an estimate, not a correctly rounded sqrt: should it round to 1 or above where d^2 < 1, h is
+  // held at >= 0 and the estimates' arguments above 0 (rsqrt(0) = inf, and 0 * inf = NaN)
+  const __m512d tiny = _mm512_set1_pd(std::numeric_limits<double>::min()), zero = _mm512_setzero_pd();
+  const __m512d h = _mm512_max_pd(_mm512_sub_pd(one, d), zero), sh = _mm512_mul_pd(h, rsqrt(_mm512_max_pd(h, tiny)));
+  const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
+  __m512d F = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(ke), h), sh);
+  if constexpr (Damping) {
+    const __m512d q = _mm512_mul_pd(sh, rsqrt(_mm512_max_pd(sh, tiny)));  // h^{1/4}
+    const __m512d wx = _mm512_add_pd(_mm512_add_pd(w0x, _mm512_mul_pd(_mm512_set1_pd(P.e1), rx)), _mm512_mul_pd(_mm512_set1_pd(P.gd), ry));
+    const __m512d wy = _mm512_add_pd(w0y, _mm512_mul_pd(_mm512_set1_pd(P.e2), ry));
+    const __m512d wz = _mm512_add_pd(w0z, _mm512_mul_pd(_mm512_set1_pd(P.e3), rz));
+    const __m512d wn = _mm512_fmadd_pd(wx, nx, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wz, nz)));
+    F = _mm512_fnmadd_pd(_mm512_mul_pd(_mm512_set1_pd(cv), q), wn, F);
+  }
+  if constexpr (Clamp) F = _mm512_max_pd(F, zero);
+  return {F, nx, ny, nz};
 }
 template <bool Damping, bool Clamp>
 FL_TARGET_AVX512 void force_block_rsqrt(const double* DX, const double* DY, const double* DZ, const double* WX,
                                         const double* WY, const double* WZ, int m, const CellFrame& P, double ke,
                                         double cv, double* fx, double* fy, double* fz, double* ox, double* oy,
                                         double* oz, double& nc) {
-  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5), quarter = _mm512_set1_pd(0.25);
-  const __m512d L1 = _mm512_set1_pd(P.L1), L2 = _mm512_set1_pd(P.L2), L3 = _mm512_set1_pd(P.L3);
-  const __m512d tilt = _mm512_set1_pd(P.tilt), e1 = _mm512_set1_pd(P.e1), e2 = _mm512_set1_pd(P.e2);
-  const __m512d e3 = _mm512_set1_pd(P.e3), gd = _mm512_set1_pd(P.gd), kev = _mm512_set1_pd(ke), cvv = _mm512_set1_pd(cv);
+  const __m512d one = _mm512_set1_pd(1.0), quarter = _mm512_set1_pd(0.25);
   __m512d cnt = _mm512_setzero_pd();
   for (int l = 0; l < m; l += 8) {
     const __mmask8 live = m - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l)) - 1);
-    const __m512d dx = image(_mm512_maskz_load_pd(live, DX + l)), dy = image(_mm512_maskz_load_pd(live, DY + l));
-    const __m512d dz = image(_mm512_maskz_load_pd(live, DZ + l));
-    const __m512d rx = _mm512_fmadd_pd(L1, dx, _mm512_mul_pd(tilt, dy)), ry = _mm512_mul_pd(L2, dy), rz = _mm512_mul_pd(L3, dz);
-    const __m512d d2 = _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz)));
-    const __mmask8 in = _mm512_mask_cmp_pd_mask(live, d2, one, _CMP_LT_OQ);
-    const __m512d x = _mm512_mask_blend_pd(in, quarter, d2);  // a lane out of contact: a harmless distance
-    const __m512d inv = rsqrt(x);
-    __m512d d = _mm512_mul_pd(x, inv);
-    d = _mm512_fmadd_pd(_mm512_fnmadd_pd(d, d, x), _mm512_mul_pd(half, inv), d);
-    // d is an estimate, not a correctly rounded sqrt: should it round to 1 or above where d^2 < 1, h is
-    // held at >= 0 and the estimates' arguments above 0 (rsqrt(0) = inf, and 0 * inf = NaN)
-    const __m512d tiny = _mm512_set1_pd(std::numeric_limits<double>::min()), zero = _mm512_setzero_pd();
-    const __m512d h = _mm512_max_pd(_mm512_sub_pd(one, d), zero), sh = _mm512_mul_pd(h, rsqrt(_mm512_max_pd(h, tiny)));
-    const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
-    __m512d F = _mm512_mul_pd(_mm512_mul_pd(kev, h), sh);
+    const Separation8 r = separation(_mm512_maskz_load_pd(live, DX + l), _mm512_maskz_load_pd(live, DY + l),
+                                     _mm512_maskz_load_pd(live, DZ + l), P);
+    const __mmask8 in = _mm512_mask_cmp_pd_mask(live, r.d2, one, _CMP_LT_OQ);
+    const __m512d x = _mm512_mask_blend_pd(in, quarter, r.d2);  // a lane out of contact: a harmless distance
+    __m512d w0x = _mm512_setzero_pd(), w0y = w0x, w0z = w0x;
     if constexpr (Damping) {
-      const __m512d q = _mm512_mul_pd(sh, rsqrt(_mm512_max_pd(sh, tiny)));  // h^{1/4}
-      const __m512d wx = _mm512_add_pd(_mm512_add_pd(_mm512_maskz_load_pd(live, WX + l), _mm512_mul_pd(e1, rx)), _mm512_mul_pd(gd, ry));
-      const __m512d wy = _mm512_add_pd(_mm512_maskz_load_pd(live, WY + l), _mm512_mul_pd(e2, ry));
-      const __m512d wz = _mm512_add_pd(_mm512_maskz_load_pd(live, WZ + l), _mm512_mul_pd(e3, rz));
-      const __m512d wn = _mm512_fmadd_pd(wx, nx, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wz, nz)));
-      F = _mm512_fnmadd_pd(_mm512_mul_pd(cvv, q), wn, F);
+      w0x = _mm512_maskz_load_pd(live, WX + l); w0y = _mm512_maskz_load_pd(live, WY + l); w0z = _mm512_maskz_load_pd(live, WZ + l);
     }
-    if constexpr (Clamp) F = _mm512_max_pd(F, zero);
-    F = _mm512_maskz_mov_pd(in, F);
-    _mm512_mask_storeu_pd(fx + l, live, _mm512_mul_pd(F, nx));
-    _mm512_mask_storeu_pd(fy + l, live, _mm512_mul_pd(F, ny));
-    _mm512_mask_storeu_pd(fz + l, live, _mm512_mul_pd(F, nz));
-    _mm512_mask_storeu_pd(ox + l, live, rx);
-    _mm512_mask_storeu_pd(oy + l, live, ry);
-    _mm512_mask_storeu_pd(oz + l, live, rz);
+    const Force8 c = rsqrt_force<Damping, Clamp>(r.rx, r.ry, r.rz, x, w0x, w0y, w0z, P, ke, cv);
+    const __m512d F = _mm512_maskz_mov_pd(in, c.F);
+    _mm512_mask_storeu_pd(fx + l, live, _mm512_mul_pd(F, c.nx));
+    _mm512_mask_storeu_pd(fy + l, live, _mm512_mul_pd(F, c.ny));
+    _mm512_mask_storeu_pd(fz + l, live, _mm512_mul_pd(F, c.nz));
+    _mm512_mask_storeu_pd(ox + l, live, r.rx);
+    _mm512_mask_storeu_pd(oy + l, live, r.ry);
+    _mm512_mask_storeu_pd(oz + l, live, r.rz);
     cnt = _mm512_mask_add_pd(cnt, in, cnt, one);
   }
   nc += _mm512_reduce_add_pd(cnt);  // an integer count: exact in any lane order
 }
 #endif
+
+// The end ib > ia of a chunk of grains from ia: as many as fit in `limit` list entries, at least one
+inline int chunk_end(const std::size_t* start, int ia, int i1, std::size_t limit) {
+  int ib = ia + 1;
+  while (ib < i1 && start[ib + 1] - start[ia] <= limit) ++ib;
+  return ib;
+}
 
 #if defined(FL_MULTI_TARGET)
 // ---------------------------------------------------------------- AVX-512: contacts compacted
@@ -194,8 +211,9 @@ FL_TARGET_AVX512 void force_block_rsqrt(const double* DX, const double* DY, cons
 // state 8687 contacts of 16983 entries). Here each block's entries are first reduced to their
 // separations r and d^2 < 1, the lanes in contact compressed (vcompresspd into a register, then a
 // plain store: the compress-to-memory form is microcoded on some AMD cores) into the chunk's contact
-// arrays, and only those get their velocity rows, the square roots and the scatter. Per contact the arithmetic is the full loop's, and an entry out
-// of contact added exact zeros there, so the bits are the same.
+// arrays, and only those get their velocity rows, the square roots and the scatter. Per contact the
+// arithmetic is the full loop's, and an entry out of contact added exact zeros there, so the bits
+// are the same.
 constexpr std::size_t kCompactChunk = 256;
 
 struct CompactBuffers {
@@ -216,16 +234,12 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline int select_block(const double* DX
                                                                  const CompactBuffers& c, int n) {
   constexpr int B = 64;
   alignas(64) double RX[B], RY[B], RZ[B], D2[B];
-  if constexpr (Rsqrt) {
-    const __m512d L1 = _mm512_set1_pd(P.L1), L2 = _mm512_set1_pd(P.L2), L3 = _mm512_set1_pd(P.L3);
-    const __m512d tilt = _mm512_set1_pd(P.tilt);
+  if constexpr (Rsqrt) {  // as force_block_rsqrt
     for (int l = 0; l < m; l += 8) {
       const __mmask8 live = m - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l)) - 1);
-      const __m512d dx = image(_mm512_maskz_load_pd(live, DX + l)), dy = image(_mm512_maskz_load_pd(live, DY + l));
-      const __m512d dz = image(_mm512_maskz_load_pd(live, DZ + l));
-      const __m512d rx = _mm512_fmadd_pd(L1, dx, _mm512_mul_pd(tilt, dy)), ry = _mm512_mul_pd(L2, dy), rz = _mm512_mul_pd(L3, dz);
-      _mm512_store_pd(RX + l, rx); _mm512_store_pd(RY + l, ry); _mm512_store_pd(RZ + l, rz);
-      _mm512_store_pd(D2 + l, _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz))));
+      const Separation8 r = separation(_mm512_maskz_load_pd(live, DX + l), _mm512_maskz_load_pd(live, DY + l),
+                                       _mm512_maskz_load_pd(live, DZ + l), P);
+      _mm512_store_pd(RX + l, r.rx); _mm512_store_pd(RY + l, r.ry); _mm512_store_pd(RZ + l, r.rz); _mm512_store_pd(D2 + l, r.d2);
     }
   } else {
 #pragma omp simd
@@ -262,33 +276,16 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const Compact
   const double* __restrict cx = c.rx; const double* __restrict cy = c.ry; const double* __restrict cz = c.rz;
   double* __restrict wxs = c.wx; double* __restrict wys = c.wy; double* __restrict wzs = c.wz;
   if constexpr (Rsqrt) {
-    const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
-    const __m512d e1 = _mm512_set1_pd(P.e1), e2 = _mm512_set1_pd(P.e2), e3 = _mm512_set1_pd(P.e3);
-    const __m512d gd = _mm512_set1_pd(P.gd), kev = _mm512_set1_pd(ke), cvv = _mm512_set1_pd(cv);
-    const __m512d tiny = _mm512_set1_pd(std::numeric_limits<double>::min()), zero = _mm512_setzero_pd();
     for (int l = 0; l < n; l += 8) {  // the lanes past n compute junk into the buffers' padding
       const __m512d rx = _mm512_loadu_pd(cx + l), ry = _mm512_loadu_pd(cy + l), rz = _mm512_loadu_pd(cz + l);
-      const __m512d d2 = _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz)));  // as select_block
       const __mmask8 live = n - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - l)) - 1);
-      const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25), d2);  // lanes past n: junk, but no rsqrt(0)
-      const __m512d inv = rsqrt(x);
-      __m512d d = _mm512_mul_pd(x, inv);
-      d = _mm512_fmadd_pd(_mm512_fnmadd_pd(d, d, x), _mm512_mul_pd(half, inv), d);
-      const __m512d h = _mm512_max_pd(_mm512_sub_pd(one, d), zero), sh = _mm512_mul_pd(h, rsqrt(_mm512_max_pd(h, tiny)));
-      const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
-      __m512d F = _mm512_mul_pd(_mm512_mul_pd(kev, h), sh);
-      if constexpr (Damping) {
-        const __m512d q = _mm512_mul_pd(sh, rsqrt(_mm512_max_pd(sh, tiny)));
-        const __m512d wx = _mm512_add_pd(_mm512_add_pd(_mm512_loadu_pd(wxs + l), _mm512_mul_pd(e1, rx)), _mm512_mul_pd(gd, ry));
-        const __m512d wy = _mm512_add_pd(_mm512_loadu_pd(wys + l), _mm512_mul_pd(e2, ry));
-        const __m512d wz = _mm512_add_pd(_mm512_loadu_pd(wzs + l), _mm512_mul_pd(e3, rz));
-        const __m512d wn = _mm512_fmadd_pd(wx, nx, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wz, nz)));
-        F = _mm512_fnmadd_pd(_mm512_mul_pd(cvv, q), wn, F);
-      }
-      if constexpr (Clamp) F = _mm512_max_pd(F, zero);
-      _mm512_storeu_pd(wxs + l, _mm512_mul_pd(F, nx));
-      _mm512_storeu_pd(wys + l, _mm512_mul_pd(F, ny));
-      _mm512_storeu_pd(wzs + l, _mm512_mul_pd(F, nz));
+      const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25), norm2(rx, ry, rz));  // past n: no rsqrt(0)
+      __m512d w0x = _mm512_setzero_pd(), w0y = w0x, w0z = w0x;
+      if constexpr (Damping) { w0x = _mm512_loadu_pd(wxs + l); w0y = _mm512_loadu_pd(wys + l); w0z = _mm512_loadu_pd(wzs + l); }
+      const Force8 f = rsqrt_force<Damping, Clamp>(rx, ry, rz, x, w0x, w0y, w0z, P, ke, cv);
+      _mm512_storeu_pd(wxs + l, _mm512_mul_pd(f.F, f.nx));
+      _mm512_storeu_pd(wys + l, _mm512_mul_pd(f.F, f.ny));
+      _mm512_storeu_pd(wzs + l, _mm512_mul_pd(f.F, f.nz));
     }
   } else {
 #pragma omp simd
@@ -378,16 +375,15 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
   Vec3* __restrict f = L.f;
   const int jsplit = L.jsplit;
   thread_local std::vector<double> buf;
-  thread_local std::vector<int> kbuf;
+  thread_local std::vector<int> ij;  // the contacts' i, then their j
   double ncont = 0, sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
   for (int ia = L.i0; ia < L.i1;) {
-    int ib = ia + 1;
-    while (ib < L.i1 && start[ib + 1] - start[ia] <= kCompactChunk) ++ib;
+    const int ib = chunk_end(start, ia, L.i1, kCompactChunk);
     const std::size_t stride = start[ib] - start[ia] + 16;  // + 16: whole-vector stores past the last contact
     if (buf.size() < 6 * stride) buf.resize(6 * std::max(stride, kCompactChunk + 16));
-    if (kbuf.size() < 2 * stride) kbuf.resize(2 * std::max(stride, kCompactChunk + 16));
+    if (ij.size() < 2 * stride) ij.resize(2 * std::max(stride, kCompactChunk + 16));
     double* b = buf.data();
-    const CompactBuffers c{b, b + stride, b + 2 * stride, b + 3 * stride, b + 4 * stride, b + 5 * stride, kbuf.data(), kbuf.data() + stride};  // i, j
+    const CompactBuffers c{b, b + stride, b + 2 * stride, b + 3 * stride, b + 4 * stride, b + 5 * stride, ij.data(), ij.data() + stride};
     const int n = rsqrt ? compact_chunk_any<true>(L, ia, ib, c) : compact_chunk_any<false>(L, ia, ib, c);
     ncont += n;
     const double* __restrict fxs = c.wx;
@@ -565,8 +561,7 @@ void simd_kernel(const PairLoop& L, double* S, SimdTarget target, bool rsqrt) {
   // per-grain partial sums first: the grains' short chains overlap, the total adds one per grain
   double sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
   for (int ia = L.i0; ia < L.i1;) {
-    int ib = ia + 1;
-    while (ib < L.i1 && start[ib + 1] - start[ia] <= kChunkEntries) ++ib;
+    const int ib = chunk_end(start, ia, L.i1, kChunkEntries);
     const std::size_t k0 = start[ia], stride = start[ib] - k0 + 64;  // + 64: the pass writes whole blocks
     if (buf.size() < 6 * stride) buf.resize(6 * std::max(stride, kChunkEntries + 64));
     const ChunkBuffers cb{buf.data(), buf.data() + stride, buf.data() + 2 * stride,

@@ -41,10 +41,11 @@ def main(argv):
         got = json.loads(r.stdout)
         engine = got.get("provenance", {}).get("engine")
         path = os.path.join(HERE, run["name"] + ".json")
-        if engine is not None and os.path.exists(path) and json.load(open(path)).get("provenance", {}).get("engine") != engine:
-            path = os.path.join(HERE, f"{run['name']}@{engine['kernel']}-{engine['simd_target']}.json")
-            if not update and not os.path.exists(path):
-                path = os.path.join(HERE, run["name"] + ".json")  # no result for this engine: within tolerance
+        want = json.load(open(path)) if os.path.exists(path) else None
+        if engine is not None and want is not None and want.get("provenance", {}).get("engine") != engine:
+            own = os.path.join(HERE, f"{run['name']}@{engine['kernel']}-{engine['simd_target']}.json")
+            if update or os.path.exists(own):  # else no result for this engine: the first's, within tolerance
+                path, want = own, None if update else json.load(open(own))
         if update:
             keep = {k: got[k] for k in run["keys"]}
             keep["provenance"] = {k: got["provenance"][k] for k in ("version", "engine") if k in got.get("provenance", {})}
@@ -52,7 +53,6 @@ def main(argv):
             open(path, "w").write(json.dumps(keep, indent=2) + "\n")
             print(f"[golden] {run['name']}: written")
             continue
-        want = json.load(open(path))
         # identical only where the result names its engine (the slider's libm may round differently
         # on another CPU, so it is always checked within tolerance)
         exact = engine is not None and want.get("provenance", {}).get("engine") == engine
