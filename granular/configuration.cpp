@@ -47,6 +47,13 @@ Configuration snapshot(const Engine& e, unsigned long long seed) {
   return c;
 }
 
+void impose_solid_fraction(Configuration& c, double phi) {
+  if (!(phi > 0) || !(phi < 0.75))
+    throw std::invalid_argument("solid fraction " + std::to_string(phi) + " outside (0, 0.75): not a pack of spheres");
+  c.cell.L2 = double(c.s.size()) * M_PI / 6.0 / phi / (c.cell.L1 * c.cell.L3);
+  c.has_dynamics = false;  // the forces of the old cell do not hold in the new one
+}
+
 std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int threads) {
   check_material(c.contact);
   // a configuration must be a pack of unit spheres: not a dilute gas, not squeezed, no grain

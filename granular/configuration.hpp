@@ -26,6 +26,11 @@ Configuration snapshot(const Engine& e, unsigned long long seed);
 void write_configuration(const std::string& path, const Configuration& c);
 Configuration read_configuration(const std::string& path);  // throws std::runtime_error with the reason
 
+// The same grains at solid fraction phi (unit spheres: Phi = N pi / 6 / V): L2 rescaled, the scaled
+// positions and peculiar velocities kept, forces to be recomputed (fixed-volume shear at a chosen Phi).
+// Throws std::invalid_argument outside 0 < phi < 0.75.
+void impose_solid_fraction(Configuration& c, double phi);
+
 // Engine continuing a configuration of our format exactly (forces, accelerations, cell rates and
 // stress restored), with time step dt (0: the material's default_dt) and OpenMP threads.
 std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt = 0, int threads = 1);

@@ -163,6 +163,31 @@ if not_compared:
     out.append("")
     out.append("Not compared (one state shear-ordered, the other not: different materials, paper App. C): " +
                "; ".join(f"I = {I:g}, N = {N} ({why})" for I, N, why in not_compared) + ".")
+# The between-pack scatter of one point measured with many packs (docs/data/scatter_N500): the spread
+# that the physics test check_table3_small.py puts on its two-pack mean, and the paper's entry read two
+# ways: exact, and as a two-pack mean (the paper ran two D packs at N = 500: its App. C) drawn from it.
+scatter_csv = os.path.join(here, "docs", "data", "scatter_N500", "summary.csv")
+if os.path.exists(scatter_csv):
+    import csv
+    srows = [r for r in csv.DictReader(open(scatter_csv)) if r["procedure"] == "D" and r["status"] == "done"]
+    I_s, N_s = float(srows[0]["I"]), int(srows[0]["N"])
+    ref = paper[(I_s, N_s)]
+    parts = []
+    for key, q, dig in (("mu", 0, 5), ("phi", 3, 5)):
+        xs, es = [float(r[key]) for r in srows], [float(r[key + "_err"]) for r in srows]
+        n = len(xs)
+        mean = sum(xs) / n
+        sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1))
+        se, eb = sd / math.sqrt(n), sum(es) / n
+        z_exact = (mean - ref[q]) / se
+        z_two = (mean - ref[q]) / math.hypot(se, sd / math.sqrt(2))
+        parts.append(f"{'mu*' if key == 'mu' else 'Phi'} {mean:.{dig}f} ± {se:.{dig}f} (s = {sd:.{dig}f}; the runs' mean "
+                     f"blocking error {eb:.{dig}f}, s / error {sd / eb:.2f}) against {ref[q]}: z = {z_exact:+.1f} with the "
+                     f"paper's entry exact, {z_two:+.1f} with it a two-pack mean drawn from this spread")
+    out.append("")
+    out.append(f"Between-pack scatter at N = {N_s}, I = {I_s:g} (`docs/data/scatter_N500`, {len(srows)} packs of strain "
+               f"{float(srows[0]['strain']):g}, kappa1; the physics test check_table3_small.py takes s from the packs other "
+               "than its own two): " + "; ".join(parts) + ".")
 out.append("")
 out.append("Cost (wall s / particle-steps / threads, as run beside other jobs on this 2-core machine; >= where resumed "
            "from a checkpoint that did not keep the earlier time): " + ", ".join(

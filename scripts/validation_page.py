@@ -20,6 +20,7 @@ GENERATORS = [  # (script, its arguments); each takes --check / --update
     ("scripts/procedure_o_summary.py", []),
     ("scripts/cell_summary.py", ["docs/data/cell"]),
     ("scripts/control_summary.py", []),
+    ("scripts/fixed_volume_summary.py", []),
     ("scripts/static_calibration.py", ["docs/data/static_creep"]),
     ("scripts/table3_summary.py", []),
     ("scripts/fluctuation_windows.py", []),

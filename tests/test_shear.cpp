@@ -84,7 +84,26 @@ TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one"
   std::filesystem::remove(ck + ".samples");
 }
 
-TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi") {
+namespace {
+// Table VI's row of Eq. 11 (1/Phi = 1/Phi_0 + e I^nu) at the stiffness nearest kappa
+nlohmann::json table_vi_row(double kappa) {
+  std::ifstream f(FRICTIONLESS_SOURCE_DIR "/docs/data/paper_values.json");
+  REQUIRE(f);
+  const nlohmann::json paper = nlohmann::json::parse(f);
+  nlohmann::json best;
+  for (const auto& row : paper.at("table_VI").at("rows"))
+    if (best.is_null() || std::abs(std::log(row.at("kappa").get<double>() / kappa)) <
+                              std::abs(std::log(best.at("kappa").get<double>() / kappa)))
+      best = row;
+  return best;
+}
+// Blocking errors of single runs of strain 5 are about 2x optimistic: over 4 packs x 2 engines the rms of
+// (difference / combined blocking error) in this test was 2.0 for mu and 1.9 for sigma_22 (docs/validation.md,
+// single-run errors).
+constexpr double kSingleRunErrorFactor = 2.0;
+}  // namespace
+
+TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi: mu* and sigma_22 = P within 3 errors") {
   ShearOptions o;
   o.I = 0.1;
   o.strain = 5;
@@ -93,17 +112,30 @@ TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi") {
   // the fixed-volume run starts from the controlled run's end, with the mean steady Phi imposed
   Configuration c = snapshot(*a, 5);
   const double phi = A.phi.mean;
-  c.cell.L2 = c.s.size() * M_PI / 6.0 / phi / (c.cell.L1 * c.cell.L3);
+  impose_solid_fraction(c, phi);
   auto b = engine_of(c);
   ShearOptions of = o;
   of.fixed_volume = true;
   ShearResult B = procedure_d(*b, of, 5);
-  const double dmu = std::abs(A.mu.mean - B.mu.mean);
-  const double err = std::hypot(A.mu.err, B.mu.err);
-  INFO("mu controlled " << A.mu.mean << " +- " << A.mu.err << ", fixed volume " << B.mu.mean << " +- " << B.mu.err);
+  // At a fixed shear rate sigma_22 ~ 1/I^2, and Eq. 11 ties I to Phi: d ln sigma_22 / d Phi =
+  // 2 / (Phi^2 nu e I^nu), ~170 here, so the imposed Phi's error (A's) moves sigma_22 too.
+  const nlohmann::json eq11 = table_vi_row(c.contact.kappa);
+  const double eInu = eq11.at("e").get<double>() * std::pow(o.I, eq11.at("nu").get<double>());
+  const double slope = 2.0 / (phi * phi * eq11.at("nu").get<double>() * eInu);
+  const double k = kSingleRunErrorFactor;
+  const double mu_err = k * std::hypot(A.mu.err, B.mu.err);
+  const double s22_err = k * std::hypot(B.sigma22.err, slope * A.phi.err);
+  INFO("controlled: mu " << A.mu.mean << " +- " << A.mu.err << ", phi " << phi << " +- " << A.phi.err);
+  INFO("fixed volume: mu " << B.mu.mean << " +- " << B.mu.err << ", sigma22 " << B.sigma22.mean << " +- "
+                           << B.sigma22.err << " (d ln sigma22 / d Phi = " << slope << ")");
+  INFO("z(mu) = " << (B.mu.mean - A.mu.mean) / mu_err << ", z(sigma22) = " << (B.sigma22.mean - 1.0) / s22_err);
   CHECK(B.phi.mean == Approx(phi).margin(1e-9));
-  CHECK(dmu < 3 * err);
-  CHECK(std::abs(B.sigma22.mean - 1.0) < 0.2);  // the pressure comes out near P
+  CHECK(std::abs(A.mu.mean - B.mu.mean) < 3 * mu_err);
+  CHECK(std::abs(B.sigma22.mean - 1.0) < 3 * s22_err);  // the pressure comes out at P
+  // the bounds are tests, not blankets: 3 errors stay below 10 % of mu*, and the sigma_22 check (its
+  // error dominated by the imposed Phi's, 0.3-0.5e-3 over this strain) still tells P from 0 and from 2P
+  CHECK(3 * mu_err < 0.1 * A.mu.mean);
+  CHECK(3 * s22_err < 1.0);
 }
 
 namespace {

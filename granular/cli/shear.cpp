@@ -20,6 +20,7 @@ struct ShearArgs {
   MaterialFlags material;
   double lammps_gdot = 0;
   double set_zeta = -1;
+  double phi = 0;
   long threads = 1;
   double dt = 0;
   std::string cell_law = "inertial";
@@ -44,6 +45,11 @@ int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the opti
     if (!a.resume.empty()) throw std::invalid_argument("--set-zeta applies to --from (a checkpoint keeps its material)");
     c.contact.zeta = a.set_zeta;
     c.has_dynamics = false;  // forces recomputed with the new damping
+  }
+  if (a.phi != 0) {
+    if (!a.so.fixed_volume) throw std::invalid_argument("--phi needs --fixed-volume (the sigma_22 law sets Phi itself)");
+    if (!a.resume.empty()) throw std::invalid_argument("--phi applies to --from (a checkpoint keeps its cell)");
+    impose_solid_fraction(c, a.phi);
   }
   auto e = continue_engine(c, a.dt, static_cast<int>(a.threads));
   std::vector<Sample> prev;
@@ -132,6 +138,8 @@ Subcommand shear_command() {
             app.add_option("--I", so.I, "inertial number I = gdot sqrt(m/(aP))")->capture_default_str();
             app.add_option("--strain", so.strain, "total shear strain")->capture_default_str();
             app.add_flag("--fixed-volume", so.fixed_volume, "hold L2 fixed (default: sigma_22 = P)");
+            app.add_option("--phi", a->phi, "with --fixed-volume: first bring the configuration to this solid fraction (L2 rescaled; 0: as it is)")
+                ->capture_default_str();
             app.add_option("--sample-strain", so.sample_strain, "strain between samples (0: 1e-3, at least every 10 steps)")
                 ->capture_default_str();
             app.add_option("--dt", a->dt, "time step (0: default of the material)")->capture_default_str();

@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""Fixed-volume against sigma_22-controlled shear at the same Phi (docs/data/fixed_volume, from
+scripts/fixed_volume_scatter.sh): per pack, the controlled run A (I = 0.1, N = 500, kappa2, strain 5)
+and the fixed-volume run B from A's end at A's mean Phi. The test_shear case "fixed-volume and
+sigma_22-controlled shear agree at the same Phi" checks one such pair with single-run errors scaled
+by a factor; this block measures that factor and the ensembles' agreement over all packs.
+
+z_mu = (mu_B - mu_A) / hypot(err_A, err_B); z_s22 = (sigma22_B - 1) / hypot(err_B, S err_phi_A) with
+S = d ln sigma_22 / d Phi at a fixed shear rate = 2 / (Phi^2 nu e I^nu) (Eq. 11, Table VI at the packs'
+kappa, as the test). rms(z) = 1 when the blocking errors are right.
+
+    fixed_volume_summary.py [DIR] [--update | --check]
+"""
+import glob
+import json
+import math
+import os
+import re
+import sys
+
+from generated_block import positional, publish
+
+here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+args = positional(sys.argv[1:])
+d = args[0] if args else os.path.join(here, "docs", "data", "fixed_volume")
+TEST_FACTOR = 2.0  # tests/test_shear.cpp kSingleRunErrorFactor
+src = open(os.path.join(here, "tests", "test_shear.cpp")).read()
+m = re.search(r"kSingleRunErrorFactor = ([0-9.]+);", src)
+if not m or float(m.group(1)) != TEST_FACTOR:
+    sys.exit("tests/test_shear.cpp kSingleRunErrorFactor is not the factor this summary reports on")
+table_vi = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))["table_VI"]["rows"]
+
+pairs = []
+for fa in sorted(glob.glob(os.path.join(d, "A_s*.json")), key=lambda p: int(re.search(r"_s(\d+)", p).group(1))):
+    fb = fa.replace("A_s", "B_s")
+    if not os.path.exists(fb):
+        continue
+    a, b = json.load(open(fa)), json.load(open(fb))
+    if not b["fixed_volume"] or a["fixed_volume"] or abs(b["phi"] - a["phi"]) > 1e-9:
+        sys.exit(f"{fb}: not a fixed-volume run at {fa}'s Phi")
+    row = min(table_vi, key=lambda r: abs(math.log(r["kappa"] / a["kappa"])))
+    S = 2 / (a["phi"] ** 2 * row["nu"] * row["e"] * a["I"] ** row["nu"])
+    e_mu = math.hypot(a["mu_err"], b["mu_err"])
+    e_s = math.hypot(b["sigma22_mean_err"], S * a["phi_err"])
+    ratio = lambda r: r["sigma12_abs_mean"] / r["sigma22_mean"]  # noqa: E731
+    pairs.append(dict(seed=a["seed"], dmu=b["mu"] - a["mu"], e_mu=e_mu, dratio=ratio(b) - ratio(a),
+                      fl_a=a["sigma22_rel_fluct"], fl_b=b["sigma22_rel_fluct"], s22=b["sigma22_mean"] - 1, e_s=e_s, S=S,
+                      I=a["I"], N=a["N"], kappa=a["kappa"], strain=a["strain_total"]))
+if len(pairs) < 3:
+    sys.exit(f"{d}: {len(pairs)} pairs, need >= 3")
+
+
+def stats(key, ekey):
+    xs = [p[key] for p in pairs]
+    zs = [p[key] / p[ekey] for p in pairs]
+    n = len(xs)
+    mean = sum(xs) / n
+    sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1))
+    rms = math.sqrt(sum(z * z for z in zs) / n)
+    inside = sum(abs(z) <= 3 * TEST_FACTOR for z in zs)
+    return mean, sd, sd / math.sqrt(n), rms, inside, zs
+
+
+p0 = pairs[0]
+out = [f"`docs/data/fixed_volume` ({len(pairs)} packs; N = {p0['N']}, kappa = {p0['kappa']:g}, I = {p0['I']:g}, strain "
+       f"{p0['strain']:.3g} each; `scripts/fixed_volume_scatter.sh`, the protocol of the test_shear case \"fixed-volume and "
+       f"sigma_22-controlled shear agree at the same Phi\"; S = d ln sigma_22 / d Phi = {p0['S']:.0f} from Eq. 11):", ""]
+out.append("| quantity | mean over packs | s (packs) | rms of z (single-run errors) | packs within the test's 3 x "
+           f"{TEST_FACTOR:g} errors |")
+out.append("|---|---|---|---|---|")
+for lab, key, ekey in (("mu_B - mu_A", "dmu", "e_mu"), ("<sigma_22>_B / P - 1", "s22", "e_s")):
+    mean, sd, se, rms, inside, zs = stats(key, ekey)
+    out.append(f"| {lab} | {mean:+.4f} ± {se:.4f} (z = {mean / se:+.1f}) | {sd:.4f} | {rms:.2f} | {inside} of {len(pairs)} |")
+ys = [p["dratio"] for p in pairs]
+ym = sum(ys) / len(ys)
+ysd = math.sqrt(sum((y - ym) ** 2 for y in ys) / (len(ys) - 1))
+yse = ysd / math.sqrt(len(ys))
+out.append(f"| <abs(sigma_12)>/<sigma_22>, B - A | {ym:+.4f} ± {yse:.4f} (z = {ym / yse:+.1f}) | {ysd:.4f} | (no per-run "
+           "error) | |")
+out.append("")
+fa = sum(p["fl_a"] for p in pairs) / len(pairs)
+fb = sum(p["fl_b"] for p in pairs) / len(pairs)
+rms_mu, rms_s = stats("dmu", "e_mu")[3], stats("s22", "e_s")[3]
+out.append(f"Single runs of strain {p0['strain']:.3g} here have blocking errors about {0.5 * (rms_mu + rms_s):.1f}x too small "
+           f"(rms of z {rms_mu:.2f} for mu, {rms_s:.2f} for sigma_22); the test scales them by {TEST_FACTOR:g}. Averaged over "
+           "the packs, the two ensembles agree where the mean's |z| <= 2: mu " +
+           ("agrees" if abs(stats("dmu", "e_mu")[0] / stats("dmu", "e_mu")[2]) <= 2 else "disagrees") + ", sigma_22 = P " +
+           ("agrees" if abs(stats("s22", "e_s")[0] / stats("s22", "e_s")[2]) <= 2 else "disagrees") +
+           f", the ratio of the mean stresses " + ("agrees" if abs(ym / yse) <= 2 else "disagrees") +
+           f". mu is the mean of the per-sample ratio abs(sigma_12)/sigma_22: at fixed volume sigma_22 fluctuates by "
+           f"{100 * fb:.0f} % (under the sigma_22 law by {100 * fa:.0f} %), and the mean of the ratio then differs from the "
+           "ratio of the means: compare the ensembles on the latter.")
+publish("fixed_volume_summary.py", "\n".join(out) + "\n", sys.argv, os.path.relpath(d, here), "scripts/fixed_volume_summary.py")
