@@ -14,6 +14,26 @@ using namespace fl::granular;
 
 namespace {
 const Configuration& pack(std::size_t N) { return testing::fixture_pack(N, 5); }
+// The standard deviation of one run's `key` between independent packs, for this file's N = 500, I = 0.1,
+// strain 5 runs: from the committed sigma_22-controlled runs of that protocol (docs/data/fixed_volume,
+// scripts/fixed_volume_scatter.sh), the pack of this file's seed left out. A single run's blocking
+// error is too small there (docs/validation.md, the sigma_22 law, 6).
+double between_pack_sd(const std::string& key, int exclude_seed) {
+  std::vector<double> xs;
+  for (int seed = 1; seed <= 64; ++seed) {
+    std::ifstream in(std::string(FRICTIONLESS_SOURCE_DIR "/docs/data/fixed_volume/A_s") + std::to_string(seed) + ".json");
+    if (!in) continue;
+    const auto j = nlohmann::json::parse(in);
+    REQUIRE(j.at("N").get<int>() == 500);
+    REQUIRE(j.at("I").get<double>() == 0.1);
+    if (seed != exclude_seed) xs.push_back(j.at(key).get<double>());
+  }
+  REQUIRE(xs.size() >= 5);
+  double m = 0, v = 0;
+  for (double x : xs) m += x / xs.size();
+  for (double x : xs) v += (x - m) * (x - m) / (xs.size() - 1);
+  return std::sqrt(v);
+}
 const Configuration& pack256() { return pack(256); }
 std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 }  // namespace
@@ -38,8 +58,11 @@ TEST_CASE("procedure D at I = 0.1, N = 500: steady state, sigma_22 = P, mu* as a
     ref += j["mu"].get<double>() / 2;
     ref_e2 += std::pow(j["mu_err"].get<double>() / 2, 2);
   }
-  INFO("N = 1372 reference mu* = " << ref << " +- " << std::sqrt(ref_e2) << "; this run " << s.mu.mean << " +- " << s.mu.err);
-  CHECK(std::abs(s.mu.mean - ref) < 3 * std::sqrt(ref_e2 + s.mu.err * s.mu.err));
+  // this run's error: the spread of such runs between packs (its blocking error is ~1.5x too small)
+  const double sd = between_pack_sd("mu", 5);
+  INFO("N = 1372 reference mu* = " << ref << " +- " << std::sqrt(ref_e2) << "; this run " << s.mu.mean << " +- " << s.mu.err
+                                   << " (blocking), " << sd << " (between packs)");
+  CHECK(std::abs(s.mu.mean - ref) < 3 * std::sqrt(ref_e2 + sd * sd));
   CHECK(s.phi.mean > 0.59);
   CHECK(s.phi.mean < 0.62);
   CHECK(s.z.mean > 2.0);
