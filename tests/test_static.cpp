@@ -143,12 +143,16 @@ TEST_CASE("FIRE and the damped dynamics find the same equilibria of a pack loade
   REQUIRE(dyn.records.size() == 3);
   REQUIRE(fire.records.size() == 3);
   const double g0 = relaxed.cell.gamma();
-  CHECK(dyn.records[2].gamma - dyn.records[0].gamma > 1e-4);  // the load strains the pack (G ~ 50 P)
+  // the load strains the pack well beyond the agreement asked of the two methods (the strain of
+  // tau = 0.01 is 0.01 / G, and G differs between 256-grain packs: 52 P and 109 P for the seed-1
+  // packs that the AVX-512 and the baseline engines prepare)
+  constexpr double kAgree = 2e-5;
+  CHECK(dyn.records[2].gamma - dyn.records[0].gamma > 4 * kAgree);
   for (std::size_t k = 0; k < 3; ++k) {
     INFO("tau = " << dyn.records[k].tau << ": strain dynamics " << dyn.records[k].gamma - g0 << ", FIRE "
                   << fire.records[k].gamma - g0);
     CHECK(std::abs(fire.records[k].phi - dyn.records[k].phi) < 1e-6);
-    CHECK(std::abs(fire.records[k].gamma - dyn.records[k].gamma) < 2e-5);
+    CHECK(std::abs(fire.records[k].gamma - dyn.records[k].gamma) < kAgree);
     CHECK(std::abs(fire.records[k].sigma12 + fire.records[k].tau) < o.tol.stress);
   }
   // the FIRE minimum rebuilt independently is a rest state of the damped dynamics: held at the same
