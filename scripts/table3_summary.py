@@ -173,21 +173,27 @@ if os.path.exists(scatter_csv):
     I_s, N_s = float(srows[0]["I"]), int(srows[0]["N"])
     ref = paper[(I_s, N_s)]
     parts = []
-    for key, q, dig in (("mu", 0, 5), ("phi", 3, 5)):
-        xs, es = [float(r[key]) for r in srows], [float(r[key + "_err"]) for r in srows]
+    sjson = {os.path.basename(f): json.load(open(f)) for f in glob.glob(os.path.join(os.path.dirname(scatter_csv), "D_*.json"))}
+    for lab, key, q, dig in (("mu*", "mu", 0, 5), ("Phi", "phi", 3, 5), ("dmu/mu*", "mu_rel_fluct", 1, 4),
+                             ("mu*,100", "mu_top1", 2, 4), ("dPhi/Phi", "phi_rel_fluct", 4, 5), ("Phi,100", "phi_top1", 5, 5)):
+        js = [sjson[r["name"] + ".json"] for r in srows]
+        xs, es = [j[key] for j in js], [j.get(key + "_err") for j in js]
         n = len(xs)
         mean = sum(xs) / n
         sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1))
-        se, eb = sd / math.sqrt(n), sum(es) / n
+        se = sd / math.sqrt(n)
         z_exact = (mean - ref[q]) / se
         z_two = (mean - ref[q]) / math.hypot(se, sd / math.sqrt(2))
-        parts.append(f"{'mu*' if key == 'mu' else 'Phi'} {mean:.{dig}f} ± {se:.{dig}f} (s = {sd:.{dig}f}; the runs' mean "
-                     f"blocking error {eb:.{dig}f}, s / error {sd / eb:.2f}) against {ref[q]}: z = {z_exact:+.1f} with the "
-                     f"paper's entry exact, {z_two:+.1f} with it a two-pack mean drawn from this spread")
+        own = [e for e in es if isinstance(e, (int, float)) and e > 0]
+        blk = (f"; the runs' mean own error {sum(own) / n:.{dig}f}, s / error {sd * n / sum(own):.2f}" if len(own) == n else "")
+        parts.append(f"{lab} {mean:.{dig}f} ± {se:.{dig}f} (s = {sd:.{dig}f}{blk}) against {ref[q]}: "
+                     f"{100 * (mean - ref[q]) / ref[q]:+.1f} %, z = {z_exact:+.1f} with the paper's entry exact, "
+                     f"{z_two:+.1f} with it a two-pack mean drawn from this spread")
     out.append("")
     out.append(f"Between-pack scatter at N = {N_s}, I = {I_s:g} (`docs/data/scatter_N500`, {len(srows)} packs of strain "
                f"{float(srows[0]['strain']):g}, kappa1; the physics test check_table3_small.py takes s from the packs other "
-               "than its own two): " + "; ".join(parts) + ".")
+               "than its own two; the paper ran two D packs per point at N = 500, as its App. C says of I = 3.2e-4): " +
+               "; ".join(parts) + ".")
 out.append("")
 out.append("Cost (wall s / particle-steps / threads, as run beside other jobs on this 2-core machine; >= where resumed "
            "from a checkpoint that did not keep the earlier time): " + ", ".join(
