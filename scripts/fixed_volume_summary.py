@@ -90,4 +90,36 @@ out.append(f"Single runs of strain {p0['strain']:.3g} here have blocking errors 
            f". mu is the mean of the per-sample ratio abs(sigma_12)/sigma_22: at fixed volume sigma_22 fluctuates by "
            f"{100 * fb:.0f} % (under the sigma_22 law by {100 * fa:.0f} %), and the mean of the ratio then differs from the "
            "ratio of the means: compare the ensembles on the latter.")
+# The barostat mass at I = 0.32 over packs (docs/data/mass_scatter, scripts/mass_scatter.sh): the
+# scale of the test_shear case "inertial sigma_22 law at I = 0.32 ... barostat mass changes 4x".
+md = os.path.join(here, "docs", "data", "mass_scatter")
+mp = []
+for fa in sorted(glob.glob(os.path.join(md, "D_s*_m0.005.json")), key=lambda p: int(re.search(r"_s(\d+)_", p).group(1))):
+    fb = fa.replace("_m0.005", "_m0.02")
+    if os.path.exists(fb):
+        mp.append((json.load(open(fa)), json.load(open(fb))))
+if len(mp) >= 3:
+    a0 = mp[0][0]
+    out.append("")
+    out.append(f"The barostat mass at I = {a0['I']:g} (`docs/data/mass_scatter`, {len(mp)} packs; N = {a0['N']}, kappa = "
+               f"{a0['kappa']:g}, strain {a0['strain_total']:.3g}, c_W = 0.005 against 0.02 from each pack; "
+               "`scripts/mass_scatter.sh`, the protocol of the test_shear case \"inertial sigma_22 law at I = 0.32\", whose "
+               "scale is the rms of these differences):")
+    out.append("")
+    out.append("| light - heavy | mean over packs | rms (about 0) | rms of z (single-run errors) |")
+    out.append("|---|---|---|---|")
+    for lab, key in (("mu*", "mu"), ("Phi", "phi")):
+        ds = [a[key] - b[key] for a, b in mp]
+        zs = [(a[key] - b[key]) / math.hypot(a[key + "_err"], b[key + "_err"]) for a, b in mp]
+        n = len(ds)
+        mean = sum(ds) / n
+        se = math.sqrt(sum((x - mean) ** 2 for x in ds) / (n - 1) / n)
+        rms = math.sqrt(sum(x * x for x in ds) / n)
+        zr = math.sqrt(sum(z * z for z in zs) / n)
+        out.append(f"| {lab} | {mean:+.5f} ± {se:.5f} (z = {mean / se:+.1f}) | {rms:.5f} | {zr:.2f} |")
+    z22 = [(r["sigma22_mean"] - 1) / r["sigma22_mean_err"] for pair in mp for r in pair]
+    out.append("")
+    out.append(f"<sigma_22>/P - 1 in these {len(z22)} runs: rms of z {math.sqrt(sum(z * z for z in z22) / len(z22)):.2f}, "
+               f"largest |z| {max(abs(z) for z in z22):.2f}. A mean difference with |z| <= 2 means the mass does not move "
+               "that quantity; an rms of z above 1 means that one run's blocking error understates its scatter.")
 publish("fixed_volume_summary.py", "\n".join(out) + "\n", sys.argv, os.path.relpath(d, here), "scripts/fixed_volume_summary.py")

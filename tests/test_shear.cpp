@@ -162,6 +162,30 @@ TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi: mu*
 }
 
 namespace {
+// The rms over the committed packs of docs/data/mass_scatter (scripts/mass_scatter.sh: this file's
+// protocol at I = 0.32, c_W = 0.005 and 0.02 from each pack) of the light-heavy difference of `key`,
+// the pack of exclude_seed left out. Taken about zero, not the mean: a mass effect would widen it,
+// and docs/validation.md reports the mean difference with its error.
+double mass_difference_rms(const std::string& key, int exclude_seed) {
+  double sum2 = 0;
+  int n = 0;
+  for (int seed = 1; seed <= 64; ++seed) {
+    if (seed == exclude_seed) continue;
+    const std::string base = std::string(FRICTIONLESS_SOURCE_DIR "/docs/data/mass_scatter/D_s") + std::to_string(seed);
+    std::ifstream fa(base + "_m0.005.json"), fb(base + "_m0.02.json");
+    if (!fa || !fb) continue;
+    const auto a = nlohmann::json::parse(fa), b = nlohmann::json::parse(fb);
+    REQUIRE(a.at("I").get<double>() == 0.32);
+    REQUIRE(a.at("cell_mass").get<double>() == 0.005);
+    REQUIRE(b.at("cell_mass").get<double>() == 0.02);
+    const double d = a.at(key).get<double>() - b.at(key).get<double>();
+    sum2 += d * d;
+    ++n;
+  }
+  REQUIRE(n >= 5);
+  return std::sqrt(sum2 / n);
+}
+
 ShearResult shear_with_mass(double I, double cell_mass) {
   auto e = engine_of(pack(500));
   ShearOptions o;
@@ -185,8 +209,17 @@ TEST_CASE("inertial sigma_22 law at I = 0.32, N = 500: <sigma_22> = P, and mu*, 
     // a stationary inertial cell has <V (sigma_22 - P)> = 0: the mean is P within its statistical error
     CHECK(std::abs(s->sigma22.mean - 1.0) < 3 * s->sigma22.err);
   }
-  CHECK(std::abs(a.mu.mean - b.mu.mean) < 3 * std::hypot(a.mu.err, b.mu.err));
-  CHECK(std::abs(a.phi.mean - b.phi.mean) < 3 * std::hypot(a.phi.err, b.phi.err));
+  // the light-heavy differences against their spread over independent packs sheared the same way
+  // (docs/data/mass_scatter, this pack left out): the runs' blocking errors of Phi are too small here
+  // (docs/validation.md, the sigma_22 law, 6)
+  const double s_mu = mass_difference_rms("mu", 5), s_phi = mass_difference_rms("phi", 5);
+  INFO("differences over the committed packs: rms " << s_mu << " (mu), " << s_phi << " (phi)");
+  CHECK(std::abs(a.mu.mean - b.mu.mean) < 3 * s_mu);
+  CHECK(std::abs(a.phi.mean - b.phi.mean) < 3 * s_phi);
+  // what such a pair can resolve (10 packs: 3 rms = 3 % of mu*, 0.7 % of Phi): an artefact of the
+  // barostat of 5 % in mu* or 1 % in Phi would show
+  CHECK(3 * s_mu < 0.05 * a.mu.mean);
+  CHECK(3 * s_phi < 0.01 * a.phi.mean);
 }
 
 TEST_CASE("mu* at I = 3.2e-2 does not depend on the stiffness: kappa1 and kappa2 agree within 3 combined errors (the paper: within 2 %)") {
