@@ -14,6 +14,8 @@ using namespace fl::granular;
 
 namespace {
 const Configuration& pack(std::size_t N) { return testing::fixture_pack(N, 5); }
+const Configuration& pack256() { return pack(256); }
+std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 // The standard deviation of one run's `key` between independent packs, for this file's N = 500, I = 0.1,
 // strain 5 runs: from the committed sigma_22-controlled runs of that protocol (docs/data/fixed_volume,
 // scripts/fixed_volume_scatter.sh), the pack of this file's seed left out. A single run's blocking
@@ -34,8 +36,6 @@ double between_pack_sd(const std::string& key, int exclude_seed) {
   for (double x : xs) v += (x - m) * (x - m) / (xs.size() - 1);
   return std::sqrt(v);
 }
-const Configuration& pack256() { return pack(256); }
-std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 }  // namespace
 
 TEST_CASE("procedure D at I = 0.1, N = 500: steady state, sigma_22 = P, mu* as at N = 1372 within 3 errors, physical Phi") {
@@ -120,9 +120,9 @@ nlohmann::json table_vi_row(double kappa) {
       best = row;
   return best;
 }
-// Blocking errors of single runs of strain 5 are about 2x optimistic: over 4 packs x 2 engines the rms of
-// (difference / combined blocking error) in this test was 2.0 for mu and 1.9 for sigma_22 (docs/validation.md,
-// single-run errors).
+// Blocking errors of single runs of strain 5 are about 2x optimistic here: over 4 packs x 2 engines the rms
+// of (difference / combined blocking error) in this test was 2.0 for mu and 1.9 for sigma_22, and over the
+// twelve packs of docs/data/fixed_volume 1.96 and 1.81 (docs/validation.md, the sigma_22 law, 6).
 constexpr double kSingleRunErrorFactor = 2.0;
 }  // namespace
 
