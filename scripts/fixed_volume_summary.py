@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Fixed-volume against sigma_22-controlled shear at the same Phi (docs/data/fixed_volume, from
-scripts/fixed_volume_scatter.sh): per pack, the controlled run A (I = 0.1, N = 500, kappa2, strain 5)
+scripts/pack_scatter.sh fixed-volume): per pack, the controlled run A (I = 0.1, N = 500, kappa2, strain 5)
 and the fixed-volume run B from A's end at A's mean Phi. The test_shear case "fixed-volume and
 sigma_22-controlled shear agree at the same Phi" checks one such pair with single-run errors scaled
 by a factor; this block measures that factor and the ensembles' agreement over all packs.
@@ -63,7 +63,7 @@ def stats(key, ekey):
 
 p0 = pairs[0]
 out = [f"`docs/data/fixed_volume` ({len(pairs)} packs; N = {p0['N']}, kappa = {p0['kappa']:g}, I = {p0['I']:g}, strain "
-       f"{p0['strain']:.3g} each; `scripts/fixed_volume_scatter.sh`, the protocol of the test_shear case \"fixed-volume and "
+       f"{p0['strain']:.3g} each; `scripts/pack_scatter.sh fixed-volume`, the protocol of the test_shear case \"fixed-volume and "
        f"sigma_22-controlled shear agree at the same Phi\"; S = d ln sigma_22 / d Phi = {p0['S']:.0f} from Eq. 11):", ""]
 out.append("| quantity | mean over packs | s (packs) | rms of z (single-run errors) | packs within the test's 3 x "
            f"{TEST_FACTOR:g} errors |")
@@ -90,7 +90,7 @@ out.append(f"Single runs of strain {p0['strain']:.3g} here have blocking errors 
            f". mu is the mean of the per-sample ratio abs(sigma_12)/sigma_22: at fixed volume sigma_22 fluctuates by "
            f"{100 * fb:.0f} % (under the sigma_22 law by {100 * fa:.0f} %), and the mean of the ratio then differs from the "
            "ratio of the means: compare the ensembles on the latter.")
-# The barostat mass at I = 0.32 over packs (docs/data/mass_scatter, scripts/mass_scatter.sh): the
+# The barostat mass at I = 0.32 over packs (docs/data/mass_scatter, scripts/pack_scatter.sh mass): the
 # scale of the test_shear case "inertial sigma_22 law at I = 0.32 ... barostat mass changes 4x".
 md = os.path.join(here, "docs", "data", "mass_scatter")
 mp = []
@@ -103,7 +103,7 @@ if len(mp) >= 3:
     out.append("")
     out.append(f"The barostat mass at I = {a0['I']:g} (`docs/data/mass_scatter`, {len(mp)} packs; N = {a0['N']}, kappa = "
                f"{a0['kappa']:g}, strain {a0['strain_total']:.3g}, c_W = 0.005 against 0.02 from each pack; "
-               "`scripts/mass_scatter.sh`, the protocol of the test_shear case \"inertial sigma_22 law at I = 0.32\", whose "
+               "`scripts/pack_scatter.sh mass`, the protocol of the test_shear case \"inertial sigma_22 law at I = 0.32\", whose "
                "scale is the rms of these differences):")
     out.append("")
     out.append("| light - heavy | mean over packs | rms (about 0) | rms of z (single-run errors) |")

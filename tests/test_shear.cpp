@@ -18,7 +18,7 @@ const Configuration& pack256() { return pack(256); }
 std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
 // The standard deviation of one run's `key` between independent packs, for this file's N = 500, I = 0.1,
 // strain 5 runs: from the committed sigma_22-controlled runs of that protocol (docs/data/fixed_volume,
-// scripts/fixed_volume_scatter.sh), the pack of this file's seed left out. A single run's blocking
+// scripts/pack_scatter.sh fixed-volume), the pack of this file's seed left out. A single run's blocking
 // error is too small there (docs/validation.md, the sigma_22 law, 6).
 double between_pack_sd(const std::string& key, int exclude_seed) {
   std::vector<double> xs;
@@ -162,7 +162,7 @@ TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi: mu*
 }
 
 namespace {
-// The rms over the committed packs of docs/data/mass_scatter (scripts/mass_scatter.sh: this file's
+// The rms over the committed packs of docs/data/mass_scatter (scripts/pack_scatter.sh mass: this file's
 // protocol at I = 0.32, c_W = 0.005 and 0.02 from each pack) of the light-heavy difference of `key`,
 // the pack of exclude_seed left out. Taken about zero, not the mean: a mass effect would widen it,
 // and docs/validation.md reports the mean difference with its error.
