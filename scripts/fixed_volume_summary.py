@@ -16,6 +16,7 @@ import json
 import math
 import os
 import re
+import statistics
 import sys
 
 from generated_block import positional, publish
@@ -50,15 +51,21 @@ if len(pairs) < 3:
     sys.exit(f"{d}: {len(pairs)} pairs, need >= 3")
 
 
+def spread(xs):
+    """mean, sample standard deviation and standard error of the mean of xs"""
+    sd = statistics.stdev(xs)
+    return statistics.fmean(xs), sd, sd / math.sqrt(len(xs))
+
+
+def rms(xs):
+    return math.sqrt(statistics.fmean(x * x for x in xs))
+
+
 def stats(key, ekey):
     xs = [p[key] for p in pairs]
     zs = [p[key] / p[ekey] for p in pairs]
-    n = len(xs)
-    mean = sum(xs) / n
-    sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1))
-    rms = math.sqrt(sum(z * z for z in zs) / n)
-    inside = sum(abs(z) <= 3 * TEST_FACTOR for z in zs)
-    return mean, sd, sd / math.sqrt(n), rms, inside, zs
+    mean, sd, se = spread(xs)
+    return mean, sd, se, rms(zs), sum(abs(z) <= 3 * TEST_FACTOR for z in zs)
 
 
 p0 = pairs[0]
@@ -68,26 +75,23 @@ out = [f"`docs/data/fixed_volume` ({len(pairs)} packs; N = {p0['N']}, kappa = {p
 out.append("| quantity | mean over packs | s (packs) | rms of z (single-run errors) | packs within the test's 3 x "
            f"{TEST_FACTOR:g} errors |")
 out.append("|---|---|---|---|---|")
-for lab, key, ekey in (("mu_B - mu_A", "dmu", "e_mu"), ("<sigma_22>_B / P - 1", "s22", "e_s")):
-    mean, sd, se, rms, inside, zs = stats(key, ekey)
-    out.append(f"| {lab} | {mean:+.4f} ± {se:.4f} (z = {mean / se:+.1f}) | {sd:.4f} | {rms:.2f} | {inside} of {len(pairs)} |")
-ys = [p["dratio"] for p in pairs]
-ym = sum(ys) / len(ys)
-ysd = math.sqrt(sum((y - ym) ** 2 for y in ys) / (len(ys) - 1))
-yse = ysd / math.sqrt(len(ys))
+st = {key: stats(key, ekey) for key, ekey in (("dmu", "e_mu"), ("s22", "e_s"))}
+for lab, key in (("mu_B - mu_A", "dmu"), ("<sigma_22>_B / P - 1", "s22")):
+    mean, sd, se, zr, inside = st[key]
+    out.append(f"| {lab} | {mean:+.4f} ± {se:.4f} (z = {mean / se:+.1f}) | {sd:.4f} | {zr:.2f} | {inside} of {len(pairs)} |")
+ym, ysd, yse = spread([p["dratio"] for p in pairs])
 out.append(f"| <abs(sigma_12)>/<sigma_22>, B - A | {ym:+.4f} ± {yse:.4f} (z = {ym / yse:+.1f}) | {ysd:.4f} | (no per-run "
            "error) | |")
 out.append("")
-fa = sum(p["fl_a"] for p in pairs) / len(pairs)
-fb = sum(p["fl_b"] for p in pairs) / len(pairs)
-rms_mu, rms_s = stats("dmu", "e_mu")[3], stats("s22", "e_s")[3]
+fa = statistics.fmean(p["fl_a"] for p in pairs)
+fb = statistics.fmean(p["fl_b"] for p in pairs)
+rms_mu, rms_s = st["dmu"][3], st["s22"][3]
+verdict = lambda mean, se: "agrees" if abs(mean / se) <= 2 else "disagrees"  # noqa: E731
 out.append(f"Single runs of strain {p0['strain']:.3g} here have blocking errors about {0.5 * (rms_mu + rms_s):.1f}x too small "
            f"(rms of z {rms_mu:.2f} for mu, {rms_s:.2f} for sigma_22); the test scales them by {TEST_FACTOR:g}. Averaged over "
-           "the packs, the two ensembles agree where the mean's |z| <= 2: mu " +
-           ("agrees" if abs(stats("dmu", "e_mu")[0] / stats("dmu", "e_mu")[2]) <= 2 else "disagrees") + ", sigma_22 = P " +
-           ("agrees" if abs(stats("s22", "e_s")[0] / stats("s22", "e_s")[2]) <= 2 else "disagrees") +
-           f", the ratio of the mean stresses " + ("agrees" if abs(ym / yse) <= 2 else "disagrees") +
-           f". mu is the mean of the per-sample ratio abs(sigma_12)/sigma_22: at fixed volume sigma_22 fluctuates by "
+           f"the packs, the two ensembles agree where the mean's |z| <= 2: mu {verdict(st['dmu'][0], st['dmu'][2])}, "
+           f"sigma_22 = P {verdict(st['s22'][0], st['s22'][2])}, the ratio of the mean stresses {verdict(ym, yse)}. "
+           "mu is the mean of the per-sample ratio abs(sigma_12)/sigma_22: at fixed volume sigma_22 fluctuates by "
            f"{100 * fb:.0f} % (under the sigma_22 law by {100 * fa:.0f} %), and the mean of the ratio then differs from the "
            "ratio of the means: compare the ensembles on the latter.")
 # The barostat mass at I = 0.32 over packs (docs/data/mass_scatter, scripts/pack_scatter.sh mass): the
@@ -111,15 +115,11 @@ if len(mp) >= 3:
     for lab, key in (("mu*", "mu"), ("Phi", "phi")):
         ds = [a[key] - b[key] for a, b in mp]
         zs = [(a[key] - b[key]) / math.hypot(a[key + "_err"], b[key + "_err"]) for a, b in mp]
-        n = len(ds)
-        mean = sum(ds) / n
-        se = math.sqrt(sum((x - mean) ** 2 for x in ds) / (n - 1) / n)
-        rms = math.sqrt(sum(x * x for x in ds) / n)
-        zr = math.sqrt(sum(z * z for z in zs) / n)
-        out.append(f"| {lab} | {mean:+.5f} ± {se:.5f} (z = {mean / se:+.1f}) | {rms:.5f} | {zr:.2f} |")
+        mean, _, se = spread(ds)
+        out.append(f"| {lab} | {mean:+.5f} ± {se:.5f} (z = {mean / se:+.1f}) | {rms(ds):.5f} | {rms(zs):.2f} |")
     z22 = [(r["sigma22_mean"] - 1) / r["sigma22_mean_err"] for pair in mp for r in pair]
     out.append("")
-    out.append(f"<sigma_22>/P - 1 in these {len(z22)} runs: rms of z {math.sqrt(sum(z * z for z in z22) / len(z22)):.2f}, "
+    out.append(f"<sigma_22>/P - 1 in these {len(z22)} runs: rms of z {rms(z22):.2f}, "
                f"largest |z| {max(abs(z) for z in z22):.2f}. A mean difference with |z| <= 2 means the mass does not move "
                "that quantity; an rms of z above 1 means that one run's blocking error understates its scatter.")
 publish("fixed_volume_summary.py", "\n".join(out) + "\n", sys.argv, os.path.relpath(d, here), "scripts/fixed_volume_summary.py")

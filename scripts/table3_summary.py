@@ -19,6 +19,7 @@ import json
 import math
 import os
 import re
+import statistics
 import sys
 
 from generated_block import TABLE_III_KEYS, positional, fit_point, pack_point, granular_fit, granular_path, publish, scatter_text, t_crit, wall_text
@@ -166,21 +167,17 @@ if not_compared:
 # The between-pack scatter of one point measured with many packs (docs/data/scatter_N500): the spread
 # that the physics test check_table3_small.py puts on its two-pack mean, and the paper's entry read two
 # ways: exact, and as a two-pack mean (the paper ran two D packs at N = 500: its App. C) drawn from it.
-scatter_csv = os.path.join(here, "docs", "data", "scatter_N500", "summary.csv")
-if os.path.exists(scatter_csv):
-    import csv
-    srows = [r for r in csv.DictReader(open(scatter_csv)) if r["procedure"] == "D" and r["status"] == "done"]
-    I_s, N_s = float(srows[0]["I"]), int(srows[0]["N"])
+scatter = sorted(glob.glob(os.path.join(here, "docs", "data", "scatter_N500", "D_*.json")))
+if scatter:
+    js = [json.load(open(f)) for f in scatter]
+    I_s, N_s = js[0]["I"], js[0]["N"]
     ref = paper[(I_s, N_s)]
     parts = []
-    sjson = {os.path.basename(f): json.load(open(f)) for f in glob.glob(os.path.join(os.path.dirname(scatter_csv), "D_*.json"))}
     for lab, key, q, dig in (("mu*", "mu", 0, 5), ("Phi", "phi", 3, 5), ("dmu/mu*", "mu_rel_fluct", 1, 4),
                              ("mu*,100", "mu_top1", 2, 4), ("dPhi/Phi", "phi_rel_fluct", 4, 5), ("Phi,100", "phi_top1", 5, 5)):
-        js = [sjson[r["name"] + ".json"] for r in srows]
         xs, es = [j[key] for j in js], [j.get(key + "_err") for j in js]
         n = len(xs)
-        mean = sum(xs) / n
-        sd = math.sqrt(sum((x - mean) ** 2 for x in xs) / (n - 1))
+        mean, sd = statistics.fmean(xs), statistics.stdev(xs)
         se = sd / math.sqrt(n)
         z_exact = (mean - ref[q]) / se
         z_two = (mean - ref[q]) / math.hypot(se, sd / math.sqrt(2))
@@ -190,8 +187,8 @@ if os.path.exists(scatter_csv):
                      f"{100 * (mean - ref[q]) / ref[q]:+.1f} %, z = {z_exact:+.1f} with the paper's entry exact, "
                      f"{z_two:+.1f} with it a two-pack mean drawn from this spread")
     out.append("")
-    out.append(f"Between-pack scatter at N = {N_s}, I = {I_s:g} (`docs/data/scatter_N500`, {len(srows)} packs of strain "
-               f"{float(srows[0]['strain']):g}, kappa1; the physics test check_table3_small.py takes s from the packs other "
+    out.append(f"Between-pack scatter at N = {N_s}, I = {I_s:g} (`docs/data/scatter_N500`, {len(js)} packs of strain "
+               f"{js[0]['strain_total']:.3g}, kappa1; the physics test check_table3_small.py takes s from the packs other "
                "than its own two; the paper ran two D packs per point at N = 500, as its App. C says of I = 3.2e-4): " +
                "; ".join(parts) + ".")
 out.append("")

@@ -17,6 +17,7 @@ N >= 500) within 3 combined errors (ours: the between-pack error; the law's: its
 import json
 import math
 import os
+import statistics
 import subprocess
 import sys
 
@@ -38,8 +39,7 @@ def pack_spread(key, exclude_seeds):
           if r["procedure"] == "D" and r["status"] == "done" and int(r["seed"]) not in exclude_seeds]
     if len(xs) < 5:
         sys.exit(f"{path}: {len(xs)} packs for the spread of {key}, need >= 5")
-    m = sum(xs) / len(xs)
-    return math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1)), len(xs)
+    return statistics.stdev(xs), len(xs)
 
 
 def main(argv):
