@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     // the force loop and instruction set of this run: the bits of a trajectory depend on them
     fl::set_provenance_field("engine", {{"kernel", fl::granular::to_string(fl::granular::default_pair_kernel())},
                                         {"simd_target", fl::granular::to_string(fl::granular::simd_target())}});
+    fl::granular::root_placement();  // a bad FRICTIONLESS_ROOTS fails here, not inside a force loop
     for (auto& [sub, action] : actions)
       if (*sub) return action();
   } catch (const fl::Interrupted& e) {

@@ -5,10 +5,12 @@
 #include <algorithm>
 
 #include "avx512_image.hpp"
+#include "exact_roots.hpp"
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace fl::granular {
@@ -44,6 +46,22 @@ PairKernel default_pair_kernel() {
   }();
   return k;
 }
+RootPlacement root_placement() {
+  static const RootPlacement r = [] {
+    const char* env = std::getenv("FRICTIONLESS_ROOTS");
+    const std::string s = env ? env : "auto";
+    if (s == "divider") return RootPlacement::Divider;
+    if (s == "mixed") return RootPlacement::Mixed;
+    if (s != "auto") throw std::invalid_argument("FRICTIONLESS_ROOTS must be 'auto', 'divider' or 'mixed', got '" + s + "'");
+#if defined(FL_MULTI_TARGET)
+    return __builtin_cpu_is("intel") ? RootPlacement::Mixed : RootPlacement::Divider;
+#else
+    return RootPlacement::Divider;
+#endif
+  }();
+  return r;
+}
+const char* to_string(RootPlacement r) { return r == RootPlacement::Mixed ? "mixed" : "divider"; }
 const char* to_string(PairKernel k) {
   return k == PairKernel::SimdRsqrt ? "simd-rsqrt" : k == PairKernel::Simd ? "simd" : "scalar";
 }
@@ -272,7 +290,7 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline int select_block(const double* DX
 // The force F n of contacts 0 .. n (every one with d^2 < 1) into c.wx, c.wy, c.wz.
 template <bool Damping, bool Clamp, bool Rsqrt>
 FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const CompactBuffers& c, int n, const CellFrame& P,
-                                                                   double ke, double cv) {
+                                                                   double ke, double cv, RootPlacement roots) {
   const double* __restrict cx = c.rx; const double* __restrict cy = c.ry; const double* __restrict cz = c.rz;
   double* __restrict wxs = c.wx; double* __restrict wys = c.wy; double* __restrict wzs = c.wz;
   if constexpr (Rsqrt) {
@@ -288,25 +306,43 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const Compact
       _mm512_storeu_pd(wzs + l, _mm512_mul_pd(f.F, f.nz));
     }
   } else {
-#pragma omp simd
-    for (int l = 0; l < n; ++l) {
-      const double rx = cx[l], ry = cy[l], rz = cz[l];
-      const double d = std::sqrt(std::fma(rz, rz, std::fma(rx, rx, ry * ry))), inv = 1.0 / d;  // d^2 as select_block
-      const double h = 1.0 - d, sh = std::sqrt(h);
-      const double nx = rx * inv, ny = ry * inv, nz = rz * inv;
-      double F = ke * h * sh;
+    // The arithmetic of simd_loop's lane, operation for operation (the fused multiply-adds GCC 12
+    // chose there written out, so that the bits are its), with 1/d and sqrt(sqrt h) on the FMA ports
+    // where root_placement() says so (exact_roots.hpp: the same bits). Measured on the Intel VM, any
+    // one or two of the four there gave the same gain (docs/performance.md); all four were slower.
+    const bool mixed = roots == RootPlacement::Mixed;
+    const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
+    const __m512d vke = _mm512_set1_pd(ke), vcv = _mm512_set1_pd(cv);
+    const __m512d e1 = _mm512_set1_pd(P.e1), e2 = _mm512_set1_pd(P.e2), e3 = _mm512_set1_pd(P.e3), gd = _mm512_set1_pd(P.gd);
+    for (int l = 0; l < n; l += 8) {  // the lanes past n compute junk into the buffers' padding
+      const __m512d rx = _mm512_loadu_pd(cx + l), ry = _mm512_loadu_pd(cy + l), rz = _mm512_loadu_pd(cz + l);
+      const __mmask8 live = n - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - l)) - 1);
+      const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25),  // d^2 as select_block
+                                             _mm512_fmadd_pd(rz, rz, _mm512_fmadd_pd(rx, rx, _mm512_mul_pd(ry, ry))));
+      const __m512d d = _mm512_sqrt_pd(x);
+      const __m512d inv = mixed ? exact::reciprocal(d) : _mm512_div_pd(one, d);
+      const __m512d h = _mm512_sub_pd(one, d);
+      const __m512d sh = _mm512_sqrt_pd(h);
+      const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
+      const __m512d keh = _mm512_mul_pd(vke, h);
+      __m512d F = _mm512_mul_pd(keh, sh);
       if constexpr (Damping) {
-        const double wx = wxs[l] + P.e1 * rx + P.gd * ry, wy = wys[l] + P.e2 * ry, wz = wzs[l] + P.e3 * rz;
-        const double cq = cv * std::sqrt(sh);
-        // the fused multiply-adds GCC 12 chose in the full loop (simd_loop), so that the bits are its
+        const __m512d wx = _mm512_fmadd_pd(gd, ry, _mm512_fmadd_pd(e1, rx, _mm512_loadu_pd(wxs + l)));
+        const __m512d wy = _mm512_fmadd_pd(e2, ry, _mm512_loadu_pd(wys + l));
+        const __m512d wz = _mm512_fmadd_pd(e3, rz, _mm512_loadu_pd(wzs + l));
+        const __m512d cq = _mm512_mul_pd(vcv, mixed ? exact::sqrt(sh) : _mm512_sqrt_pd(sh));
+        // w.n: GCC 12 contracted the two loops' sums differently (wy ny first with the clamp)
         if constexpr (Clamp) {
-          F = std::fma(ke * h, sh, -(cq * (wx * nx + wy * ny + wz * nz)));
+          const __m512d wn = _mm512_fmadd_pd(wz, nz, _mm512_fmadd_pd(wx, nx, _mm512_mul_pd(wy, ny)));
+          F = _mm512_fmsub_pd(keh, sh, _mm512_mul_pd(wn, cq));
         } else {
-          F = std::fma(-cq, std::fma(wz, nz, std::fma(wy, ny, wx * nx)), F);
+          F = _mm512_fnmadd_pd(cq, _mm512_fmadd_pd(wz, nz, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wx, nx))), F);
         }
       }
-      if constexpr (Clamp) F = F > 0 ? F : 0.0;
-      wxs[l] = F * nx; wys[l] = F * ny; wzs[l] = F * nz;
+      if constexpr (Clamp) F = _mm512_max_pd(F, zero);  // F > 0 ? F : 0 (a NaN or -0 gives +0)
+      _mm512_storeu_pd(wxs + l, _mm512_mul_pd(F, nx));
+      _mm512_storeu_pd(wys + l, _mm512_mul_pd(F, ny));
+      _mm512_storeu_pd(wzs + l, _mm512_mul_pd(F, nz));
     }
   }
 }
@@ -353,7 +389,7 @@ FL_TARGET_AVX512 int compact_chunk(const PairLoop& L, int ia, int ib, const Comp
       c.wx[q] = rj[4] - ri[4]; c.wy[q] = rj[5] - ri[5]; c.wz[q] = rj[6] - ri[6];
     }
   }
-  contact_forces<Damping, Clamp, Rsqrt>(c, n, P, L.coeffs.ke, L.coeffs.cv);
+  contact_forces<Damping, Clamp, Rsqrt>(c, n, P, L.coeffs.ke, L.coeffs.cv, L.roots);
   return n;
 }
 template <bool Rsqrt>

@@ -32,6 +32,15 @@ PairKernel parse_pair_kernel(const std::string& s);
 // The engine's default: FRICTIONLESS_KERNEL (auto | scalar | simd | simd-rsqrt; unset: auto).
 PairKernel default_pair_kernel();
 const char* to_string(PairKernel k);
+// Where the AVX-512 Simd loop takes the contact's square roots and division (d, 1/d, sqrt h,
+// sqrt sqrt h): Divider - all four on vsqrtpd / vdivpd; Mixed - 1/d and sqrt sqrt h on the FMA
+// ports (exact_roots.hpp), so that the two units work side by side. The same bits either way: a pure
+// speed choice. FRICTIONLESS_ROOTS = auto | divider | mixed (unset: auto - Mixed on Intel CPUs, whose
+// 512-bit divider bounds the loop, Divider elsewhere; docs/performance.md). Throws
+// std::invalid_argument for another value (the program's start checks it).
+enum class RootPlacement { Divider, Mixed };
+RootPlacement root_placement();
+const char* to_string(RootPlacement r);
 // The vectorised loops read each grain's position and velocity from the packed rows (PairLoop::rows).
 inline bool reads_packed_rows(PairKernel k) { return k != PairKernel::Scalar; }
 
@@ -53,6 +62,7 @@ struct PairLoop {
   // AVX-512: the contacts compacted before the square roots and the scatter (the same bits as the
   // loop over every entry, which a test runs with false)
   bool compact_contacts = true;
+  RootPlacement roots = root_placement();  // where that loop's square roots run (the same bits)
 };
 
 // Accumulates forces into loop.f and sum F d n (x) n into S[0..5] (xx yy zz xy xz yz), the number of

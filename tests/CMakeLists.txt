@@ -64,6 +64,9 @@ target_include_directories(test_pair_forces PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_
 catch_discover_tests(test_pair_forces TEST_PREFIX "test_pair_forces: " PROPERTIES FIXTURES_REQUIRED granular_packs)
 granular_test_properties(test_pair_forces)
 
+# the correctly rounded roots on the FMA ports against the hardware's (granular/exact_roots.hpp)
+frictionless_test(test_exact_roots test_exact_roots.cpp)
+
 frictionless_test(test_ensemble test_ensemble.cpp)
 target_link_libraries(test_ensemble PRIVATE granular_engine)
 

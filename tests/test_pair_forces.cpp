@@ -90,7 +90,8 @@ struct PairScene {
   }
   double* pack_rows(std::vector<double>& store) const { return packed_rows(s, u, store); }
   Evaluation run(PairKernel kernel, SimdTarget target, bool damping, bool clamp, int i0 = 0, int i1 = -1,
-                 bool compact = true, bool sigma22_only = false, std::vector<ForeignForce>* foreign = nullptr) const {
+                 bool compact = true, bool sigma22_only = false, std::vector<ForeignForce>* foreign = nullptr,
+                 RootPlacement roots = root_placement()) const {
     const int n = static_cast<int>(s.size());
     if (i1 < 0) i1 = n;
     Evaluation e;
@@ -100,7 +101,7 @@ struct PairScene {
     ContactCoeffs kk = k;
     if (!damping) kk.cv = 0;
     PairLoop L{s.data(), u.data(), e.f.data(), nl.start().data(), nl.neighbors().data(), nl.owners().data(), r,
-               i0, i1, foreign ? i1 : n, foreign, frame, kk, damping, clamp, sigma22_only, compact};
+               i0, i1, foreign ? i1 : n, foreign, frame, kk, damping, clamp, sigma22_only, compact, roots};
     pair_forces(kernel, L, e.S, target);
     return e;
   }
@@ -229,32 +230,34 @@ TEST_CASE("the vectorised force loops over two grain ranges send the forces on t
   }
 }
 
-TEST_CASE("on AVX-512 the loops over the compacted contacts give the bits of the loops over every list entry: forces, stress sums, count, foreign forces") {
+TEST_CASE("on AVX-512 the loops over the compacted contacts give the bits of the loops over every list entry: forces, stress sums, count, foreign forces, with the roots on either unit") {
   const PairScene scene;
   const int n = static_cast<int>(scene.s.size());
   int compared = 0;
   for (auto [k, t] : vector_loops_here()) {
     if (t != SimdTarget::Avx512) continue;
-    for (bool damping : {true, false})
-      for (bool clamp : {true, false})
-        for (bool s22 : {false, true})
-          for (int i0 : {0, n / 3}) {  // the whole list, and a range whose forces on j >= i1 go to the foreign list
-            const int i1 = i0 == 0 ? n : 2 * n / 3;
-            std::vector<ForeignForce> fa, fb;
-            const Evaluation a = scene.run(k, t, damping, clamp, i0, i1, false, s22, i0 == 0 ? nullptr : &fa);
-            const Evaluation b = scene.run(k, t, damping, clamp, i0, i1, true, s22, i0 == 0 ? nullptr : &fb);
-            INFO(to_string(k) << ", damping " << damping << ", clamp " << clamp << ", sigma22 only " << s22 << ", grains " << i0 << ".." << i1);
-            int differ = 0;
-            for (int i = 0; i < n; ++i) differ += a.f[i].x != b.f[i].x || a.f[i].y != b.f[i].y || a.f[i].z != b.f[i].z;
-            CHECK(differ == 0);
-            for (int q = 0; q < 7; ++q) CHECK(a.S[q] == b.S[q]);
-            REQUIRE(fa.size() == fb.size());
-            for (std::size_t q = 0; q < fa.size(); ++q)
-              CHECK((fa[q].j == fb[q].j && fa[q].fx == fb[q].fx && fa[q].fy == fb[q].fy && fa[q].fz == fb[q].fz));
-            CHECK((i0 == 0 || !fa.empty()));
-            CHECK(a.S[6] > 0);  // contacts, and (the list's cutoff 1.2) entries out of contact between them
-            ++compared;
-          }
+    for (RootPlacement roots : {RootPlacement::Divider, RootPlacement::Mixed}) {
+      for (bool damping : {true, false})
+        for (bool clamp : {true, false})
+          for (bool s22 : {false, true})
+            for (int i0 : {0, n / 3}) {  // the whole list, and a range whose forces on j >= i1 go to the foreign list
+              const int i1 = i0 == 0 ? n : 2 * n / 3;
+              std::vector<ForeignForce> fa, fb;
+              const Evaluation a = scene.run(k, t, damping, clamp, i0, i1, false, s22, i0 == 0 ? nullptr : &fa);
+              const Evaluation b = scene.run(k, t, damping, clamp, i0, i1, true, s22, i0 == 0 ? nullptr : &fb, roots);
+              INFO(to_string(k) << ", roots " << to_string(roots) << ", damping " << damping << ", clamp " << clamp << ", sigma22 only " << s22 << ", grains " << i0 << ".." << i1);
+              int differ = 0;
+              for (int i = 0; i < n; ++i) differ += a.f[i].x != b.f[i].x || a.f[i].y != b.f[i].y || a.f[i].z != b.f[i].z;
+              CHECK(differ == 0);
+              for (int q = 0; q < 7; ++q) CHECK(a.S[q] == b.S[q]);
+              REQUIRE(fa.size() == fb.size());
+              for (std::size_t q = 0; q < fa.size(); ++q)
+                CHECK((fa[q].j == fb[q].j && fa[q].fx == fb[q].fx && fa[q].fy == fb[q].fy && fa[q].fz == fb[q].fz));
+              CHECK((i0 == 0 || !fa.empty()));
+              CHECK(a.S[6] > 0);  // contacts, and (the list's cutoff 1.2) entries out of contact between them
+              ++compared;
+            }
+    }
   }
   if (compared == 0) WARN("no AVX-512 on this CPU: the compacted loops are not compiled in or not run here");
 }
