@@ -398,9 +398,25 @@ FL_TARGET_AVX512 int compact_chunk_any(const PairLoop& L, int ia, int ib, const 
   return L.clamp ? compact_chunk<false, true, Rsqrt>(L, ia, ib, c) : compact_chunk<false, false, Rsqrt>(L, ia, ib, c);
 }
 
+// The row masks of contacts 0 .. n (is = c.i, is[n] the sentinel, readable to n + 16): all ones
+// where a grain's row starts (fresh) and where it goes on past the contact (cont), 16 contacts per
+// vector compare instead of a compare-and-set chain per mask and contact in the scatter.
+FL_TARGET_AVX512 void row_masks(const int* is, int n, std::uint64_t* fresh, std::uint64_t* cont) {
+  __m512i before = _mm512_set1_epi32(-1);  // no grain: contact 0 starts a row
+  for (int e = 0; e < n; e += 16) {
+    const __m512i cur = _mm512_loadu_si512(is + e), next = _mm512_loadu_si512(is + e + 1);
+    const __mmask16 f = _mm512_cmpneq_epi32_mask(cur, _mm512_alignr_epi32(cur, before, 15));
+    const __mmask16 c = _mm512_cmpeq_epi32_mask(cur, next);
+    _mm512_storeu_si512(fresh + e, _mm512_movm_epi64(static_cast<__mmask8>(f)));
+    _mm512_storeu_si512(fresh + e + 8, _mm512_movm_epi64(static_cast<__mmask8>(f >> 8)));
+    _mm512_storeu_si512(cont + e, _mm512_movm_epi64(static_cast<__mmask8>(c)));
+    _mm512_storeu_si512(cont + e + 8, _mm512_movm_epi64(static_cast<__mmask8>(c >> 8)));
+    before = cur;
+  }
+}
+
 // Branch-free: a on an all-zeros mask, +0 on all ones, in SSE registers (a branch on a row's start
 // mispredicts; a select through the integer registers puts two transfers on the sums' chains).
-[[gnu::always_inline]] inline __m128d mask_of(bool b) { return _mm_castsi128_pd(_mm_set1_epi64x(-static_cast<long long>(b))); }
 [[gnu::always_inline]] inline double keep(__m128d m, double a) { return _mm_cvtsd_f64(_mm_andnot_pd(m, _mm_set_sd(a))); }
 
 // Scatter and stress sums, contact by contact in list order and per grain as in simd_kernel; compiled
@@ -412,12 +428,14 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
   const int jsplit = L.jsplit;
   thread_local std::vector<double> buf;
   thread_local std::vector<int> ij;  // the contacts' i, then their j
+  thread_local std::vector<std::uint64_t> masks;  // their row masks: fresh, then cont
   double ncont = 0, sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
   for (int ia = L.i0; ia < L.i1;) {
     const int ib = chunk_end(start, ia, L.i1, kCompactChunk);
     const std::size_t stride = start[ib] - start[ia] + 16;  // + 16: whole-vector stores past the last contact
     if (buf.size() < 6 * stride) buf.resize(6 * std::max(stride, kCompactChunk + 16));
     if (ij.size() < 2 * stride) ij.resize(2 * std::max(stride, kCompactChunk + 16));
+    if (masks.size() < 2 * stride) masks.resize(2 * std::max(stride, kCompactChunk + 16));
     double* b = buf.data();
     const CompactBuffers c{b, b + stride, b + 2 * stride, b + 3 * stride, b + 4 * stride, b + 5 * stride, ij.data(), ij.data() + stride};
     const int n = rsqrt ? compact_chunk_any<true>(L, ia, ib, c) : compact_chunk_any<false>(L, ia, ib, c);
@@ -431,20 +449,21 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
     const int* __restrict js = c.j;
     // One flat loop over the contacts (a loop per grain mispredicts its exit on every grain: ~a fifth
     // of the step), with the full loop's sums: a grain's contacts are consecutive, the running sums
-    // restart where its row starts (masks, not branches), and f_i and the stress sums take the row's
+    // restart where its row starts (masks from row_masks, not branches), and f_i and the stress sums take the row's
     // sums at its last contact - stores elsewhere go to a scratch slot, so that f_i is never reloaded
     // behind its own stores.
     const int* __restrict is = c.i;
     c.i[n] = -1;  // sentinel: the last contact ends its row
+    const std::uint64_t* __restrict fm = masks.data();
+    const std::uint64_t* __restrict cm = masks.data() + stride;
+    row_masks(c.i, n, masks.data(), masks.data() + stride);
     Vec3 scratch;
     double fix = 0, fiy = 0, fiz = 0, txx = 0, tyy = 0, tzz = 0, txy = 0, txz = 0, tyz = 0;
-    int prev = -1;
     for (int e = 0; e < n; ++e) {
       const int i = is[e], j = js[e];
-      const __m128d fresh = mask_of(i != prev);  // all ones where the row starts
+      const __m128d fresh = _mm_castsi128_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(fm + e)));  // ones where the row starts
+      const __m128d cont = _mm_castsi128_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(cm + e)));   // ones unless it ends here
       const bool continues = i == is[e + 1];
-      const __m128d cont = mask_of(continues);   // all ones unless it ends there
-      prev = i;
       const double cx = fxs[e], cy = fys[e], cz = fzs[e];
       fix = keep(fresh, fix) - cx; fiy = keep(fresh, fiy) - cy; fiz = keep(fresh, fiz) - cz;
       const Vec3 fi = f[i];
