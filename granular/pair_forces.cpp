@@ -235,7 +235,7 @@ inline int chunk_end(const std::size_t* start, int ia, int i1, std::size_t limit
 constexpr std::size_t kCompactChunk = 256;
 
 struct CompactBuffers {
-  double *rx, *ry, *rz, *wx, *wy, *wz;  // per contact; wx.. are overwritten by the force F n
+  double *rx, *ry, *rz, *wx, *wy, *wz;  // per contact: the separation r, and the force F n
   int* i;                               // the contact's grain i (one slot more: the scatter's sentinel)
   int* j;                               // and its neighbour j
 };
@@ -244,53 +244,58 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline void compress8(__mmask8 m, __m512
   _mm512_storeu_pd(to, _mm512_maskz_compress_pd(m, v));
 }
 
-// The m entries of one block (pi, nb from its first): their gathered position differences DX.. to the
-// contacts among them, appended at n; returns the new count.
-template <bool Rsqrt>
-FL_TARGET_AVX512 [[gnu::always_inline]] inline int select_block(const double* DX, const double* DY, const double* DZ,
-                                                                 const int* pi, const int* nb, int m, const CellFrame& P,
-                                                                 const CompactBuffers& c, int n) {
-  constexpr int B = 64;
-  alignas(64) double RX[B], RY[B], RZ[B], D2[B];
-  if constexpr (Rsqrt) {  // as force_block_rsqrt
-    for (int l = 0; l < m; l += 8) {
-      const __mmask8 live = m - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l)) - 1);
-      const Separation8 r = separation(_mm512_maskz_load_pd(live, DX + l), _mm512_maskz_load_pd(live, DY + l),
-                                       _mm512_maskz_load_pd(live, DZ + l), P);
-      _mm512_store_pd(RX + l, r.rx); _mm512_store_pd(RY + l, r.ry); _mm512_store_pd(RZ + l, r.rz); _mm512_store_pd(D2 + l, r.d2);
-    }
-  } else {
-#pragma omp simd
-    for (int l = 0; l < m; ++l) {
-      double dx = DX[l], dy = DY[l], dz = DZ[l];
-      dx -= (dx > 0.5 ? 1.0 : 0.0) - (dx < -0.5 ? 1.0 : 0.0);
-      dy -= (dy > 0.5 ? 1.0 : 0.0) - (dy < -0.5 ? 1.0 : 0.0);
-      dz -= (dz > 0.5 ? 1.0 : 0.0) - (dz < -0.5 ? 1.0 : 0.0);
-      // the full loop's fused multiply-adds (GCC 12's choice there) written out: the force stage
-      // recomputes d^2 from r and must get these bits
-      const double rx = std::fma(P.L1, dx, P.tilt * dy), ry = P.L2 * dy, rz = P.L3 * dz;
-      RX[l] = rx; RY[l] = ry; RZ[l] = rz;
-      D2[l] = std::fma(rz, rz, std::fma(rx, rx, ry * ry));
-    }
-  }
-  const __m512d one = _mm512_set1_pd(1.0);
-  for (int l = 0; l < m; l += 8) {
-    const __mmask8 live = m - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l)) - 1);
-    const __mmask8 in = _mm512_mask_cmp_pd_mask(live, _mm512_load_pd(D2 + l), one, _CMP_LT_OQ);
-    compress8(in, _mm512_load_pd(RX + l), c.rx + n);
-    compress8(in, _mm512_load_pd(RY + l), c.ry + n);
-    compress8(in, _mm512_load_pd(RZ + l), c.rz + n);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.i + n), _mm256_maskz_compress_epi32(in, _mm256_maskz_loadu_epi32(live, pi + l)));
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.j + n), _mm256_maskz_compress_epi32(in, _mm256_maskz_loadu_epi32(live, nb + l)));
-    n += __builtin_popcount(in);
-  }
-  return n;
+// Eight entries' row differences rows[J] - rows[I] (off 0: the positions, 4: the velocities) as
+// x, y, z vectors, in registers: two entries per 512-bit register, then an 8 x 4 transpose (four
+// unpacks, three two-source permutes). The same subtractions as simd_loop's.
+struct Diff8 { __m512d x, y, z; };
+FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d two_rows(const double* rows, int a, int b, int off) {  // (row a | row b)
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(rows + 8 * std::size_t(a) + off)),
+                            _mm256_load_pd(rows + 8 * std::size_t(b) + off), 1);
+}
+FL_TARGET_AVX512 [[gnu::always_inline]] inline Diff8 row_differences(const double* rows, const int* I, const int* J, int off) {
+  const __m512d t0 = _mm512_sub_pd(two_rows(rows, J[0], J[4], off), two_rows(rows, I[0], I[4], off));  // (e0 | e4)
+  const __m512d t1 = _mm512_sub_pd(two_rows(rows, J[1], J[5], off), two_rows(rows, I[1], I[5], off));
+  const __m512d t2 = _mm512_sub_pd(two_rows(rows, J[2], J[6], off), two_rows(rows, I[2], I[6], off));
+  const __m512d t3 = _mm512_sub_pd(two_rows(rows, J[3], J[7], off), two_rows(rows, I[3], I[7], off));
+  const __m512d u0 = _mm512_unpacklo_pd(t0, t1), u1 = _mm512_unpackhi_pd(t0, t1);  // x z pairs, y w pairs
+  const __m512d u2 = _mm512_unpacklo_pd(t2, t3), u3 = _mm512_unpackhi_pd(t2, t3);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  return {_mm512_permutex2var_pd(u0, lo, u2), _mm512_permutex2var_pd(u1, lo, u3), _mm512_permutex2var_pd(u0, hi, u2)};
 }
 
-// The force F n of contacts 0 .. n (every one with d^2 < 1) into c.wx, c.wy, c.wz.
+// Eight entries (I, J; live lanes) to the contacts among them, appended at n: the separations r and
+// d^2 as the full loop computes them (Rsqrt: as force_block_rsqrt; else simd_loop's fused
+// multiply-adds, GCC 12's choice there, written out - the force stage recomputes d^2 from r and must
+// get these bits), the lanes with d^2 < 1 compressed. Returns the new count.
+template <bool Rsqrt>
+FL_TARGET_AVX512 [[gnu::always_inline]] inline int select8(const double* rows, const int* I, const int* J, __mmask8 live,
+                                                            const CellFrame& P, const CompactBuffers& c, int n) {
+  const Diff8 ds = row_differences(rows, I, J, 0);
+  __m512d rx, ry, rz, d2;
+  if constexpr (Rsqrt) {
+    const Separation8 r = separation(ds.x, ds.y, ds.z, P);
+    rx = r.rx; ry = r.ry; rz = r.rz; d2 = r.d2;
+  } else {
+    const __m512d dx = min_image(ds.x), dy = min_image(ds.y), dz = min_image(ds.z);
+    rx = _mm512_fmadd_pd(_mm512_set1_pd(P.L1), dx, _mm512_mul_pd(_mm512_set1_pd(P.tilt), dy));
+    ry = _mm512_mul_pd(_mm512_set1_pd(P.L2), dy);
+    rz = _mm512_mul_pd(_mm512_set1_pd(P.L3), dz);
+    d2 = _mm512_fmadd_pd(rz, rz, _mm512_fmadd_pd(rx, rx, _mm512_mul_pd(ry, ry)));
+  }
+  const __mmask8 in = _mm512_mask_cmp_pd_mask(live, d2, _mm512_set1_pd(1.0), _CMP_LT_OQ);
+  compress8(in, rx, c.rx + n);
+  compress8(in, ry, c.ry + n);
+  compress8(in, rz, c.rz + n);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.i + n), _mm256_maskz_compress_epi32(in, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(I))));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.j + n), _mm256_maskz_compress_epi32(in, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(J))));
+  return n + __builtin_popcount(in);
+}
+
+// The force F n of contacts 0 .. n (every one with d^2 < 1) into c.wx, c.wy, c.wz, with the
+// velocity rows of the contacts' grains (the indices past n: a valid grain).
 template <bool Damping, bool Clamp, bool Rsqrt>
-FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const CompactBuffers& c, int n, const CellFrame& P,
-                                                                   double ke, double cv, RootPlacement roots) {
+FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const CompactBuffers& c, int n, const double* rows,
+                                                                   const CellFrame& P, double ke, double cv, RootPlacement roots) {
   const double* __restrict cx = c.rx; const double* __restrict cy = c.ry; const double* __restrict cz = c.rz;
   double* __restrict wxs = c.wx; double* __restrict wys = c.wy; double* __restrict wzs = c.wz;
   if constexpr (Rsqrt) {
@@ -299,7 +304,10 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const Compact
       const __mmask8 live = n - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - l)) - 1);
       const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25), norm2(rx, ry, rz));  // past n: no rsqrt(0)
       __m512d w0x = _mm512_setzero_pd(), w0y = w0x, w0z = w0x;
-      if constexpr (Damping) { w0x = _mm512_loadu_pd(wxs + l); w0y = _mm512_loadu_pd(wys + l); w0z = _mm512_loadu_pd(wzs + l); }
+      if constexpr (Damping) {
+        const Diff8 w = row_differences(rows, c.i + l, c.j + l, 4);  // u_j - u_i
+        w0x = w.x; w0y = w.y; w0z = w.z;
+      }
       const Force8 f = rsqrt_force<Damping, Clamp>(rx, ry, rz, x, w0x, w0y, w0z, P, ke, cv);
       _mm512_storeu_pd(wxs + l, _mm512_mul_pd(f.F, f.nx));
       _mm512_storeu_pd(wys + l, _mm512_mul_pd(f.F, f.ny));
@@ -327,9 +335,10 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const Compact
       const __m512d keh = _mm512_mul_pd(vke, h);
       __m512d F = _mm512_mul_pd(keh, sh);
       if constexpr (Damping) {
-        const __m512d wx = _mm512_fmadd_pd(gd, ry, _mm512_fmadd_pd(e1, rx, _mm512_loadu_pd(wxs + l)));
-        const __m512d wy = _mm512_fmadd_pd(e2, ry, _mm512_loadu_pd(wys + l));
-        const __m512d wz = _mm512_fmadd_pd(e3, rz, _mm512_loadu_pd(wzs + l));
+        const Diff8 w0 = row_differences(rows, c.i + l, c.j + l, 4);  // u_j - u_i
+        const __m512d wx = _mm512_fmadd_pd(gd, ry, _mm512_fmadd_pd(e1, rx, w0.x));
+        const __m512d wy = _mm512_fmadd_pd(e2, ry, w0.y);
+        const __m512d wz = _mm512_fmadd_pd(e3, rz, w0.z);
         const __m512d cq = _mm512_mul_pd(vcv, mixed ? exact::sqrt(sh) : _mm512_sqrt_pd(sh));
         // w.n: GCC 12 contracted the two loops' sums differently (wy ny first with the clamp)
         if constexpr (Clamp) {
@@ -351,45 +360,21 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const Compact
 // entry, velocities only for the contacts); returns their count.
 template <bool Damping, bool Clamp, bool Rsqrt>
 FL_TARGET_AVX512 int compact_chunk(const PairLoop& L, int ia, int ib, const CompactBuffers& c) {
-  constexpr int B = 64;
-  alignas(64) double DX[B], DY[B], DZ[B];
   const CellFrame P = L.frame;
   const double* __restrict rows = L.rows;
   const int* __restrict nb = L.nb;
   const int* __restrict pi = L.pi;
   const std::size_t k0 = L.start[ia], k1 = L.start[ib];
   int n = 0;
-  for (std::size_t kb = k0; kb < k1; kb += B) {
-    const int m = static_cast<int>(std::min<std::size_t>(B, k1 - kb));
-    int q = 0;
-    for (; q + 4 <= m; q += 4) {
-      v4d a[4];
-      for (int l = 0; l < 4; ++l) a[l] = load4(rows + 8 * std::size_t(nb[kb + q + l])) - load4(rows + 8 * std::size_t(pi[kb + q + l]));
-      transpose3(a, DX + q, DY + q, DZ + q);
-    }
-    for (; q < m; ++q) {
-      const double* rj = rows + 8 * std::size_t(nb[kb + q]);
-      const double* ri = rows + 8 * std::size_t(pi[kb + q]);
-      DX[q] = rj[0] - ri[0]; DY[q] = rj[1] - ri[1]; DZ[q] = rj[2] - ri[2];
-    }
-    n = select_block<Rsqrt>(DX, DY, DZ, pi + kb, nb + kb, m, P, c, n);
+  std::size_t k = k0;
+  for (; k + 8 <= k1; k += 8) n = select8<Rsqrt>(rows, pi + k, nb + k, 0xFF, P, c, n);
+  if (k < k1) {  // the last few entries, with grain 0 in the dead lanes (a valid row, masked out)
+    alignas(32) int I[8] = {0, 0, 0, 0, 0, 0, 0, 0}, J[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (std::size_t q = k; q < k1; ++q) { I[q - k] = pi[q]; J[q - k] = nb[q]; }
+    n = select8<Rsqrt>(rows, I, J, static_cast<__mmask8>((1u << (k1 - k)) - 1), P, c, n);
   }
-  if constexpr (Damping) {  // the velocity differences u_j - u_i of the contacts
-    const int* __restrict ci = c.i;
-    const int* __restrict cj = c.j;
-    int q = 0;
-    for (; q + 4 <= n; q += 4) {
-      v4d w[4];
-      for (int l = 0; l < 4; ++l) w[l] = load4(rows + 8 * std::size_t(cj[q + l]) + 4) - load4(rows + 8 * std::size_t(ci[q + l]) + 4);
-      transpose3(w, c.wx + q, c.wy + q, c.wz + q);
-    }
-    for (; q < n; ++q) {
-      const double* rj = rows + 8 * std::size_t(cj[q]);
-      const double* ri = rows + 8 * std::size_t(ci[q]);
-      c.wx[q] = rj[4] - ri[4]; c.wy[q] = rj[5] - ri[5]; c.wz[q] = rj[6] - ri[6];
-    }
-  }
-  contact_forces<Damping, Clamp, Rsqrt>(c, n, P, L.coeffs.ke, L.coeffs.cv, L.roots);
+  for (int q = n; q < n + 8; ++q) c.i[q] = c.j[q] = 0;  // the lanes past n read grain 0's row (a valid one)
+  contact_forces<Damping, Clamp, Rsqrt>(c, n, rows, P, L.coeffs.ke, L.coeffs.cv, L.roots);
   return n;
 }
 template <bool Rsqrt>
