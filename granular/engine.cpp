@@ -380,8 +380,11 @@ DriftStage Engine::begin_drift(double dt) {
   const double L1m = 0.5 * (c0.L1 + c.L1), L2m = 0.5 * (c0.L2 + c.L2), L3m = 0.5 * (c0.L3 + c.L3);
   // mid-step tilt in the (possibly flipped) current scaled frame: the old tilt seen in the new frame
   const double tilt_mid = 0.5 * (c0.tilt - (c.flips - c0.flips) * c0.L1 + c.tilt);
+  const bool velocities = !ws_.advanced;
+  ws_.advanced = false;
   return {st_.u.data(), st_.s.data(), st_.a.data(), ws_.upred.data(), ws_.disp.data(),
-          reads_packed_rows(model_.options.kernel) ? ws_.rows : nullptr, dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid};
+          reads_packed_rows(model_.options.kernel) ? ws_.rows : nullptr, dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid,
+          velocities};
 }
 
 // Stage 2: neighbours (rebuilt when the skin may be crossed, or after a flip), contact forces
@@ -412,11 +415,12 @@ void Engine::kick_and_measure(double dt) {
       for (int q = 0; q < 6; ++q) k6[q] += kt[t][q];
   }
   if (stress_now) set_stress(k6);
+  ws_.advanced = stage.advance;
 }
 
 KickStage Engine::kick_stage(double dt) {
   return {ws_.upred.data(), st_.f.data(), st_.u.data(), st_.a.data(), dt, st_.erate[0], st_.erate[1], st_.erate[2], st_.gdot,
-          ws_.sigma22_only};
+          ws_.sigma22_only, ws_.advance_next};
 }
 
 // sigma = (sum F d n n + sum m u u) / V from the force loop's sums and the kick's k6 (xx yy zz xy xz yz)
@@ -448,9 +452,11 @@ void Engine::run(long nsteps) {
   const bool lean = only_sigma22_controlled();
   for (long k = 0; k < nsteps; ++k) {
     ws_.sigma22_only = lean_step(lean, nsteps - 1 - k);
+    ws_.advance_next = k + 1 < nsteps;  // the last step leaves u and a of its end, as step() does
     step();
   }
   ws_.sigma22_only = false;
+  ws_.advance_next = false;
 }
 
 // The steps inside run() sum only the stress components the cell law reads when that is sigma_22
@@ -495,6 +501,7 @@ void Engine::run_team(long nsteps) {
   long left = nsteps;  // steps after this one, counted by thread 0
   auto begin_step = [&] {
     ws_.sigma22_only = lean_step(lean, --left);
+    ws_.advance_next = left > 0;
     canonical_bookkeeping();
     drift = begin_drift(dt);
     stress_now = need_stress();
@@ -544,6 +551,7 @@ void Engine::run_team(long nsteps) {
     ws_.overlapping_pairs = static_cast<long>(S[6]);
     if (stress_now) set_stress(k6);
     ws_.rows_fresh = false;
+    ws_.advanced = ws_.advance_next;
     st_.time += dt;
     ++st_.steps;
     control_cell();
@@ -607,6 +615,7 @@ void Engine::run_team(long nsteps) {
     }
   }
   ws_.sigma22_only = false;
+  ws_.advance_next = false;
 #else
   (void)nsteps;
 #endif

@@ -22,12 +22,13 @@ template <bool Rows>
   for (long b0 = i0; b0 < i1; b0 += kBlock) {
     const long b1 = std::min(i1, b0 + kBlock);
     // the component-wise updates over flat arrays of 3n doubles: they vectorise without shuffles
-    for (long k = 3 * b0; k < 3 * b1; ++k) {
-      const double v = u[k] + hdt * a[k];
-      u[k] = v;
-      up[k] = v + hdt * a[k];
-      disp[k] = disp[k] + dt * v;
-    }
+    if (d.velocities)
+      for (long k = 3 * b0; k < 3 * b1; ++k) {
+        const double v = u[k] + hdt * a[k];
+        u[k] = v;
+        up[k] = v + hdt * a[k];
+      }
+    for (long k = 3 * b0; k < 3 * b1; ++k) disp[k] = disp[k] + dt * u[k];
     // the scaled positions (the shear couples x to y), the list's rows and the largest displacement
     for (long i = b0; i < b1; ++i) {
       const long x = 3 * i, y = x + 1, z = x + 2;
@@ -71,10 +72,10 @@ double kick_drift(const DriftStage& d, long i0, long i1) {
 
 namespace {
 // Stress: 0 none, 1 yy only (a sigma_22-only step), 2 the six sums
-template <int Stress>
+template <int Stress, bool Advance>
 [[gnu::always_inline]] inline void kick_loop(const KickStage& k, long i0, long i1, double* K) {
   const double hdt = 0.5 * k.dt, e1 = k.e1, e2 = k.e2, e3 = k.e3, gd = k.gd;
-  const Vec3* __restrict up = k.upred;
+  Vec3* __restrict up = k.upred;
   const Vec3* __restrict f = k.f;
   Vec3* __restrict u = k.u;
   Vec3* __restrict a = k.a;
@@ -84,8 +85,15 @@ template <int Stress>
     const double vx = u[i].x + hdt * (f[i].x - (e1 * p.x + gd * p.y));
     const double vy = u[i].y + hdt * (f[i].y - e2 * p.y);
     const double vz = u[i].z + hdt * (f[i].z - e3 * p.z);
-    u[i] = {vx, vy, vz};
-    a[i] = {f[i].x - (e1 * vx + gd * vy), f[i].y - e2 * vy, f[i].z - e3 * vz};
+    const Vec3 ai = {f[i].x - (e1 * vx + gd * vy), f[i].y - e2 * vy, f[i].z - e3 * vz};
+    if constexpr (Advance) {  // the next drift's velocity half, as drift_loop writes it
+      const double hx = vx + hdt * ai.x, hy = vy + hdt * ai.y, hz = vz + hdt * ai.z;
+      u[i] = {hx, hy, hz};
+      up[i] = {hx + hdt * ai.x, hy + hdt * ai.y, hz + hdt * ai.z};
+    } else {
+      u[i] = {vx, vy, vz};
+      a[i] = ai;
+    }
     if constexpr (Stress >= 1) kyy += vy * vy;
     if constexpr (Stress == 2) {
       kxx += vx * vx; kzz += vz * vz;
@@ -96,10 +104,14 @@ template <int Stress>
   if constexpr (Stress == 2) { K[0] += kxx; K[2] += kzz; K[3] += kxy; K[4] += kxz; K[5] += kyz; }
 }
 
+template <bool Advance>
+[[gnu::always_inline]] inline void kick_stress(const KickStage& k, long i0, long i1, double* K) {
+  if (!K) kick_loop<0, Advance>(k, i0, i1, nullptr);
+  else if (k.yy_only) kick_loop<1, Advance>(k, i0, i1, K);
+  else kick_loop<2, Advance>(k, i0, i1, K);
+}
 [[gnu::always_inline]] inline void kick_any(const KickStage& k, long i0, long i1, double* K) {
-  if (!K) kick_loop<0>(k, i0, i1, nullptr);
-  else if (k.yy_only) kick_loop<1>(k, i0, i1, K);
-  else kick_loop<2>(k, i0, i1, K);
+  if (k.advance) kick_stress<true>(k, i0, i1, K); else kick_stress<false>(k, i0, i1, K);
 }
 void kick_baseline(const KickStage& k, long i0, long i1, double* K) { kick_any(k, i0, i1, K); }
 #if defined(FL_MULTI_TARGET)
