@@ -230,6 +230,8 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
   }
   ws_.rows_fresh = false;
   std::vector<Vec3>& f = st_.f;
+  const bool zeroed = ws_.forces_zeroed;  // by the last kick (run())
+  ws_.forces_zeroed = false;
   double S[7] = {0, 0, 0, 0, 0, 0, 0};
   const int nt = model_.options.threads;
 #ifdef _OPENMP
@@ -245,7 +247,7 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
       const int t = omp_get_thread_num();
       std::vector<ForeignForce>& mine = ws_.foreign[t];
       mine.clear();
-      std::fill(f.begin() + b[t], f.begin() + b[t + 1], Vec3{0, 0, 0});
+      if (!zeroed) std::fill(f.begin() + b[t], f.begin() + b[t + 1], Vec3{0, 0, 0});
       pair_loop(b[t], b[t + 1], b[t + 1], &mine, uu.data(), rows, Sl[t].data());
 #pragma omp barrier
       for (int q = 0; q < t; ++q)
@@ -257,7 +259,7 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
   } else
 #endif
   {
-    std::fill(f.begin(), f.end(), Vec3{0, 0, 0});
+    if (!zeroed) std::fill(f.begin(), f.end(), Vec3{0, 0, 0});
     pair_loop(0, n, n, nullptr, uu.data(), rows, S);
   }
   ws_.contact_stress_sum << S[0], S[3], S[4], S[3], S[1], S[5], S[4], S[5], S[2];
@@ -415,7 +417,7 @@ void Engine::kick_and_measure(double dt) {
       for (int q = 0; q < 6; ++q) k6[q] += kt[t][q];
   }
   if (stress_now) set_stress(k6);
-  ws_.advanced = stage.advance;
+  ws_.advanced = ws_.forces_zeroed = stage.advance;
 }
 
 KickStage Engine::kick_stage(double dt) {
@@ -499,9 +501,12 @@ void Engine::run_team(long nsteps) {
   auto grains = [&](int v) { return std::pair<int, int>(int(nn * v / nt), int(nn * (v + 1) / nt)); };
   const bool lean = only_sigma22_controlled();
   long left = nsteps;  // steps after this one, counted by thread 0
+  bool zeroed = false;  // this step's forces start at 0: the last kick zeroed them
   auto begin_step = [&] {
     ws_.sigma22_only = lean_step(lean, --left);
     ws_.advance_next = left > 0;
+    zeroed = ws_.forces_zeroed;
+    ws_.forces_zeroed = false;
     canonical_bookkeeping();
     drift = begin_drift(dt);
     stress_now = need_stress();
@@ -528,7 +533,7 @@ void Engine::run_team(long nsteps) {
     const int j0 = ws_.part[v], j1 = ws_.part[v + 1];
     std::vector<ForeignForce>& mine = ws_.foreign[v];
     mine.clear();
-    std::fill(st_.f.begin() + j0, st_.f.begin() + j1, Vec3{0, 0, 0});
+    if (!zeroed) std::fill(st_.f.begin() + j0, st_.f.begin() + j1, Vec3{0, 0, 0});
     Sl[v].fill(0.0);
     pair_loop(j0, j1, j1, &mine, ws_.upred.data(), drift.rows, Sl[v].data());
   };
@@ -551,7 +556,7 @@ void Engine::run_team(long nsteps) {
     ws_.overlapping_pairs = static_cast<long>(S[6]);
     if (stress_now) set_stress(k6);
     ws_.rows_fresh = false;
-    ws_.advanced = ws_.advance_next;
+    ws_.advanced = ws_.forces_zeroed = ws_.advance_next;
     st_.time += dt;
     ++st_.steps;
     control_cell();

@@ -76,7 +76,7 @@ template <int Stress, bool Advance>
 [[gnu::always_inline]] inline void kick_loop(const KickStage& k, long i0, long i1, double* K) {
   const double hdt = 0.5 * k.dt, e1 = k.e1, e2 = k.e2, e3 = k.e3, gd = k.gd;
   Vec3* __restrict up = k.upred;
-  const Vec3* __restrict f = k.f;
+  Vec3* __restrict f = k.f;
   Vec3* __restrict u = k.u;
   Vec3* __restrict a = k.a;
   [[maybe_unused]] double kxx = 0, kyy = 0, kzz = 0, kxy = 0, kxz = 0, kyz = 0;
@@ -90,6 +90,7 @@ template <int Stress, bool Advance>
       const double hx = vx + hdt * ai.x, hy = vy + hdt * ai.y, hz = vz + hdt * ai.z;
       u[i] = {hx, hy, hz};
       up[i] = {hx + hdt * ai.x, hy + hdt * ai.y, hz + hdt * ai.z};
+      f[i] = {0, 0, 0};
     } else {
       u[i] = {vx, vy, vz};
       a[i] = ai;

@@ -20,11 +20,11 @@ double kick_drift(const DriftStage& d, long i0, long i1);
 // u += dt/2 (f - G u_pred);  a = f - G u;  K += u (x) u (xx yy zz xy xz yz) when K (K[1] only when
 // yy_only: a step whose stress only the sigma_22 law reads).
 // With advance, also the next step's velocity half of the drift, whose only input is this a:
-// u <- u + dt/2 a, u_pred <- u + dt/2 a (the same operations as DriftStage's), and a is not stored -
-// one pass over the grains instead of two inside Engine::run (the grain stages are bound by the
-// bytes they move; docs/performance.md).
+// u <- u + dt/2 a, u_pred <- u + dt/2 a (the same operations as DriftStage's), a is not stored and
+// f is zeroed for the next force loop - one pass over the grains instead of three inside
+// Engine::run (the grain stages are bound by the bytes they move; docs/performance.md).
 struct KickStage {
-  Vec3* upred; const Vec3* f; Vec3* u; Vec3* a;
+  Vec3* upred; Vec3* f; Vec3* u; Vec3* a;
   double dt, e1, e2, e3, gd;
   bool yy_only = false;
   bool advance = false;
