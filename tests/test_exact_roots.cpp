@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <random>
 #include <vector>
 
@@ -80,48 +81,58 @@ std::vector<double> random_inputs(int count, double lo, double hi, std::mt19937_
   for (double& x : v) x = U(g);
   return v;
 }
+// The hard cases, random ones in the force loop's range, the powers of two 2^e0 .. 2^e1 (the ulp
+// changes below them) with their neighbours, and the extra values: a whole number of vectors
+std::vector<double> test_inputs(std::vector<double> v, const std::vector<double>& random, int e0, int e1,
+                                std::initializer_list<double> extra) {
+  v.insert(v.end(), random.begin(), random.end());
+  for (int e = e0; e <= e1; ++e) {
+    const double p = std::ldexp(1.0, e);
+    v.insert(v.end(), {p, std::nextafter(p, 0.0), next_up(p)});
+  }
+  v.insert(v.end(), extra);
+  v.resize(v.size() / 8 * 8);
+  return v;
+}
 
-// Lanes where the FMA-port result differs from the hardware's; the estimate is the instruction's own
-// (spread = 0) or the exact value times (1 + eps), |eps| <= 2^-spread
+// Lanes where the FMA-port sqrt(x) (Sqrt) or 1/x differs from the hardware's; the estimate is the
+// instruction's own (spread = 0) or the exact value times (1 + eps), |eps| <= 2^-spread; faithful:
+// the value before the rounding decision
 struct Mismatch { long lanes = 0; double first = 0; };
-FL_TARGET_AVX512 Mismatch compare_sqrt(const std::vector<double>& x, int spread, std::mt19937_64& g, bool faithful = false) {
+template <bool Sqrt>
+FL_TARGET_AVX512 Mismatch compare(const std::vector<double>& x, int spread, std::mt19937_64& g, bool faithful = false) {
   std::uniform_real_distribution<double> E(-1.0, 1.0);
   Mismatch m;
   for (std::size_t k = 0; k + 8 <= x.size(); k += 8) {
     const __m512d v = _mm512_loadu_pd(&x[k]);
-    __m512d r0 = _mm512_rsqrt14_pd(v);
+    __m512d est = Sqrt ? _mm512_rsqrt14_pd(v) : _mm512_rcp14_pd(v);
     if (spread) {
-      alignas(64) double e[8], r[8];
-      for (int l = 0; l < 8; ++l) { e[l] = std::ldexp(E(g), -spread); r[l] = 1 / std::sqrt(x[k + l]); }
-      const __m512d exact_r = _mm512_load_pd(r);
-      r0 = _mm512_fmadd_pd(exact_r, _mm512_load_pd(e), exact_r);
+      alignas(64) double e[8];
+      for (int l = 0; l < 8; ++l) e[l] = (Sqrt ? 1 / std::sqrt(x[k + l]) : 1 / x[k + l]) * (1 + std::ldexp(E(g), -spread));
+      est = _mm512_load_pd(e);
     }
     alignas(64) double a[8], b[8];
-    _mm512_store_pd(a, faithful ? exact::faithful_sqrt(v, r0) : exact::sqrt(v, r0));
-    _mm512_store_pd(b, _mm512_sqrt_pd(v));
+    if constexpr (Sqrt) {
+      _mm512_store_pd(a, faithful ? exact::faithful_sqrt(v, est) : exact::sqrt(v, est));
+      _mm512_store_pd(b, _mm512_sqrt_pd(v));
+    } else {
+      _mm512_store_pd(a, faithful ? exact::faithful_reciprocal(v, est) : exact::reciprocal(v, est));
+      _mm512_store_pd(b, _mm512_div_pd(_mm512_set1_pd(1.0), v));
+    }
     for (int l = 0; l < 8; ++l)
       if (bits(a[l]) != bits(b[l]) && m.lanes++ == 0) m.first = x[k + l];
   }
   return m;
 }
-FL_TARGET_AVX512 Mismatch compare_reciprocal(const std::vector<double>& d, int spread, std::mt19937_64& g, bool faithful = false) {
-  std::uniform_real_distribution<double> E(-1.0, 1.0);
-  Mismatch m;
-  for (std::size_t k = 0; k + 8 <= d.size(); k += 8) {
-    const __m512d v = _mm512_loadu_pd(&d[k]);
-    __m512d q0 = _mm512_rcp14_pd(v);
-    if (spread) {
-      alignas(64) double q[8];
-      for (int l = 0; l < 8; ++l) q[l] = (1 / d[k + l]) * (1 + std::ldexp(E(g), -spread));
-      q0 = _mm512_load_pd(q);
-    }
-    alignas(64) double a[8], b[8];
-    _mm512_store_pd(a, faithful ? exact::faithful_reciprocal(v, q0) : exact::reciprocal(v, q0));
-    _mm512_store_pd(b, _mm512_div_pd(_mm512_set1_pd(1.0), v));
-    for (int l = 0; l < 8; ++l)
-      if (bits(a[l]) != bits(b[l]) && m.lanes++ == 0) m.first = d[k + l];
+
+// No lane differs from the hardware's, with this CPU's estimate and with perturbed ones
+template <bool Sqrt>
+void check_hardware_bits(const std::vector<double>& inputs, const char* estimate, std::mt19937_64& g) {
+  for (int spread : {0, 14}) {
+    const Mismatch m = compare<Sqrt>(inputs, spread, g);
+    INFO((spread ? "perturbed estimates" : estimate) << ": first mismatch at " << m.first);
+    CHECK(m.lanes == 0);
   }
-  return m;
 }
 
 }  // namespace
@@ -129,37 +140,19 @@ FL_TARGET_AVX512 Mismatch compare_reciprocal(const std::vector<double>& d, int s
 TEST_CASE("the square root on the FMA ports has the bits of the hardware's correctly rounded one, next to the rounding midpoints and for any estimate within its 2^-14") {
   if (!avx512_here()) { WARN("no AVX-512 on this CPU: not run"); return; }
   std::mt19937_64 g(20261221);
-  std::vector<double> x = sqrt_midpoint_cases(200000, g);
-  const std::vector<double> r = random_inputs(100000, 0.0, 1.0, g);  // the force loop's range: d^2, h, sqrt(h) in [0, 1)
-  x.insert(x.end(), r.begin(), r.end());
-  for (int e = -60; e <= 2; ++e) {                      // powers of two (the ulp changes below them) and their neighbours
-    const double p = std::ldexp(1.0, e);
-    x.insert(x.end(), {p, std::nextafter(p, 0.0), next_up(p), 1.0 - std::ldexp(1.0, -53), 0.0, 0.25, 1.0, std::ldexp(1.0, -53)});
-  }
-  x.resize(x.size() / 8 * 8);
-  for (int spread : {0, 14}) {
-    const Mismatch m = compare_sqrt(x, spread, g);
-    INFO((spread ? "perturbed estimates" : "this CPU's vrsqrt14pd") << ": first mismatch at x = " << m.first);
-    CHECK(m.lanes == 0);
-  }
+  // the force loop takes square roots of d^2, h and sqrt(h), all in [0, 1)
+  const std::vector<double> x = test_inputs(sqrt_midpoint_cases(200000, g), random_inputs(100000, 0.0, 1.0, g), -60, 2,
+                                            {0.0, 0.25, 1.0, 1.0 - std::ldexp(1.0, -53), std::ldexp(1.0, -53)});
+  check_hardware_bits<true>(x, "this CPU's vrsqrt14pd", g);
 }
 
 TEST_CASE("the reciprocal on the FMA ports has the bits of the hardware's correctly rounded division, next to the rounding midpoints and for any estimate within its 2^-14") {
   if (!avx512_here()) { WARN("no AVX-512 on this CPU: not run"); return; }
   std::mt19937_64 g(1221);
-  std::vector<double> d = reciprocal_midpoint_cases(200000, g);
-  const std::vector<double> r = random_inputs(100000, 0.5, 1.0, g);  // the force loop's range: the contact distance d
-  d.insert(d.end(), r.begin(), r.end());
-  for (int e = -12; e <= 2; ++e) {
-    const double p = std::ldexp(1.0, e);
-    d.insert(d.end(), {p, std::nextafter(p, 0.0), next_up(p), 1.0 - std::ldexp(1.0, -53)});
-  }
-  d.resize(d.size() / 8 * 8);
-  for (int spread : {0, 14}) {
-    const Mismatch m = compare_reciprocal(d, spread, g);
-    INFO((spread ? "perturbed estimates" : "this CPU's vrcp14pd") << ": first mismatch at d = " << m.first);
-    CHECK(m.lanes == 0);
-  }
+  // the force loop takes the reciprocal of the contact distance d in (1/2, 1)
+  const std::vector<double> d = test_inputs(reciprocal_midpoint_cases(200000, g), random_inputs(100000, 0.5, 1.0, g), -12, 2,
+                                            {1.0 - std::ldexp(1.0, -53)});
+  check_hardware_bits<false>(d, "this CPU's vrcp14pd", g);
 }
 
 TEST_CASE("the midpoint inputs catch a root that is within an ulp but not correctly rounded, which random inputs mostly miss") {
@@ -171,8 +164,8 @@ TEST_CASE("the midpoint inputs catch a root that is within an ulp but not correc
   std::mt19937_64 g(7);
   const std::vector<double> hard_x = sqrt_midpoint_cases(100000, g), hard_d = reciprocal_midpoint_cases(100000, g);
   const std::vector<double> easy = random_inputs(100000, 0.5, 1.0, g);
-  const long sx = compare_sqrt(hard_x, 0, g, true).lanes, sr = compare_sqrt(easy, 0, g, true).lanes;
-  const long rx = compare_reciprocal(hard_d, 14, g, true).lanes, rr = compare_reciprocal(easy, 14, g, true).lanes;
+  const long sx = compare<true>(hard_x, 0, g, true).lanes, sr = compare<true>(easy, 0, g, true).lanes;
+  const long rx = compare<false>(hard_d, 14, g, true).lanes, rr = compare<false>(easy, 14, g, true).lanes;
   INFO("faithful sqrt: " << sx << " of 100000 wrong next to midpoints, " << sr << " at random; reciprocal: " << rx << ", " << rr);
   CHECK(sx > 10000);
   CHECK(rx > 10000);
