@@ -11,6 +11,7 @@
 
 #include "cli/subcommand.hpp"
 #include "granular/pair_forces.hpp"
+#include "granular/team_schedule.hpp"
 
 int main(int argc, char** argv) {
   fl::set_command_line(argc, argv);
@@ -47,7 +48,9 @@ int main(int argc, char** argv) {
     // the force loop and instruction set of this run: the bits of a trajectory depend on them
     fl::set_provenance_field("engine", {{"kernel", fl::granular::to_string(fl::granular::default_pair_kernel())},
                                         {"simd_target", fl::granular::to_string(fl::granular::simd_target())}});
-    fl::granular::root_placement();  // a bad FRICTIONLESS_ROOTS fails here, not inside a force loop
+    // a bad FRICTIONLESS_ROOTS or FRICTIONLESS_TEAM fails here, not inside a force loop or a team
+    fl::granular::root_placement();
+    fl::granular::TeamSchedule::policy_from_env();
     for (auto& [sub, action] : actions)
       if (*sub) return action();
   } catch (const fl::Interrupted& e) {

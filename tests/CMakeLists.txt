@@ -217,6 +217,15 @@ foreach(line IN LISTS bad_lines)
   set_tests_properties("bad input: ${case_name}" PROPERTIES LABELS bad_input FIXTURES_REQUIRED granular_packs)
 endforeach()
 
+# The engine's environment switches (docs/granular.md): an unknown value is refused at the start,
+# before any work, with the variable named (the bad-input checks, with the variable set)
+foreach(var IN ITEMS FRICTIONLESS_ROOTS FRICTIONLESS_KERNEL FRICTIONLESS_SIMD FRICTIONLESS_TEAM)
+  add_test(NAME "granular cli: an unknown ${var} is an error before any work"
+           COMMAND ${CMAKE_COMMAND} -E env ${var}=bogus
+                   ${CMAKE_COMMAND} "-DREGEX=${var}" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/env_${var}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake -- $<TARGET_FILE:granular> prepare --N 64 --out pack.cfg)
+endforeach()
+
 # Signals mid-run: SIGINT / SIGTERM to shear, static, prepare, slider and a campaign (check_signals.sh)
 add_test(NAME "signals: an interrupted run exits 128 + signal, leaves no partial file, and resumes to the uninterrupted result"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_signals.sh $<TARGET_FILE:granular> $<TARGET_FILE:slider>
