@@ -149,6 +149,14 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d rsqrt(__m512d x) {  // 1/
 FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d norm2(__m512d rx, __m512d ry, __m512d rz) {
   return _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz)));
 }
+// |r|^2 as each loop's twin over every entry computes it, so that a contact is selected and evaluated
+// with the full loop's bits: force_block_rsqrt's norm2, or simd_loop's sum with the fused
+// multiply-adds GCC 12 chose there, written out
+template <bool Rsqrt>
+FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d contact_d2(__m512d rx, __m512d ry, __m512d rz) {
+  if constexpr (Rsqrt) return norm2(rx, ry, rz);
+  return _mm512_fmadd_pd(rz, rz, _mm512_fmadd_pd(rx, rx, _mm512_mul_pd(ry, ry)));
+}
 // r = h ds of eight scaled differences ds (their minimum image through the cell), and |r|^2
 struct Separation8 { __m512d rx, ry, rz, d2; };
 FL_TARGET_AVX512 [[gnu::always_inline]] inline Separation8 separation(__m512d dx, __m512d dy, __m512d dz, const CellFrame& P) {
@@ -183,6 +191,38 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline Force8 rsqrt_force(__m512d rx, __
     F = _mm512_fnmadd_pd(_mm512_mul_pd(_mm512_set1_pd(cv), q), wn, F);
   }
   if constexpr (Clamp) F = _mm512_max_pd(F, zero);
+  return {F, nx, ny, nz};
+}
+// The same from x = |r|^2 (contact_d2<false>) with simd_loop's arithmetic, operation for operation
+// (the fused multiply-adds GCC 12 chose there written out, so that the bits are its); with mixed, 1/d
+// and sqrt(sqrt h) on the FMA ports (exact_roots.hpp: the same bits). Measured on the Intel VM, any
+// one or two of the four roots there gave the same gain (docs/performance.md); all four were slower.
+template <bool Damping, bool Clamp>
+FL_TARGET_AVX512 [[gnu::always_inline]] inline Force8 exact_force(__m512d rx, __m512d ry, __m512d rz, __m512d x, __m512d w0x,
+                                                                  __m512d w0y, __m512d w0z, const CellFrame& P, double ke,
+                                                                  double cv, bool mixed) {
+  const __m512d one = _mm512_set1_pd(1.0);
+  const __m512d d = _mm512_sqrt_pd(x);
+  const __m512d inv = mixed ? exact::reciprocal(d) : _mm512_div_pd(one, d);
+  const __m512d h = _mm512_sub_pd(one, d);
+  const __m512d sh = _mm512_sqrt_pd(h);
+  const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
+  const __m512d keh = _mm512_mul_pd(_mm512_set1_pd(ke), h);
+  __m512d F = _mm512_mul_pd(keh, sh);
+  if constexpr (Damping) {
+    const __m512d wx = _mm512_fmadd_pd(_mm512_set1_pd(P.gd), ry, _mm512_fmadd_pd(_mm512_set1_pd(P.e1), rx, w0x));
+    const __m512d wy = _mm512_fmadd_pd(_mm512_set1_pd(P.e2), ry, w0y);
+    const __m512d wz = _mm512_fmadd_pd(_mm512_set1_pd(P.e3), rz, w0z);
+    const __m512d cq = _mm512_mul_pd(_mm512_set1_pd(cv), mixed ? exact::sqrt(sh) : _mm512_sqrt_pd(sh));
+    // w.n: GCC 12 contracted the two loops' sums differently (wy ny first with the clamp)
+    if constexpr (Clamp) {
+      const __m512d wn = _mm512_fmadd_pd(wz, nz, _mm512_fmadd_pd(wx, nx, _mm512_mul_pd(wy, ny)));
+      F = _mm512_fmsub_pd(keh, sh, _mm512_mul_pd(wn, cq));
+    } else {
+      F = _mm512_fnmadd_pd(cq, _mm512_fmadd_pd(wz, nz, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wx, nx))), F);
+    }
+  }
+  if constexpr (Clamp) F = _mm512_max_pd(F, _mm512_setzero_pd());  // F > 0 ? F : 0 (a NaN or -0 gives +0)
   return {F, nx, ny, nz};
 }
 template <bool Damping, bool Clamp>
@@ -263,29 +303,18 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline Diff8 row_differences(const doubl
   return {_mm512_permutex2var_pd(u0, lo, u2), _mm512_permutex2var_pd(u1, lo, u3), _mm512_permutex2var_pd(u0, hi, u2)};
 }
 
-// Eight entries (I, J; live lanes) to the contacts among them, appended at n: the separations r and
-// d^2 as the full loop computes them (Rsqrt: as force_block_rsqrt; else simd_loop's fused
-// multiply-adds, GCC 12's choice there, written out - the force stage recomputes d^2 from r and must
-// get these bits), the lanes with d^2 < 1 compressed. Returns the new count.
+// Eight entries (I, J; live lanes) to the contacts among them, appended at n: their separations r,
+// the lanes with d^2 < 1 (contact_d2: the force stage recomputes it from r) compressed. Returns the
+// new count.
 template <bool Rsqrt>
 FL_TARGET_AVX512 [[gnu::always_inline]] inline int select8(const double* rows, const int* I, const int* J, __mmask8 live,
                                                             const CellFrame& P, const CompactBuffers& c, int n) {
   const Diff8 ds = row_differences(rows, I, J, 0);
-  __m512d rx, ry, rz, d2;
-  if constexpr (Rsqrt) {
-    const Separation8 r = separation(ds.x, ds.y, ds.z, P);
-    rx = r.rx; ry = r.ry; rz = r.rz; d2 = r.d2;
-  } else {
-    const __m512d dx = min_image(ds.x), dy = min_image(ds.y), dz = min_image(ds.z);
-    rx = _mm512_fmadd_pd(_mm512_set1_pd(P.L1), dx, _mm512_mul_pd(_mm512_set1_pd(P.tilt), dy));
-    ry = _mm512_mul_pd(_mm512_set1_pd(P.L2), dy);
-    rz = _mm512_mul_pd(_mm512_set1_pd(P.L3), dz);
-    d2 = _mm512_fmadd_pd(rz, rz, _mm512_fmadd_pd(rx, rx, _mm512_mul_pd(ry, ry)));
-  }
-  const __mmask8 in = _mm512_mask_cmp_pd_mask(live, d2, _mm512_set1_pd(1.0), _CMP_LT_OQ);
-  compress8(in, rx, c.rx + n);
-  compress8(in, ry, c.ry + n);
-  compress8(in, rz, c.rz + n);
+  const Separation8 r = separation(ds.x, ds.y, ds.z, P);
+  const __mmask8 in = _mm512_mask_cmp_pd_mask(live, contact_d2<Rsqrt>(r.rx, r.ry, r.rz), _mm512_set1_pd(1.0), _CMP_LT_OQ);
+  compress8(in, r.rx, c.rx + n);
+  compress8(in, r.ry, c.ry + n);
+  compress8(in, r.rz, c.rz + n);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.i + n), _mm256_maskz_compress_epi32(in, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(I))));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.j + n), _mm256_maskz_compress_epi32(in, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(J))));
   return n + __builtin_popcount(in);
@@ -298,61 +327,22 @@ FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const Compact
                                                                    const CellFrame& P, double ke, double cv, RootPlacement roots) {
   const double* __restrict cx = c.rx; const double* __restrict cy = c.ry; const double* __restrict cz = c.rz;
   double* __restrict wxs = c.wx; double* __restrict wys = c.wy; double* __restrict wzs = c.wz;
-  if constexpr (Rsqrt) {
-    for (int l = 0; l < n; l += 8) {  // the lanes past n compute junk into the buffers' padding
-      const __m512d rx = _mm512_loadu_pd(cx + l), ry = _mm512_loadu_pd(cy + l), rz = _mm512_loadu_pd(cz + l);
-      const __mmask8 live = n - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - l)) - 1);
-      const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25), norm2(rx, ry, rz));  // past n: no rsqrt(0)
-      __m512d w0x = _mm512_setzero_pd(), w0y = w0x, w0z = w0x;
-      if constexpr (Damping) {
-        const Diff8 w = row_differences(rows, c.i + l, c.j + l, 4);  // u_j - u_i
-        w0x = w.x; w0y = w.y; w0z = w.z;
-      }
-      const Force8 f = rsqrt_force<Damping, Clamp>(rx, ry, rz, x, w0x, w0y, w0z, P, ke, cv);
-      _mm512_storeu_pd(wxs + l, _mm512_mul_pd(f.F, f.nx));
-      _mm512_storeu_pd(wys + l, _mm512_mul_pd(f.F, f.ny));
-      _mm512_storeu_pd(wzs + l, _mm512_mul_pd(f.F, f.nz));
+  const bool mixed = roots == RootPlacement::Mixed;
+  for (int l = 0; l < n; l += 8) {  // the lanes past n compute junk into the buffers' padding
+    const __m512d rx = _mm512_loadu_pd(cx + l), ry = _mm512_loadu_pd(cy + l), rz = _mm512_loadu_pd(cz + l);
+    const __mmask8 live = n - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - l)) - 1);
+    const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25), contact_d2<Rsqrt>(rx, ry, rz));  // past n: no root of 0
+    __m512d w0x = _mm512_setzero_pd(), w0y = w0x, w0z = w0x;
+    if constexpr (Damping) {
+      const Diff8 w = row_differences(rows, c.i + l, c.j + l, 4);  // u_j - u_i
+      w0x = w.x; w0y = w.y; w0z = w.z;
     }
-  } else {
-    // The arithmetic of simd_loop's lane, operation for operation (the fused multiply-adds GCC 12
-    // chose there written out, so that the bits are its), with 1/d and sqrt(sqrt h) on the FMA ports
-    // where root_placement() says so (exact_roots.hpp: the same bits). Measured on the Intel VM, any
-    // one or two of the four there gave the same gain (docs/performance.md); all four were slower.
-    const bool mixed = roots == RootPlacement::Mixed;
-    const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
-    const __m512d vke = _mm512_set1_pd(ke), vcv = _mm512_set1_pd(cv);
-    const __m512d e1 = _mm512_set1_pd(P.e1), e2 = _mm512_set1_pd(P.e2), e3 = _mm512_set1_pd(P.e3), gd = _mm512_set1_pd(P.gd);
-    for (int l = 0; l < n; l += 8) {  // the lanes past n compute junk into the buffers' padding
-      const __m512d rx = _mm512_loadu_pd(cx + l), ry = _mm512_loadu_pd(cy + l), rz = _mm512_loadu_pd(cz + l);
-      const __mmask8 live = n - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - l)) - 1);
-      const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25),  // d^2 as select_block
-                                             _mm512_fmadd_pd(rz, rz, _mm512_fmadd_pd(rx, rx, _mm512_mul_pd(ry, ry))));
-      const __m512d d = _mm512_sqrt_pd(x);
-      const __m512d inv = mixed ? exact::reciprocal(d) : _mm512_div_pd(one, d);
-      const __m512d h = _mm512_sub_pd(one, d);
-      const __m512d sh = _mm512_sqrt_pd(h);
-      const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
-      const __m512d keh = _mm512_mul_pd(vke, h);
-      __m512d F = _mm512_mul_pd(keh, sh);
-      if constexpr (Damping) {
-        const Diff8 w0 = row_differences(rows, c.i + l, c.j + l, 4);  // u_j - u_i
-        const __m512d wx = _mm512_fmadd_pd(gd, ry, _mm512_fmadd_pd(e1, rx, w0.x));
-        const __m512d wy = _mm512_fmadd_pd(e2, ry, w0.y);
-        const __m512d wz = _mm512_fmadd_pd(e3, rz, w0.z);
-        const __m512d cq = _mm512_mul_pd(vcv, mixed ? exact::sqrt(sh) : _mm512_sqrt_pd(sh));
-        // w.n: GCC 12 contracted the two loops' sums differently (wy ny first with the clamp)
-        if constexpr (Clamp) {
-          const __m512d wn = _mm512_fmadd_pd(wz, nz, _mm512_fmadd_pd(wx, nx, _mm512_mul_pd(wy, ny)));
-          F = _mm512_fmsub_pd(keh, sh, _mm512_mul_pd(wn, cq));
-        } else {
-          F = _mm512_fnmadd_pd(cq, _mm512_fmadd_pd(wz, nz, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wx, nx))), F);
-        }
-      }
-      if constexpr (Clamp) F = _mm512_max_pd(F, zero);  // F > 0 ? F : 0 (a NaN or -0 gives +0)
-      _mm512_storeu_pd(wxs + l, _mm512_mul_pd(F, nx));
-      _mm512_storeu_pd(wys + l, _mm512_mul_pd(F, ny));
-      _mm512_storeu_pd(wzs + l, _mm512_mul_pd(F, nz));
-    }
+    Force8 f;
+    if constexpr (Rsqrt) f = rsqrt_force<Damping, Clamp>(rx, ry, rz, x, w0x, w0y, w0z, P, ke, cv);
+    else f = exact_force<Damping, Clamp>(rx, ry, rz, x, w0x, w0y, w0z, P, ke, cv, mixed);
+    _mm512_storeu_pd(wxs + l, _mm512_mul_pd(f.F, f.nx));
+    _mm512_storeu_pd(wys + l, _mm512_mul_pd(f.F, f.ny));
+    _mm512_storeu_pd(wzs + l, _mm512_mul_pd(f.F, f.nz));
   }
 }
 
