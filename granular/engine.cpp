@@ -230,8 +230,7 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
   }
   ws_.rows_fresh = false;
   std::vector<Vec3>& f = st_.f;
-  const bool zeroed = ws_.forces_zeroed;  // by the last kick (run())
-  ws_.forces_zeroed = false;
+  const bool zeroed = ws_.advanced;  // by the last kick (run())
   double S[7] = {0, 0, 0, 0, 0, 0, 0};
   const int nt = model_.options.threads;
 #ifdef _OPENMP
@@ -383,7 +382,6 @@ DriftStage Engine::begin_drift(double dt) {
   // mid-step tilt in the (possibly flipped) current scaled frame: the old tilt seen in the new frame
   const double tilt_mid = 0.5 * (c0.tilt - (c.flips - c0.flips) * c0.L1 + c.tilt);
   const bool velocities = !ws_.advanced;
-  ws_.advanced = false;
   return {st_.u.data(), st_.s.data(), st_.a.data(), ws_.upred.data(), ws_.disp.data(),
           reads_packed_rows(model_.options.kernel) ? ws_.rows : nullptr, dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid,
           velocities};
@@ -417,7 +415,7 @@ void Engine::kick_and_measure(double dt) {
       for (int q = 0; q < 6; ++q) k6[q] += kt[t][q];
   }
   if (stress_now) set_stress(k6);
-  ws_.advanced = ws_.forces_zeroed = stage.advance;
+  ws_.advanced = stage.advance;
 }
 
 KickStage Engine::kick_stage(double dt) {
@@ -501,12 +499,9 @@ void Engine::run_team(long nsteps) {
   auto grains = [&](int v) { return std::pair<int, int>(int(nn * v / nt), int(nn * (v + 1) / nt)); };
   const bool lean = only_sigma22_controlled();
   long left = nsteps;  // steps after this one, counted by thread 0
-  bool zeroed = false;  // this step's forces start at 0: the last kick zeroed them
   auto begin_step = [&] {
     ws_.sigma22_only = lean_step(lean, --left);
     ws_.advance_next = left > 0;
-    zeroed = ws_.forces_zeroed;
-    ws_.forces_zeroed = false;
     canonical_bookkeeping();
     drift = begin_drift(dt);
     stress_now = need_stress();
@@ -533,7 +528,7 @@ void Engine::run_team(long nsteps) {
     const int j0 = ws_.part[v], j1 = ws_.part[v + 1];
     std::vector<ForeignForce>& mine = ws_.foreign[v];
     mine.clear();
-    if (!zeroed) std::fill(st_.f.begin() + j0, st_.f.begin() + j1, Vec3{0, 0, 0});
+    if (drift.velocities) std::fill(st_.f.begin() + j0, st_.f.begin() + j1, Vec3{0, 0, 0});  // else the last kick zeroed f
     Sl[v].fill(0.0);
     pair_loop(j0, j1, j1, &mine, ws_.upred.data(), drift.rows, Sl[v].data());
   };
@@ -556,7 +551,7 @@ void Engine::run_team(long nsteps) {
     ws_.overlapping_pairs = static_cast<long>(S[6]);
     if (stress_now) set_stress(k6);
     ws_.rows_fresh = false;
-    ws_.advanced = ws_.forces_zeroed = ws_.advance_next;
+    ws_.advanced = ws_.advance_next;
     st_.time += dt;
     ++st_.steps;
     control_cell();

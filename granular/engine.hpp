@@ -119,8 +119,7 @@ private:
     bool rows_fresh = false;                       // kick_drift packed them with this step's s, u_pred
     bool sigma22_only = false;                     // this step sums only sigma_22 of the contact stress (run())
     bool advance_next = false;                     // run(): this step's kick also takes the next velocity half (not the last step)
-    bool advanced = false;                         // the last kick did: the drift moves the positions only
-    bool forces_zeroed = false;                    // and it left f = 0 for the next force loop
+    bool advanced = false;                         // the last kick did (and zeroed f): the drift moves the positions only
     std::vector<std::vector<ForeignForce>> foreign;  // per thread
     std::vector<int> part;                         // threads > 1: thread t's grains [part[t], part[t+1]), equal pair counts
     TeamSchedule team;                             // threads > 1: together or solo, from their measured times
