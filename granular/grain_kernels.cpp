@@ -22,13 +22,16 @@ template <bool Rows>
   for (long b0 = i0; b0 < i1; b0 += kBlock) {
     const long b1 = std::min(i1, b0 + kBlock);
     // the component-wise updates over flat arrays of 3n doubles: they vectorise without shuffles
-    if (d.velocities)
+    if (d.velocities) {
       for (long k = 3 * b0; k < 3 * b1; ++k) {
         const double v = u[k] + hdt * a[k];
         u[k] = v;
         up[k] = v + hdt * a[k];
+        disp[k] = disp[k] + dt * v;
       }
-    for (long k = 3 * b0; k < 3 * b1; ++k) disp[k] = disp[k] + dt * u[k];
+    } else {  // the last kick advanced u and u_pred
+      for (long k = 3 * b0; k < 3 * b1; ++k) disp[k] = disp[k] + dt * u[k];
+    }
     // the scaled positions (the shear couples x to y), the list's rows and the largest displacement
     for (long i = b0; i < b1; ++i) {
       const long x = 3 * i, y = x + 1, z = x + 2;
