@@ -9,6 +9,9 @@
 #   3. side by side with LAMMPS (Debian lammps, peer deck shared/peers/lammps), interleaved
 #      ours / LAMMPS x REPEAT, 1 thread / 1 rank and 2 threads / 2 ranks;
 #   4. under load: 1 and 2 threads while one other CPU-bound process runs (N = 4000 and 32000);
+#   5. the machine's two-core ceiling: interleaved rounds (CEILING_ROUNDS, 8) of one thread, two
+#      threads, and two independent one-thread runs side by side (N = 4000 and 32000): no split of
+#      the work over two cores can beat the two independent runs' combined throughput;
 #   and, first, the one-way latency of a cache line between cores 0 and 1 (scripts/core_to_core.cpp).
 # Every line is one run; repeated runs show the VM's spread. About 5 minutes.
 set -euo pipefail
@@ -24,9 +27,12 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"; [ -n "${hog:-}" ] && kill "$hog" 2>/dev/null || true' EXIT
 sheared="$lammps_peer_state"
 "$g" prepare --N 500 --seed 1 --out "$tmp/p500.cfg" >/dev/null 2>&1
-row() {  # label, then bench arguments: one line "label N threads kernel simd ns rss_kB builds"
+line() {  # label < bench json: one line "label N threads kernel simd ns rss_kB builds"
+  "$py" -c "import json,sys; d=json.load(sys.stdin); print(sys.argv[1], d['N'], d['threads'], d['kernel'], d['simd_target'], round(d['ns_per_particle_step'],1), d['max_rss_kB'], d['neighbor_builds'])" "$1"
+}
+row() {  # label, then bench arguments
   local label="$1"; shift
-  "$g" bench "$@" --json | "$py" -c "import json,sys; d=json.load(sys.stdin); print(sys.argv[1], d['N'], d['threads'], d['kernel'], d['simd_target'], round(d['ns_per_particle_step'],1), d['max_rss_kB'], d['neighbor_builds'])" "$label"
+  "$g" bench "$@" --json | line "$label"
 }
 {
   echo "# granular bench, $(date -u +%F), $(git -C "$here" describe --always --dirty), $(nproc) cores: $(lscpu | grep 'Model name' | sed 's/.*: *//')"
@@ -68,4 +74,17 @@ row() {  # label, then bench arguments: one line "label N threads kernel simd ns
     for t in 1 2; do row loaded --from "$sheared" --replicate 2 --I 0.03 --steps 500 --threads "$t"; done
   done
   kill "$hog"; hog=
+  echo "## 5. two-core ceiling: rounds of one thread alone, two threads, two one-thread runs side by side (independent processes)"
+  for r in $(seq "${CEILING_ROUNDS:-8}"); do
+    for spec in "1:5000" "2:1000"; do
+      IFS=: read -r rep steps <<< "$spec"
+      args=(--from "$sheared" --replicate "$rep" --I 0.03 --steps "$steps")
+      row alone "${args[@]}" --threads 1
+      row team "${args[@]}" --threads 2
+      "$g" bench "${args[@]}" --threads 1 --json > "$tmp/side_a.json" & a=$!
+      "$g" bench "${args[@]}" --threads 1 --json > "$tmp/side_b.json" & b=$!
+      wait "$a" "$b"
+      line side < "$tmp/side_a.json"; line side < "$tmp/side_b.json"
+    done
+  done
 } | tee -a "$out"  # every full run is kept: the summary pools them per machine and revision

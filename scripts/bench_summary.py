@@ -7,7 +7,9 @@ Reads docs/data/granular_bench.txt (scripts/bench_granular.sh) and docs/data/cos
 range); --update writes them between the markers of docs/performance.md, --check (ctest label docs)
 fails when that block is not what the committed data give.
 Verdicts against issue 13's targets: >= 5x LAMMPS per particle-step on one thread, >= 1.8x on two
-threads at N >= 4000, a 2-thread run under load at most 1.2x the 1-thread time under the same load.
+threads at N >= 4000 (from the interleaved rounds of section 5 where the data have them, beside the machine's
+ceiling: two independent one-thread runs side by side), a 2-thread run under load at most 1.2x the
+1-thread time under the same load.
 """
 import csv
 import glob
@@ -121,12 +123,34 @@ def summarize(group):
         verdicts.append(f"one thread >= 5x LAMMPS: {'met' if r1 >= 5 else 'not met'} (median of the interleaved pairs {r1:.2f}x; per run "
                         + ", ".join(f"{x:.2f}x" for x in per_run) +
                         f"; pairs {min(pairs):.2f}-{max(pairs):.2f}, {sum(x >= 5 for x in pairs)} of {len(pairs)} at 5x or more)")
+    # The two-core ceiling (section 5): in each round one thread alone, two threads, and two one-thread
+    # runs side by side; per round the speed-up t1/t2 and the side-by-side throughput t1 (1/ta + 1/tb).
+    ceiling, interleaved = {}, {}
+    for N in sorted({r["N"] for r in rows if r["what"] == "alone"}):
+        for k in sorted({r["run"] for r in rows if r["what"] == "alone" and r["N"] == N}):
+            one, two = sel(what="alone", N=N, run=k), sel(what="team", N=N, run=k)
+            side = sel(what="side", N=N, run=k)
+            rounds = min(len(one), len(two), len(side) // 2)
+            for i in range(rounds):
+                interleaved.setdefault(N, []).append(one[i] / two[i])
+                ceiling.setdefault(N, []).append(one[i] * (1 / side[2 * i] + 1 / side[2 * i + 1]))
+    if ceiling:
+        p("")
+        p("**The machine's two-core ceiling** (interleaved rounds of one thread alone, two threads, and two independent "
+          "one-thread runs side by side, which share no data: no split of one run's work over the two cores can beat their "
+          "combined throughput). Medians over the rounds, range in brackets: " +
+          "; ".join(f"N = {N}: two threads {med(interleaved[N]):.2f}x [{rng(interleaved[N])}], the two side-by-side runs "
+                    f"{med(ceiling[N]):.2f}x [{rng(ceiling[N])}] one thread's throughput ({len(ceiling[N])} rounds)"
+                    for N in ceiling) + ".")
     big = [N for N in sizes if N >= 4000]
     if big:
-        sp = {N: med(sel(what="size", N=N, threads=1)) / med(sel(what="size", N=N, threads=2)) for N in big}
+        # the interleaved rounds where there are some (a VM's slow phase hits all three alike), else the size table
+        sp = {N: med(interleaved[N]) if N in interleaved else
+              med(sel(what="size", N=N, threads=1)) / med(sel(what="size", N=N, threads=2)) for N in big}
         ok = all(s >= 1.8 for s in sp.values())
         verdicts.append("two threads >= 1.8x at N >= 4000: " + ("met" if ok else "not met") + " (" +
-                        ", ".join(f"N = {N}: {s:.2f}x" for N, s in sp.items()) + ")")
+                        ", ".join(f"N = {N}: {s:.2f}x" + (f" against the machine's ceiling {med(ceiling[N]):.2f}x" if N in ceiling else "")
+                                  for N, s in sp.items()) + ")")
     for N in sorted({r["N"] for r in rows if r["what"] == "loaded"}):
         lo1, lo2 = sel(what="loaded", N=N, threads=1), sel(what="loaded", N=N, threads=2)
         if lo1 and lo2:
