@@ -13,7 +13,7 @@
 #      threads, and two independent one-thread runs side by side (N = 4000 and 32000): no split of
 #      the work over two cores can beat the two independent runs' combined throughput;
 #   and, first, the one-way latency of a cache line between cores 0 and 1 (scripts/core_to_core.cpp).
-# Every line is one run; repeated runs show the VM's spread. About 5 minutes.
+# Every line is one run; repeated runs show the VM's spread. About 7 minutes.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 peers="$(cd "$here/../shared/peers/lammps" && pwd)"

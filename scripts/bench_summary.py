@@ -125,7 +125,7 @@ def summarize(group):
                         f"; pairs {min(pairs):.2f}-{max(pairs):.2f}, {sum(x >= 5 for x in pairs)} of {len(pairs)} at 5x or more)")
     # The two-core ceiling (section 5): in each round one thread alone, two threads, and two one-thread
     # runs side by side; per round the speed-up t1/t2 and the side-by-side throughput t1 (1/ta + 1/tb).
-    ceiling, interleaved = {}, {}
+    ceiling, interleaved, halves = {}, {}, {}
     for N in sorted({r["N"] for r in rows if r["what"] == "alone"}):
         for k in sorted({r["run"] for r in rows if r["what"] == "alone" and r["N"] == N}):
             one, two = sel(what="alone", N=N, run=k), sel(what="team", N=N, run=k)
@@ -134,13 +134,16 @@ def summarize(group):
             for i in range(rounds):
                 interleaved.setdefault(N, []).append(one[i] / two[i])
                 ceiling.setdefault(N, []).append(one[i] * (1 / side[2 * i] + 1 / side[2 * i + 1]))
+                # an equal split waits for the slower core: 2 t1 / max(ta, tb)
+                halves.setdefault(N, []).append(2 * one[i] / max(side[2 * i], side[2 * i + 1]))
     if ceiling:
         p("")
         p("**The machine's two-core ceiling** (interleaved rounds of one thread alone, two threads, and two independent "
           "one-thread runs side by side, which share no data: no split of one run's work over the two cores can beat their "
           "combined throughput). Medians over the rounds, range in brackets: " +
           "; ".join(f"N = {N}: two threads {med(interleaved[N]):.2f}x [{rng(interleaved[N])}], the two side-by-side runs "
-                    f"{med(ceiling[N]):.2f}x [{rng(ceiling[N])}] one thread's throughput ({len(ceiling[N])} rounds)"
+                    f"{med(ceiling[N]):.2f}x [{rng(ceiling[N])}] one thread's throughput, {med(halves[N]):.2f}x "
+                    f"[{rng(halves[N])}] for an equal split, which waits for the slower of the two ({len(ceiling[N])} rounds)"
                     for N in ceiling) + ".")
     big = [N for N in sizes if N >= 4000]
     if big:
