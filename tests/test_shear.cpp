@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/statistics.hpp"
 #include "granular/configuration.hpp"
 #include "granular/procedure_d.hpp"
 #include "granular/procedure_o.hpp"
@@ -21,20 +22,17 @@ std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engi
 // scripts/pack_scatter.sh fixed-volume), the pack of this file's seed left out. A single run's blocking
 // error is too small there (docs/validation.md, the sigma_22 law, 6).
 double between_pack_sd(const std::string& key, int exclude_seed) {
-  std::vector<double> xs;
+  fl::RunningStats packs;
   for (int seed = 1; seed <= 64; ++seed) {
     std::ifstream in(std::string(FRICTIONLESS_SOURCE_DIR "/docs/data/fixed_volume/A_s") + std::to_string(seed) + ".json");
     if (!in) continue;
     const auto j = nlohmann::json::parse(in);
     REQUIRE(j.at("N").get<int>() == 500);
     REQUIRE(j.at("I").get<double>() == 0.1);
-    if (seed != exclude_seed) xs.push_back(j.at(key).get<double>());
+    if (seed != exclude_seed) packs.add(j.at(key).get<double>());
   }
-  REQUIRE(xs.size() >= 5);
-  double m = 0, v = 0;
-  for (double x : xs) m += x / xs.size();
-  for (double x : xs) v += (x - m) * (x - m) / (xs.size() - 1);
-  return std::sqrt(v);
+  REQUIRE(packs.count() >= 5);
+  return packs.stddev();
 }
 }  // namespace
 
