@@ -83,7 +83,7 @@ row() {  # label, then bench arguments
       row team "${args[@]}" --threads 2
       "$g" bench "${args[@]}" --threads 1 --json > "$tmp/side_a.json" & a=$!
       "$g" bench "${args[@]}" --threads 1 --json > "$tmp/side_b.json" & b=$!
-      wait "$a" "$b"
+      wait "$a"; wait "$b"  # each one's status (set -e)
       line side < "$tmp/side_a.json"; line side < "$tmp/side_b.json"
     done
   done

@@ -7,9 +7,9 @@ Reads docs/data/granular_bench.txt (scripts/bench_granular.sh) and docs/data/cos
 range); --update writes them between the markers of docs/performance.md, --check (ctest label docs)
 fails when that block is not what the committed data give.
 Verdicts against issue 13's targets: >= 5x LAMMPS per particle-step on one thread, >= 1.8x on two
-threads at N >= 4000 (from the interleaved rounds of section 5 where the data have them, beside the machine's
-ceiling: two independent one-thread runs side by side), a 2-thread run under load at most 1.2x the
-1-thread time under the same load.
+threads at N >= 4000 (from the interleaved rounds of section 5 where the data have them, beside the
+machine's ceiling: two independent one-thread runs side by side), a 2-thread run under load at most
+1.2x the 1-thread time under the same load.
 """
 import csv
 import glob
