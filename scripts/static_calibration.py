@@ -288,6 +288,51 @@ def same_packs(by_variant, gf=0.5):
     return ["## packs or engine: the default runs' packs, regenerated bit for bit, run again by this engine (fail2old)"] + lines
 
 
+def earlier_engines(here, by_variant, gf=0.5):
+    """Packs or engine, the other way round: an earlier engine revision REV runs the fail2 runs' own packs
+    (docs/data/static_engine_REV, scripts/static_engine_check.sh), pack by pack against the fail2 runs; then
+    every pack run by both an earlier and a later engine (these and the fail2old pairs), one paired t test
+    of later minus earlier: does the engine move mu_stat?"""
+    fail2 = {pack_id(r): r for r in by_variant.get("fail2", []) if not r.get("ordered")}
+    default = {pack_id(r): r for r in by_variant.get("", []) if not r.get("ordered")}
+    every = []  # (N, kappa, earlier, later) mu_stat of one pack
+    for r in by_variant.get("fail2old", []):
+        x = default.get(pack_id(r))
+        if x is not None and not r.get("ordered") and None not in (mu_stat_at(x, gf), mu_stat_at(r, gf)):
+            every.append((r["N"], r["kappa"], mu_stat_at(x, gf), mu_stat_at(r, gf)))
+    lines = []
+    for folder in sorted(glob.glob(os.path.join(here, "docs", "data", "static_engine_*"))):
+        rev = os.path.basename(folder)[len("static_engine_"):]
+        runs = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(folder, "S_*.json")))]
+        for N, k in sorted({(r["N"], r["kappa"]) for r in runs}):
+            pairs = [(r, fail2[pack_id(r)]) for r in runs if (r["N"], r["kappa"]) == (N, k) and pack_id(r) in fail2
+                     and not r.get("ordered") and None not in (mu_stat_at(r, gf), mu_stat_at(fail2[pack_id(r)], gf))]
+            if not pairs:
+                continue
+            each = ", ".join(f"seed {x['seed']} {mu_stat_at(x, gf):.3f} -> {mu_stat_at(y, gf):.3f}" for x, y in pairs)
+            diffs = [mu_stat_at(y, gf) - mu_stat_at(x, gf) for x, y in pairs]
+            line = (f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}, the fail2 runs' packs on the earlier engine {rev} -> "
+                    f"the fail2 runs' engine: {each}; mean difference {sum(diffs) / len(diffs):+.4f}")
+            sd = stats(diffs) if len(diffs) >= 2 else None
+            if sd is not None:
+                line += f" +- {sd[2]:.4f} ({sd[0] / sd[2]:+.1f} standard errors)" if sd[2] else " (no spread)"
+            lines.append(line)
+            every += [(N, k, mu_stat_at(x, gf), mu_stat_at(y, gf)) for x, y in pairs]
+    if not lines:
+        return []
+    diffs = [b - a for _, _, a, b in every]
+    sd = stats(diffs)
+    verdict = ""
+    if sd[2]:
+        t, tc = sd[0] / sd[2], t_crit(len(diffs) - 1)
+        verdict = (f" +- {sd[2]:.4f}: {t:+.2f} standard errors, paired t against +-{tc:.2f} ({len(diffs) - 1} dof, 95 %): "
+                   + ("the engine moves mu_stat" if abs(t) > tc else "no engine effect shown"))
+    return ["## packs or engine, the other way round: the fail2 runs' packs, prepared again bit for bit by this engine,",
+            "## run by an earlier engine (scripts/static_engine_check.sh)"] + lines + [
+        f"every pack run by an earlier and a later engine (these and the fail2old packs, {len(diffs)} packs), mu_stat at "
+        f"g_f = {gf:g}, later minus earlier: mean {sd[0]:+.4f}{verdict}"]
+
+
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--") and a != granular_path(sys.argv)]
     d = args[0]
@@ -308,7 +353,7 @@ def main():
             r0["max_rate"])
         out.append("")
         out += table(runs, fails, table4, label)
-    out += pack_sets(by_variant) + same_packs(by_variant)
+    out += pack_sets(by_variant) + same_packs(by_variant) + earlier_engines(here, by_variant)
     out += size_law(d, by_variant, paper, granular_path(sys.argv), here)
     text = "\n".join(out) + "\n"
     doc = os.path.join(here, "docs", "validation.md")

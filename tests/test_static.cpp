@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "common/statistics.hpp"
 #include "granular/analysis.hpp"
 #include "granular/configuration.hpp"
 #include "granular/procedure_o.hpp"
@@ -21,8 +22,7 @@ std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engi
 // mu_stat of the committed calibration (docs/data/static_creep: N = 256, both kappa, the default
 // protocol) at fail strain g: the mean and standard deviation over its packs (not shear-ordered)
 std::pair<double, double> calibration_at(double g) {
-  double s = 0, s2 = 0;
-  int n = 0;
+  fl::RunningStats packs;
   for (const auto& f : std::filesystem::directory_iterator(FRICTIONLESS_SOURCE_DIR "/docs/data/static_creep")) {
     const std::string name = f.path().filename().string();
     if (name.rfind("S_N256_k", 0) != 0 || f.path().extension() != ".json") continue;
@@ -30,14 +30,10 @@ std::pair<double, double> calibration_at(double g) {
     const auto j = nlohmann::json::parse(in);
     if (j.value("ordered", false)) continue;
     for (const auto& c : j["mu_stat_by_fail_strain"])
-      if (std::abs(c["fail_strain"].get<double>() - g) < 1e-12 && c["mu_stat"].is_number()) {
-        const double v = c["mu_stat"].get<double>();
-        s += v; s2 += v * v; ++n;
-      }
+      if (std::abs(c["fail_strain"].get<double>() - g) < 1e-12 && c["mu_stat"].is_number()) packs.add(c["mu_stat"].get<double>());
   }
-  REQUIRE(n >= 4);
-  const double m = s / n;
-  return {m, std::sqrt((s2 - n * m * m) / (n - 1))};
+  REQUIRE(packs.count() >= 4);
+  return {packs.mean(), packs.stddev()};
 }
 
 // The CI check of the issue, for one seed: the state saved at tau_max, rebuilt from the file's
