@@ -5,9 +5,9 @@
 # scripts/static_calibration.py then sets each pack's mu_stat on REV against the fail2 run's on a
 # later engine, beside the fail2old runs (the default runs' packs, the other way round).
 # Usage: REV=a3cbdba [JOBS=2] scripts/static_engine_check.sh [N:SEEDS ...]   (default 1372:4; kappa 8.4e3)
-# Builds REV's granular in a worktree beside the repository (../engine_REV); the packs go to WORK
-# (default /tmp/static_engine_REV), not committed. Output: docs/data/static_engine_REV/
-# S_N<N>_k8.4e3_s<seed>.{json,csv,log}. Resumable: a finished run is skipped, an unfinished one resumes
+# Builds REV's granular in a worktree beside the repository (../engine_REV), or takes OLD_GRANULAR (a
+# binary built from REV); the packs go to WORK (default /tmp/static_engine_REV), not committed.
+# Output (OUT): docs/data/static_engine_REV/S_N<N>_k8.4e3_s<seed>.{json,csv,log}. Resumable: a finished run is skipped, an unfinished one resumes
 # from its checkpoint in WORK. Cost (2026-12-21, a3cbdba, N = 1372, two at a time): ~25 min a run.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -18,16 +18,16 @@ g="$here/build/granular/granular"
 py="$("$here/scripts/find_python.sh")"
 tree="$here/../engine_$rev"
 work="${WORK:-/tmp/static_engine_$rev}"
-out="$here/docs/data/static_engine_$rev"
+out="${OUT:-$here/docs/data/static_engine_$rev}"
 specs=("$@")
 [ ${#specs[@]} -eq 0 ] && specs=(1372:4)
 "$here/scripts/setup.sh" "$here/build" >/dev/null
-if [ ! -x "$tree/build/granular/granular" ]; then
+old="${OLD_GRANULAR:-$tree/build/granular/granular}"
+if [ -z "${OLD_GRANULAR:-}" ] && [ ! -x "$old" ]; then
   [ -d "$tree" ] || git -C "$here" worktree add -q "$tree" "$rev"
   cmake -S "$tree" -B "$tree/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$tree/build" -j"$(nproc)" --target granular >/dev/null
 fi
-old="$tree/build/granular/granular"
 mkdir -p "$work" "$out"
 cmds=()
 for spec in "${specs[@]}"; do
