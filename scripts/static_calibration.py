@@ -333,6 +333,39 @@ def earlier_engines(here, by_variant, gf=0.5):
         f"g_f = {gf:g}, later minus earlier: mean {sd[0]:+.4f}{verdict}"]
 
 
+def pack_revisions(here, by_variant, gf=0.5):
+    """Packs or engine, a third way: an earlier revision REV's procedure O prepares packs of further seeds
+    (docs/data/static_packs_REV, scripts/static_engine_check.sh ROLE=packs), run by a later engine; with the
+    fail2old runs (the default runs' own packs, which REV's procedure O made, on a later engine) they are
+    the earlier revisions' packs, set against the fail2 runs' own, all run by later engines."""
+    lines = []
+    fail2 = [r for r in by_variant.get("fail2", []) if not r.get("ordered")]
+    old = [r for r in by_variant.get("fail2old", []) if not r.get("ordered")]
+    for folder in sorted(glob.glob(os.path.join(here, "docs", "data", "static_packs_*"))):
+        rev = os.path.basename(folder)[len("static_packs_"):]
+        runs = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(folder, "S_*.json")))]
+        for N, k in sorted({(r["N"], r["kappa"]) for r in runs}):
+            mine = [r for r in runs + old if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")]
+            a = [mu_stat_at(r, gf) for r in mine]
+            b = [mu_stat_at(r, gf) for r in fail2 if (r["N"], r["kappa"]) == (N, k)]
+            if None in a + b or len(a) < 2 or len(b) < 2:
+                continue
+            w = welch(a, b)
+            if w is None:
+                continue
+            sa, sb, t, tc, nu = w
+            each = ", ".join(f"seed {r['seed']} {mu_stat_at(r, gf):.3f}" for r in mine)
+            lines.append(f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}, on later engines: the packs of the earlier "
+                         f"revisions ({each}) {sa[0]:.4f} +- {sa[2]:.4f} (n={sa[3]}), the fail2 runs' own {sb[0]:.4f} +- "
+                         f"{sb[2]:.4f} (n={sb[3]}): difference {sb[0] - sa[0]:+.4f}, {t:+.2f} standard errors; Welch's t "
+                         f"against +-{tc:.2f} ({nu:.1f} dof, 95 %): "
+                         + ("the two sets agree" if abs(t) <= tc else "the two sets of packs differ"))
+    if not lines:
+        return []
+    return ["## packs or engine, a third way: the earlier revisions' packs (the default runs' own, and more seeds",
+            "## prepared by that revision: scripts/static_engine_check.sh ROLE=packs) against the fail2 runs' own"] + lines
+
+
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--") and a != granular_path(sys.argv)]
     d = args[0]
@@ -353,7 +386,7 @@ def main():
             r0["max_rate"])
         out.append("")
         out += table(runs, fails, table4, label)
-    out += pack_sets(by_variant) + same_packs(by_variant) + earlier_engines(here, by_variant)
+    out += pack_sets(by_variant) + same_packs(by_variant) + earlier_engines(here, by_variant) + pack_revisions(here, by_variant)
     out += size_law(d, by_variant, paper, granular_path(sys.argv), here)
     text = "\n".join(out) + "\n"
     doc = os.path.join(here, "docs", "validation.md")
