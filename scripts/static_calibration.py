@@ -222,6 +222,11 @@ def welch(a, b):
     return sa, sb, (sb[0] - sa[0]) / se, t_crit(nu), nu
 
 
+def resolved_welch(a, b):
+    """welch(a, b) where both sets reach the fail strain (no None) with two packs or more, else None"""
+    return welch(a, b) if None not in a + b and len(a) >= 2 and len(b) >= 2 else None
+
+
 def pack_sets(by_variant, gf=0.5):
     """Do two sets of packs of one protocol agree? At fail strain gf (the default runs' own), per N and kappa,
     the default runs' packs against the fail2 runs' own packs (those the default runs did not use: prepared
@@ -233,9 +238,7 @@ def pack_sets(by_variant, gf=0.5):
         a = [mu_stat_at(r, gf) for r in default if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")]
         b = [mu_stat_at(r, gf) for r in fail2 if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")
              and pack_id(r) not in used]
-        if None in a + b or len(a) < 2 or len(b) < 2:
-            continue
-        w = welch(a, b)
+        w = resolved_welch(a, b)
         if w is None:
             continue
         sa, sb, t, tc, nu = w
@@ -348,9 +351,7 @@ def pack_revisions(here, by_variant, gf=0.5):
             mine = [r for r in runs + old if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")]
             a = [mu_stat_at(r, gf) for r in mine]
             b = [mu_stat_at(r, gf) for r in fail2 if (r["N"], r["kappa"]) == (N, k)]
-            if None in a + b or len(a) < 2 or len(b) < 2:
-                continue
-            w = welch(a, b)
+            w = resolved_welch(a, b)
             if w is None:
                 continue
             sa, sb, t, tc, nu = w
