@@ -252,34 +252,41 @@ def pack_sets(by_variant, gf=0.5):
             "## from the same seeds by a later engine), at the default runs' fail strain"] + lines
 
 
+def fail2old_pairs(by_variant, gf=0.5):
+    """The default runs' packs run again by a later engine (fail2old): (default run, fail2old run, mu_stat of
+    each at gf) per pack, shear-ordered samples and runs that do not reach gf left out."""
+    by_pack = {pack_id(r): r for r in by_variant.get("", []) if not r.get("ordered")}
+    pairs = [(by_pack[pack_id(r)], r) for r in by_variant.get("fail2old", []) if pack_id(r) in by_pack and not r.get("ordered")]
+    return [(x, y, mu_stat_at(x, gf), mu_stat_at(y, gf)) for x, y in pairs
+            if None not in (mu_stat_at(x, gf), mu_stat_at(y, gf))]
+
+
+def mean_difference(diffs):
+    """'mean difference D +- SE (Z standard errors)' of paired differences (no error with one pair)"""
+    line = f"mean difference {sum(diffs) / len(diffs):+.4f}"
+    if len(diffs) >= 2:
+        sd = stats(diffs)
+        line += f" +- {sd[2]:.4f} ({sd[0] / sd[2]:+.1f} standard errors)" if sd[2] else " (no spread)"
+    return line
+
+
 def same_packs(by_variant, gf=0.5):
     """Packs or engine? The fail2old runs are this engine's runs on the default runs' own packs (regenerated
     bit for bit by the revisions that made them): pack by pack against the default runs (the earlier engine,
     the same pack: a chaotic run on another engine is another trajectory of it), and, with this engine, the
     default runs' packs against the fail2 runs' own."""
-    default, old, fail2 = by_variant.get("", []), by_variant.get("fail2old", []), by_variant.get("fail2", [])
-    by_pack = {pack_id(r): r for r in default}
-    used = set(by_pack)
+    used = {pack_id(r) for r in by_variant.get("", [])}
+    every = fail2old_pairs(by_variant, gf)
     lines = []
-    for N, k in sorted({(r["N"], r["kappa"]) for r in old}):
-        pairs = [(by_pack[pack_id(r)], r) for r in old if (r["N"], r["kappa"]) == (N, k) and pack_id(r) in by_pack
-                 and not r.get("ordered") and not by_pack[pack_id(r)].get("ordered")]
-        if not pairs:
-            continue
-        a = [mu_stat_at(x, gf) for x, _ in pairs]
-        b = [mu_stat_at(y, gf) for _, y in pairs]
-        if None in a + b:
-            continue
-        diffs = [y - x for x, y in zip(a, b)]
-        each = ", ".join(f"seed {y['seed']} {va:.3f} -> {vb:.3f}" for (_, y), va, vb in zip(pairs, a, b))
+    for N, k in sorted({(y["N"], y["kappa"]) for _, y, _, _ in every}):
+        pairs = [(y, va, vb) for _, y, va, vb in every if (y["N"], y["kappa"]) == (N, k)]
+        b = [vb for _, _, vb in pairs]
+        each = ", ".join(f"seed {y['seed']} {va:.3f} -> {vb:.3f}" for y, va, vb in pairs)
         line = (f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}, the same packs on the earlier engine -> this one: {each}; "
-                f"mean difference {sum(diffs) / len(diffs):+.4f}")
-        if len(diffs) >= 2:
-            sd = stats(diffs)
-            line += f" +- {sd[2]:.4f} ({sd[0] / sd[2]:+.1f} standard errors)" if sd[2] else " (no spread)"
-        new = [mu_stat_at(r, gf) for r in fail2 if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")
+                + mean_difference([vb - va for _, va, vb in pairs]))
+        new = [mu_stat_at(r, gf) for r in by_variant.get("fail2", []) if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")
                and pack_id(r) not in used]
-        w = welch(b, new) if len(b) >= 2 and len(new) >= 2 and None not in new else None
+        w = resolved_welch(b, new)
         if w is not None:
             sa, sb, t, tc, nu = w
             line += (f"; this engine, the default runs' packs {sa[0]:.4f} +- {sa[2]:.4f} (n={sa[3]}) against the fail2 runs' "
@@ -297,12 +304,7 @@ def earlier_engines(here, by_variant, gf=0.5):
     every pack run by both an earlier and a later engine (these and the fail2old pairs), one paired t test
     of later minus earlier: does the engine move mu_stat?"""
     fail2 = {pack_id(r): r for r in by_variant.get("fail2", []) if not r.get("ordered")}
-    default = {pack_id(r): r for r in by_variant.get("", []) if not r.get("ordered")}
-    every = []  # (N, kappa, earlier, later) mu_stat of one pack
-    for r in by_variant.get("fail2old", []):
-        x = default.get(pack_id(r))
-        if x is not None and not r.get("ordered") and None not in (mu_stat_at(x, gf), mu_stat_at(r, gf)):
-            every.append((r["N"], r["kappa"], mu_stat_at(x, gf), mu_stat_at(r, gf)))
+    every = [(va, vb) for _, _, va, vb in fail2old_pairs(by_variant, gf)]  # (earlier, later) mu_stat of one pack
     lines = []
     for folder in sorted(glob.glob(os.path.join(here, "docs", "data", "static_engine_*"))):
         rev = os.path.basename(folder)[len("static_engine_"):]
@@ -312,18 +314,14 @@ def earlier_engines(here, by_variant, gf=0.5):
                      and not r.get("ordered") and None not in (mu_stat_at(r, gf), mu_stat_at(fail2[pack_id(r)], gf))]
             if not pairs:
                 continue
-            each = ", ".join(f"seed {x['seed']} {mu_stat_at(x, gf):.3f} -> {mu_stat_at(y, gf):.3f}" for x, y in pairs)
-            diffs = [mu_stat_at(y, gf) - mu_stat_at(x, gf) for x, y in pairs]
-            line = (f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}, the fail2 runs' packs on the earlier engine {rev} -> "
-                    f"the fail2 runs' engine: {each}; mean difference {sum(diffs) / len(diffs):+.4f}")
-            sd = stats(diffs) if len(diffs) >= 2 else None
-            if sd is not None:
-                line += f" +- {sd[2]:.4f} ({sd[0] / sd[2]:+.1f} standard errors)" if sd[2] else " (no spread)"
-            lines.append(line)
-            every += [(N, k, mu_stat_at(x, gf), mu_stat_at(y, gf)) for x, y in pairs]
+            values = [(mu_stat_at(x, gf), mu_stat_at(y, gf)) for x, y in pairs]
+            each = ", ".join(f"seed {x['seed']} {va:.3f} -> {vb:.3f}" for (x, _), (va, vb) in zip(pairs, values))
+            lines.append(f"N = {N}, kappa = {k:.3g}, mu_stat at g_f = {gf:g}, the fail2 runs' packs on the earlier engine {rev} -> "
+                         f"the fail2 runs' engine: {each}; " + mean_difference([vb - va for va, vb in values]))
+            every += values
     if not lines:
         return []
-    diffs = [b - a for _, _, a, b in every]
+    diffs = [b - a for a, b in every]
     sd = stats(diffs)
     verdict = ""
     if sd[2]:
@@ -345,7 +343,6 @@ def pack_revisions(here, by_variant, gf=0.5):
     fail2 = [r for r in by_variant.get("fail2", []) if not r.get("ordered")]
     old = [r for r in by_variant.get("fail2old", []) if not r.get("ordered")]
     for folder in sorted(glob.glob(os.path.join(here, "docs", "data", "static_packs_*"))):
-        rev = os.path.basename(folder)[len("static_packs_"):]
         runs = [json.load(open(f)) for f in sorted(glob.glob(os.path.join(folder, "S_*.json")))]
         for N, k in sorted({(r["N"], r["kappa"]) for r in runs}):
             mine = [r for r in runs + old if (r["N"], r["kappa"]) == (N, k) and not r.get("ordered")]
