@@ -178,6 +178,7 @@ void Engine::begin_rebuild(int parts) { ws_.nl.bin(st_.s, st_.cell, 1.0 + model_
 
 void Engine::finish_rebuild() {
   ws_.nl.assemble();
+  ws_.list_stale = false;
   std::fill(ws_.disp.begin(), ws_.disp.end(), Vec3{0, 0, 0});
   ws_.cell_at_build = st_.cell;
   if (model_.options.threads > 1) partition();
@@ -276,9 +277,11 @@ void Engine::pair_loop(int i0, int i1, int jsplit, std::vector<ForeignForce>* fo
 }
 
 // packed rows {s, 0, u, 0}: one aligned 64-byte line per grain for the vectorised gather
-void Engine::pack_rows(const std::vector<Vec3>& uu) {
-  double* r = ws_.rows;
-  for (std::size_t i = 0; i < st_.s.size(); ++i, r += 8) {
+void Engine::pack_rows(const std::vector<Vec3>& uu) { pack_rows(uu, 0, static_cast<int>(st_.s.size())); }
+
+void Engine::pack_rows(const std::vector<Vec3>& uu, int i0, int i1) {
+  double* r = ws_.rows + 8 * std::size_t(i0);
+  for (int i = i0; i < i1; ++i, r += 8) {
     r[0] = st_.s[i].x; r[1] = st_.s[i].y; r[2] = st_.s[i].z; r[4] = uu[i].x; r[5] = uu[i].y; r[6] = uu[i].z;
   }
 }
@@ -301,8 +304,14 @@ void Engine::refresh_forces() {
 }
 
 // Reorder the grains along the cells of side ~1 (z, y, x major) so that neighbours are close in
-// memory.
+// memory, and list them again.
 void Engine::spatial_sort() {
+  reorder();
+  rebuild();
+}
+
+// The reordering alone (the positions wrapped): the list must be built again before the force loop.
+void Engine::reorder() {
   const std::size_t n = st_.s.size();
   const LeesEdwardsCell& cell = st_.cell;
   const int nb[3] = {std::max(1, int(cell.L1)), std::max(1, int(cell.L2)), std::max(1, int(cell.L3))};
@@ -321,7 +330,6 @@ void Engine::spatial_sort() {
   };
   permute(st_.s); permute(st_.u); permute(st_.f); permute(st_.a); permute(ws_.upred);
   wrap_positions();
-  rebuild();
 }
 
 // ---------------------------------------------------------------- the step
@@ -336,11 +344,15 @@ void Engine::step() {
 
 // At absolute step counts (so restarts stay bit-identical): reorder the grains every
 // sort_interval steps, and wrap the scaled positions into [0,1) every 500 steps (the force loop's
-// minimum image needs |ds| < 1.5).
-void Engine::canonical_bookkeeping() {
+// minimum image needs |ds| < 1.5). A thread team lists the reordered grains itself, in parts
+// (list_after_sort: the list is then stale until that step's rebuild).
+void Engine::canonical_bookkeeping(bool list_after_sort) {
   const long si = model_.options.sort_interval;
-  if (si > 0 && st_.steps % si == 0) spatial_sort();
-  else if (st_.steps % 500 == 0) wrap_positions();
+  if (si > 0 && st_.steps % si == 0) {
+    if (list_after_sort) { reorder(); ws_.list_stale = true; } else spatial_sort();
+  } else if (st_.steps % 500 == 0) {
+    wrap_positions();
+  }
 }
 
 // Stage 1: the cell strain drifts over the step (a first-order law has no cell momentum to kick),
@@ -484,9 +496,9 @@ void Engine::run_team(long nsteps) {
   const int nt = model_.options.threads;
   const double dt = model_.options.dt;
   TeamBarrier barrier(nt);
-  std::vector<double> dmax(nt, 0.0);
-  std::vector<std::array<double, 7>> Sl(nt);
-  std::vector<std::array<double, 6>> Kl(nt);
+  // each worker's sums on cache lines of its own: written in its stages, read by thread 0 after a barrier
+  struct alignas(64) WorkerSums { double dmax = 0; std::array<double, 7> S{}; std::array<double, 6> K{}; };
+  std::vector<WorkerSums> sums(nt);
   DriftStage drift{};
   bool stress_now = need_stress();
   LeesEdwardsCell built{};  // the cell of the last list build as of this step's start (thread 0 may rebuild)
@@ -502,35 +514,43 @@ void Engine::run_team(long nsteps) {
   auto begin_step = [&] {
     ws_.sigma22_only = lean_step(lean, --left);
     ws_.advance_next = left > 0;
-    canonical_bookkeeping();
+    canonical_bookkeeping(true);
     drift = begin_drift(dt);
     stress_now = need_stress();
     built = ws_.cell_at_build;
   };
   auto drift_part = [&](int v) {
     const auto [g0, g1] = grains(v);
-    dmax[v] = granular::kick_drift(drift, g0, g1);
+    sums[v].dmax = granular::kick_drift(drift, g0, g1);
   };
   auto rebuild_due = [&] {  // the same answer on every thread: the data stay fixed until the kick
     double dmax2 = 0;
-    for (double d : dmax) dmax2 = std::max(dmax2, d);
-    return ws_.flipped || needs_rebuild(dmax2, built);
+    for (const WorkerSums& w : sums) dmax2 = std::max(dmax2, w.dmax);
+    return ws_.list_stale || ws_.flipped || needs_rebuild(dmax2, built);
   };
   auto begin_list = [&] {
     if (ws_.flipped) wrap_positions();
     begin_rebuild(nt);
   };
-  auto finish_list = [&] {
-    finish_rebuild();
-    if (drift.rows) pack_rows(ws_.upred);
+  auto list_offsets = [&] {  // thread 0, once every part is listed: what the parts' copies need
+    ws_.nl.offsets();
+    ws_.cell_at_build = st_.cell;
+    ws_.list_stale = false;
+    partition();
+  };
+  auto list_part = [&](int v) {
+    ws_.nl.assemble_part(v);
+    const auto [g0, g1] = grains(v);
+    std::fill(ws_.disp.begin() + g0, ws_.disp.begin() + g1, Vec3{0, 0, 0});
+    if (drift.rows && ws_.flipped) pack_rows(ws_.upred, g0, g1);  // the wrap moved s (else the drift's rows stand)
   };
   auto pair_part = [&](int v) {
     const int j0 = ws_.part[v], j1 = ws_.part[v + 1];
     std::vector<ForeignForce>& mine = ws_.foreign[v];
     mine.clear();
     if (drift.velocities) std::fill(st_.f.begin() + j0, st_.f.begin() + j1, Vec3{0, 0, 0});  // else the last kick zeroed f
-    Sl[v].fill(0.0);
-    pair_loop(j0, j1, j1, &mine, ws_.upred.data(), drift.rows, Sl[v].data());
+    sums[v].S.fill(0.0);
+    pair_loop(j0, j1, j1, &mine, ws_.upred.data(), drift.rows, sums[v].S.data());
   };
   auto kick_part = [&](int v) {
     const auto [g0, g1] = grains(v);
@@ -538,14 +558,14 @@ void Engine::run_team(long nsteps) {
     for (int q = 0; q < nt; ++q)
       for (const ForeignForce& ff : ws_.foreign[q])
         if (ff.j >= g0 && ff.j < g1) { st_.f[ff.j].x += ff.fx; st_.f[ff.j].y += ff.fy; st_.f[ff.j].z += ff.fz; }
-    Kl[v].fill(0.0);
-    granular::kick(kick_stage(dt), g0, g1, stress_now ? Kl[v].data() : nullptr);
+    sums[v].K.fill(0.0);
+    granular::kick(kick_stage(dt), g0, g1, stress_now ? sums[v].K.data() : nullptr);
   };
   auto end_step = [&] {
     double S[7] = {0, 0, 0, 0, 0, 0, 0}, k6[6] = {0, 0, 0, 0, 0, 0};
     for (int q = 0; q < nt; ++q) {
-      for (int c = 0; c < 7; ++c) S[c] += Sl[q][c];
-      for (int c = 0; c < 6; ++c) k6[c] += Kl[q][c];
+      for (int c = 0; c < 7; ++c) S[c] += sums[q].S[c];
+      for (int c = 0; c < 6; ++c) k6[c] += sums[q].K[c];
     }
     ws_.contact_stress_sum << S[0], S[3], S[4], S[3], S[1], S[5], S[4], S[5], S[2];
     ws_.overlapping_pairs = static_cast<long>(S[6]);
@@ -566,8 +586,10 @@ void Engine::run_team(long nsteps) {
       barrier.wait();  // grains binned
       ws_.nl.rows(t);
       barrier.wait();  // every part listed
-      if (t == 0) finish_list();
-      barrier.wait();  // the new list and partition
+      if (t == 0) list_offsets();
+      barrier.wait();  // the list's offsets and the partition
+      list_part(t);
+      barrier.wait();  // the new list
     }
     pair_part(t);
     barrier.wait();  // every worker's foreign forces listed
@@ -581,7 +603,8 @@ void Engine::run_team(long nsteps) {
     if (rebuild_due()) {
       begin_list();
       for (int v = 0; v < nt; ++v) ws_.nl.rows(v);
-      finish_list();
+      list_offsets();
+      for (int v = 0; v < nt; ++v) list_part(v);
     }
     for (int v = 0; v < nt; ++v) pair_part(v);
     for (int v = 0; v < nt; ++v) kick_part(v);

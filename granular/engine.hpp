@@ -127,6 +127,7 @@ private:
     long overlapping_pairs = 0;
     double dmax2 = 0;                              // largest squared displacement since the build
     bool flipped = false;                          // the cell flipped in this step
+    bool list_stale = false;                       // grains reordered since the list was built (a thread team's sort)
   };
   // the three stages of common/velocity_verlet.hpp, for the grains and the cell together
   struct VerletStages {
@@ -135,7 +136,7 @@ private:
     void forces() { e.contact_forces(); }
     void kick(double h) { e.kick_and_measure(h); }
   };
-  void canonical_bookkeeping();
+  void canonical_bookkeeping(bool list_after_sort = false);
   void run_team(long nsteps);
   void partition();
   DriftStage begin_drift(double dt);
@@ -152,6 +153,7 @@ private:
   void compute_forces(const std::vector<Vec3>& u_for_damping);
   void accelerations_from_forces();
   void pack_rows(const std::vector<Vec3>& u_for_damping);
+  void pack_rows(const std::vector<Vec3>& u_for_damping, int i0, int i1);
   void advance_cell(double dt);
   void maybe_rebuild(double max_disp2);
   void rebuild();                    // begin_rebuild(1), the list's rows, finish_rebuild()
@@ -159,6 +161,7 @@ private:
   void finish_rebuild();             // assemble the list; reset displacements, buffers, partition
   void wrap_positions();
   void spatial_sort();
+  void reorder();
   bool need_stress() const;
   CellFrame frame() const;
   double cell_inertia(int dof) const;  // W of axis 0..2 or of the shear (3)

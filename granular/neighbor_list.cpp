@@ -53,14 +53,13 @@ void NeighborList::build_brute(const std::vector<Vec3>& s, const LeesEdwardsCell
     }
   }
   start_[n] = j_.size();
-  fill_owners();
+  i_.resize(j_.size());
+  fill_owners(0, std::size_t(n));
   ++builds_;
 }
 
-void NeighborList::fill_owners() {
-  const std::size_t n = start_.size() - 1;
-  i_.resize(j_.size());
-  for (std::size_t i = 0; i < n; ++i)
+void NeighborList::fill_owners(std::size_t i0, std::size_t i1) {
+  for (std::size_t i = i0; i < i1; ++i)
     for (std::size_t k = start_[i]; k < start_[i + 1]; ++k) i_[k] = static_cast<int>(i);
 }
 
@@ -108,7 +107,10 @@ void NeighborList::rows(int part) {
   const std::vector<Vec3>& s = *s_;
   const int n = static_cast<int>(s.size());
   const int parts = static_cast<int>(part_j_.size());
-  std::vector<int>& jl = part_j_[part];
+  // the part's rows in a vector of this thread's own (its buffer reused): the parts' vector headers
+  // share a cache line, which every row's insert would otherwise pull from the other threads' cores
+  std::vector<int> jl;
+  jl.swap(part_j_[part]);
   jl.clear();
   const int i0 = static_cast<int>(static_cast<long>(n) * part / parts), i1 = static_cast<int>(static_cast<long>(n) * (part + 1) / parts);
   jl.reserve(static_cast<std::size_t>(i1 - i0) * 8);
@@ -174,26 +176,38 @@ void NeighborList::rows(int part) {
     std::sort(jl.begin() + static_cast<std::ptrdiff_t>(row0), jl.end());
     start_[i + 1] = jl.size() - row0;
   }
+  jl.swap(part_j_[part]);
 }
 
 void NeighborList::assemble() {
   if (brute_) return;
+  if (part_j_.size() == 1) {
+    offsets();
+    j_.swap(part_j_[0]);  // one part: the list is that part's rows (its old buffer is reused next time)
+    i_.resize(j_.size());
+    fill_owners(0, start_.size() - 1);
+    return;
+  }
+  offsets();
+  for (int p = 0; p < static_cast<int>(part_j_.size()); ++p) assemble_part(p);
+}
+
+void NeighborList::offsets() {
+  if (brute_) return;
   const std::size_t n = start_.size() - 1;
   for (std::size_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
-  const std::size_t parts = part_j_.size();
-  if (parts == 1) {
-    j_.swap(part_j_[0]);  // one part: the list is that part's rows (its old buffer is reused next time)
-  } else {
-    j_.resize(start_[n]);
-    std::size_t at = 0;
-    for (const std::vector<int>& jl : part_j_) {
-      std::copy(jl.begin(), jl.end(), j_.begin() + static_cast<std::ptrdiff_t>(at));
-      at += jl.size();
-    }
-  }
+  if (part_j_.size() > 1) { j_.resize(start_[n]); i_.resize(start_[n]); }
   s_ = nullptr;
-  fill_owners();
   ++builds_;
+}
+
+void NeighborList::assemble_part(int part) {
+  if (brute_) return;
+  const std::size_t n = start_.size() - 1, parts = part_j_.size();
+  const std::size_t i0 = n * std::size_t(part) / parts, i1 = n * std::size_t(part + 1) / parts;
+  const std::vector<int>& jl = part_j_[part];
+  std::copy(jl.begin(), jl.end(), j_.begin() + static_cast<std::ptrdiff_t>(start_[i0]));
+  fill_owners(i0, i1);
 }
 
 }  // namespace fl::granular

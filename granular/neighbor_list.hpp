@@ -18,13 +18,16 @@ public:
     rows(0);
     assemble();
   }
-  // The same build in three stages for a thread team (the list is the same, bit for bit, for any
-  // number of parts): bin() on one thread; rows(p) on each thread p < parts for its grains
-  // [p n / parts, (p + 1) n / parts); assemble() on one thread once every part is done. s must
-  // stay unchanged until assemble() returns.
+  // The same build in stages for a thread team (the list is the same, bit for bit, for any number
+  // of parts): bin() on one thread; rows(p) on each thread p < parts for its grains
+  // [p n / parts, (p + 1) n / parts); once every part is done, assemble() on one thread, or
+  // offsets() on one thread and then assemble_part(p) on each. s must stay unchanged until the
+  // list is assembled.
   void bin(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double cutoff, int parts);
   void rows(int part);
   void assemble();
+  void offsets();                // the rows' offsets (start() is final after it)
+  void assemble_part(int part);  // part's rows and their owners copied into the list
   // Brute-force O(N^2) build (tests and tiny systems).
   void build_brute(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double cutoff);
   std::size_t pairs() const { return j_.size(); }
@@ -34,7 +37,7 @@ public:
   long builds() const { return builds_; }
 
 private:
-  void fill_owners();
+  void fill_owners(std::size_t i0, std::size_t i1);  // i_ of rows [i0, i1)
   std::vector<std::size_t> start_;   // CSR: neighbours of i are j_[start_[i] .. start_[i+1])
   std::vector<int> j_, i_;
   std::vector<int> bin_start_, bin_items_, bin_of_;  // bin b holds bin_items_[bin_start_[b] .. bin_start_[b+1])

@@ -533,7 +533,7 @@ TEST_CASE("sigma_22-controlled steps that sum only sigma_22 give the same trajec
   CHECK_FALSE(o3.only_sigma22_controlled());
 }
 
-TEST_CASE("the neighbour list built in parts (one per thread) is the list built at once") {
+TEST_CASE("the neighbour list built in parts (one per thread) and assembled in parts is the list built at once") {
   const Engine& e = packing256();
   NeighborList whole, parts;
   whole.build(e.scaled(), e.cell(), 1.1);
@@ -544,6 +544,16 @@ TEST_CASE("the neighbour list built in parts (one per thread) is the list built 
   CHECK(parts.start() == whole.start());
   CHECK(parts.neighbors() == whole.neighbors());
   CHECK(parts.owners() == whole.owners());
+  // assembled in parts too (a thread team: the offsets on one thread, then each part's copy)
+  NeighborList staged;
+  staged.bin(e.scaled(), e.cell(), 1.1, 3);
+  for (int p = 0; p < 3; ++p) staged.rows(p);
+  staged.offsets();
+  for (int p : {1, 2, 0}) staged.assemble_part(p);
+  CHECK(staged.start() == whole.start());
+  CHECK(staged.neighbors() == whole.neighbors());
+  CHECK(staged.owners() == whole.owners());
+  CHECK(staged.builds() == whole.builds());
 }
 
 TEST_CASE("the binned neighbour list (its vectorised scan where the CPU has AVX-512) holds exactly the brute-force list's pairs in a sheared, tilted cell") {
