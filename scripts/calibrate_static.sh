@@ -17,6 +17,7 @@
 # its own, O_<TAG>N..., since a later engine regenerates a different pack), S_[TAG]N<N>_k<kappa>_s<seed>.{json,csv,log}.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$here/scripts/static_run.sh"
 g="${GRANULAR:-$here/build/granular/granular}"
 d="${OUT:-$here/docs/data/static_creep}"
 fail="${FAIL:-0.5}"
@@ -50,10 +51,8 @@ for spec in "${specs[@]}"; do
       p="$d/$op.cfg"
       ck="$d/ck_$tag.cfg"  # checkpoint after every equilibrated tau: an interrupted run resumes there
       opts="--method $method --fail-strain $fail $extra --bond-order --table $d/S_$tag.csv --json"
-      cmds+=("if [ -s $ck.static ]; then $g static --resume $ck $opts > $d/S_$tag.tmp 2>> $d/S_$tag.log; else \
-{ [ -s $p ] || $g prepare --N $N --kappa $kappa --seed $seed $prep --out $p --json > $d/$op.json 2>/dev/null; } && \
-$g static --from $p --checkpoint $ck $opts > $d/S_$tag.tmp 2> $d/S_$tag.log; fi \
-&& mv $d/S_$tag.tmp $d/S_$tag.json && rm -f $ck $ck.static $ck.at_max")
+      cmds+=("$(static_run_cmd "$g" "$p" "$ck" "$opts" "$d/S_$tag" \
+        "$g prepare --N $N --kappa $kappa --seed $seed $prep --out $p --json > $d/$op.json 2>/dev/null")")
     done
   done
 done

@@ -18,6 +18,7 @@
 # engine role ~20 min a run; the packs role ~1 min a pack and ~6 min a run.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$here/scripts/static_run.sh"
 rev="${REV:?REV: the earlier revision (e.g. REV=a3cbdba)}"
 role="${ROLE:-engine}"
 case "$role" in engine|packs) ;; *) echo "static_engine_check.sh: ROLE must be engine or packs, got '$role'" >&2; exit 2;; esac
@@ -66,9 +67,7 @@ PY
     fi
     ck="$work/ck_${role}_$pt.cfg"
     opts="--method dynamics --fail-strain 0.5 --bond-order --table $out/S_$pt.csv --json"
-    cmds+=("if [ -s $ck.static ]; then $runner static --resume $ck $opts > $out/S_$pt.tmp 2>> $out/S_$pt.log; \
-else $runner static --from $p --checkpoint $ck $opts > $out/S_$pt.tmp 2> $out/S_$pt.log; fi \
-&& mv $out/S_$pt.tmp $out/S_$pt.json")
+    cmds+=("$(static_run_cmd "$runner" "$p" "$ck" "$opts" "$out/S_$pt")")
   done
 done
 echo "[static_engine_check] ${#cmds[@]} run(s), the $role of $rev, $jobs at a time" >&2
