@@ -334,7 +334,7 @@ void Engine::reorder() {
 
 // ---------------------------------------------------------------- the step
 void Engine::step() {
-  canonical_bookkeeping();
+  canonical_bookkeeping(model_.options.threads > 1);  // with threads, the list after a sort as run() builds it
   VerletStages stages{*this};
   velocity_verlet_step(stages, model_.options.dt);  // kick_drift -> contact_forces -> kick_and_measure
   st_.time += model_.options.dt;
@@ -344,8 +344,9 @@ void Engine::step() {
 
 // At absolute step counts (so restarts stay bit-identical): reorder the grains every
 // sort_interval steps, and wrap the scaled positions into [0,1) every 500 steps (the force loop's
-// minimum image needs |ds| < 1.5). A thread team lists the reordered grains itself, in parts
-// (list_after_sort: the list is then stale until that step's rebuild).
+// minimum image needs |ds| < 1.5). With list_after_sort (threads > 1) the reordered grains are
+// listed after the drift, by the step's rebuild (a team's in parts): run() and step() build the
+// same list at the same point, so a team's run(n) gives the bits of n step() calls.
 void Engine::canonical_bookkeeping(bool list_after_sort) {
   const long si = model_.options.sort_interval;
   if (si > 0 && st_.steps % si == 0) {
@@ -402,7 +403,9 @@ DriftStage Engine::begin_drift(double dt) {
 // Stage 2: neighbours (rebuilt when the skin may be crossed, or after a flip), contact forces
 // with the predicted velocities.
 void Engine::contact_forces() {
-  if (ws_.flipped) { wrap_positions(); rebuild(); ws_.rows_fresh = false; } else maybe_rebuild(ws_.dmax2);
+  if (ws_.flipped) { wrap_positions(); rebuild(); ws_.rows_fresh = false; }
+  else if (ws_.list_stale) rebuild();  // the grains were reordered at this step's start
+  else maybe_rebuild(ws_.dmax2);
   compute_forces(ws_.upred);
 }
 
@@ -445,8 +448,9 @@ void Engine::set_stress(const double* k6) {
 // ---------------------------------------------------------------- the step on a thread team
 // threads > 1: one parallel region for the whole run, the same stages as step() on every thread:
 // drift and kick on equal grain counts, the pair loop on equal pair counts [part_t, part_t+1)
-// (fixed between list builds), the list built in parts; the cell law and the sums on thread 0;
-// five barriers a step (TeamBarrier: brief spin, then sleep). Forces on another thread's grains
+// (fixed between list builds), the list built and assembled in parts (a sort's too); the cell law
+// and the sums on thread 0; four barriers a step and four more at a list build (TeamBarrier: brief
+// spin, then sleep). Forces on another thread's grains
 // go through its foreign list, applied in thread order, so a run is deterministic for a given
 // thread count, and the same whether the team runs together or solo (team_schedule.hpp).
 namespace {

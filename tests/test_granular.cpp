@@ -511,6 +511,7 @@ TEST_CASE("sigma_22-controlled steps that sum only sigma_22 give the same trajec
   for (int threads : {1, 2}) {
     EngineOptions o;
     o.threads = threads;
+    o.sort_interval = 300;  // spatial sorts inside the run too (a team lists the sorted grains in parts)
     Engine lean(c.contact, c.cell, c.s, c.u, ctl, o), full(c.contact, c.cell, c.s, c.u, ctl, o);
     REQUIRE(lean.only_sigma22_controlled());
     lean.run(800);
