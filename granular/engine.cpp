@@ -178,8 +178,13 @@ void Engine::begin_rebuild(int parts) { ws_.nl.bin(st_.s, st_.cell, 1.0 + model_
 
 void Engine::finish_rebuild() {
   ws_.nl.assemble();
-  ws_.list_stale = false;
   std::fill(ws_.disp.begin(), ws_.disp.end(), Vec3{0, 0, 0});
+  list_built();
+}
+
+// What a list build resets besides the displacements (a team resets those part by part)
+void Engine::list_built() {
+  ws_.list_stale = false;
   ws_.cell_at_build = st_.cell;
   if (model_.options.threads > 1) partition();
 }
@@ -538,9 +543,7 @@ void Engine::run_team(long nsteps) {
   };
   auto list_offsets = [&] {  // thread 0, once every part is listed: what the parts' copies need
     ws_.nl.offsets();
-    ws_.cell_at_build = st_.cell;
-    ws_.list_stale = false;
-    partition();
+    list_built();
   };
   auto list_part = [&](int v) {
     ws_.nl.assemble_part(v);

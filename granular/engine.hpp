@@ -159,6 +159,7 @@ private:
   void rebuild();                    // begin_rebuild(1), the list's rows, finish_rebuild()
   void begin_rebuild(int parts);     // bin the grains for a list built in parts (one per thread)
   void finish_rebuild();             // assemble the list; reset displacements, buffers, partition
+  void list_built();                 // the build's cell, the partition (threads > 1), the sort's list no longer stale
   void wrap_positions();
   void spatial_sort();
   void reorder();

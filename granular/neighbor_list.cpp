@@ -181,14 +181,13 @@ void NeighborList::rows(int part) {
 
 void NeighborList::assemble() {
   if (brute_) return;
+  offsets();
   if (part_j_.size() == 1) {
-    offsets();
     j_.swap(part_j_[0]);  // one part: the list is that part's rows (its old buffer is reused next time)
     i_.resize(j_.size());
     fill_owners(0, start_.size() - 1);
     return;
   }
-  offsets();
   for (int p = 0; p < static_cast<int>(part_j_.size()); ++p) assemble_part(p);
 }
 
