@@ -13,3 +13,6 @@ target_link_libraries(frictionless_common PUBLIC Threads::Threads
   Eigen3::Eigen nlohmann_json::nlohmann_json
   SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
+# --version and the provenance name the release and the build type (only provenance.cpp sees them)
+set_property(SOURCE provenance.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  FL_PROJECT_VERSION="${PROJECT_VERSION}" FL_BUILD_TYPE="$<IF:$<CONFIG:>,none,$<CONFIG>>")

@@ -11,6 +11,7 @@
 
 #include "cli/subcommand.hpp"
 #include "granular/pair_forces.hpp"
+#include "granular/simd_target.hpp"
 #include "granular/team_schedule.hpp"
 
 int main(int argc, char** argv) {
@@ -18,6 +19,16 @@ int main(int argc, char** argv) {
   CLI::App app{"granular: frictionless bead packs (Peyneau & Roux 2008). Reduced units a = m = P = 1.\n"
                "Docs: docs/granular.md"};
   app.require_subcommand(1);
+  // the hot loops' instruction set is chosen at run time; a bad FRICTIONLESS_SIMD is reported by the run itself
+  app.set_version_flag("--version", [] {
+    std::string isa;
+    try {
+      isa = fl::granular::to_string(fl::granular::simd_target());
+    } catch (const std::exception& e) {
+      isa = std::string("not chosen: ") + e.what();
+    }
+    return fl::version_text("granular", isa);
+  });
   std::vector<std::pair<CLI::App*, fl::granular::cli::Action>> actions;
   for (const auto& sc : fl::granular::cli::registry()) {
     CLI::App* sub = app.add_subcommand(sc.name, sc.help);

@@ -19,6 +19,16 @@ int main(int argc, char** argv) {
                "Static friction mu_S = max slope; dynamic friction mu_D -> H/lambda in the slow limit; no net dilatancy.\n"
                "Units: any consistent set (defaults: lambda = M = W = 1). Docs: docs/slider.md"};
   app.option_defaults()->always_capture_default();
+  // the slider has no run-time dispatch: its loops run with the instruction set the build targets
+#if defined(__AVX512F__)
+  app.set_version_flag("--version", fl::version_text("slider", "avx512 (compile-time)"));
+#elif defined(__AVX2__)
+  app.set_version_flag("--version", fl::version_text("slider", "avx2 (compile-time)"));
+#elif defined(__x86_64__)
+  app.set_version_flag("--version", fl::version_text("slider", "x86-64 baseline (compile-time)"));
+#else
+  app.set_version_flag("--version", fl::version_text("slider", "the compiler's default target"));
+#endif
   app.footer("An option the chosen profile, drive, method or integrator does not use is an error, not ignored\n"
              "(the scope of each is in its help line; docs/slider.md lists them).");
   SliderArgs a;

@@ -288,3 +288,10 @@ set_tests_properties("lammps: the exported deck gives LAMMPS the same stress as 
 add_test(NAME "docs: every result in docs/data names the command that made it (provenance or its folder's PROVENANCE.md)"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/data_provenance.py)
 set_tests_properties("docs: every result in docs/data names the command that made it (provenance or its folder's PROVENANCE.md)" PROPERTIES LABELS docs)
+
+# --version names the release, the commit, the build type and the instruction set (a bug report's first line)
+foreach(prog slider granular)
+  add_test(NAME "${prog} cli: --version names the release, commit, build type and instruction set" COMMAND $<TARGET_FILE:${prog}> --version)
+  set_tests_properties("${prog} cli: --version names the release, commit, build type and instruction set" PROPERTIES
+    PASS_REGULAR_EXPRESSION "^${prog} ${PROJECT_VERSION} \\(commit [^,]+, [A-Za-z]+ build, [^,]+, instruction set [a-z0-9-]+")
+endforeach()
