@@ -41,6 +41,22 @@ add_subdirectory(common)
 add_subdirectory(slider)
 add_subdirectory(granular)
 
+# `cmake --install build --prefix DIR`: the two programs, the three libraries with their headers,
+# and a CMake package: find_package(Frictionless) gives frictionless::common, ::slider, ::granular
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS slider granular RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS frictionless_common slider_model granular_engine EXPORT FrictionlessTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY common slider granular DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/frictionless
+        FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT FrictionlessTargets NAMESPACE frictionless:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Frictionless)
+configure_package_config_file(cmake/FrictionlessConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/FrictionlessConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Frictionless)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/FrictionlessConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/FrictionlessConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/FrictionlessConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Frictionless)
+
 if(FRICTIONLESS_FUZZ)
   add_subdirectory(tests/fuzz)
 elseif(FRICTIONLESS_TESTS)

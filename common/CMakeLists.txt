@@ -7,7 +7,9 @@ add_library(frictionless_common STATIC
   fixed_step.cpp sundials_integrator.cpp integrator.cpp run_loop.cpp statistics.cpp io.cpp
   parallel_jobs.cpp number_list.cpp provenance.cpp interrupt.cpp ${FL_VERSION_CPP})
 add_dependencies(frictionless_common frictionless_version)
-target_include_directories(frictionless_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(frictionless_common PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/frictionless>)
+set_target_properties(frictionless_common PROPERTIES EXPORT_NAME common)
+add_library(frictionless::common ALIAS frictionless_common)
 find_package(Threads REQUIRED)
 target_link_libraries(frictionless_common PUBLIC Threads::Threads
   Eigen3::Eigen nlohmann_json::nlohmann_json

@@ -295,3 +295,12 @@ foreach(prog slider granular)
   set_tests_properties("${prog} cli: --version names the release, commit, build type and instruction set" PROPERTIES
     PASS_REGULAR_EXPRESSION "^${prog} ${PROJECT_VERSION} \\(commit [^,]+, [A-Za-z]+ build, [^,]+, instruction set [a-z0-9-]+")
 endforeach()
+
+# cmake --install gives a package another project builds against (not under the sanitizers, whose
+# runtime an outside project does not link)
+if(NOT FRICTIONLESS_SANITIZE)
+  add_test(NAME "install: find_package(Frictionless) builds and runs an outside project against the installed libraries"
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_check
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+  set_tests_properties("install: find_package(Frictionless) builds and runs an outside project against the installed libraries" PROPERTIES LABELS slow)
+endif()
