@@ -35,7 +35,7 @@ double tsuji_cor(double alpha) {
 }
 
 namespace {
-// Procedure D in LAMMPS, after shared/peers/lammps/shear/in.shear: one run (fix deform's variable
+// Procedure D in LAMMPS, as the peer deck the states of scripts/peer/ were sheared with: one run (fix deform's variable
 // styles take the box at the start of the run as their reference), the xy tilt driven at gdot L2 and
 // L2 by the rate law, flip yes for long strains.
 std::string shear_part(const Configuration& c, const LammpsDeckOptions& o, double dt) {

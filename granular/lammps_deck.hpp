@@ -1,7 +1,7 @@
 #pragma once
 // A LAMMPS input deck for a configuration (`granular export-lammps`): the same state, force law and
 // time step in LAMMPS 29Sep2021's pair_style granular, so that the two codes can be run side by side
-// (shared/peers/lammps has the peer decks this follows).
+// (scripts/peer/ holds the states the benchmarks run this way).
 //   Hertz:  LAMMPS F = kn sqrt(R_eff) h^{3/2} with R_eff = a/4, so kn = 2 E~/3 gives Eq. 1's
 //           F_e = (E~/3) sqrt(a) h^{3/2}.
 //   Damping: LAMMPS tsuji F_v = alpha sqrt(m_eff kn sqrt(R_eff h)) hdot = alpha sqrt(E~/6) h^{1/4} hdot

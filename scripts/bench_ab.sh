@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Interleaved A/B timing of engine variants on the peer's sheared N = 4000 state (I = 0.03): each
+# Interleaved A/B timing of engine variants on the peer's sheared N = 4000 state (scripts/peer/) (I = 0.03): each
 # round runs every variant once, so a slow phase of the VM hits them all; prints min, median and
 # all values of ns per particle-step per variant. Not a test; run on an otherwise idle machine.
 #   scripts/bench_ab.sh ROUNDS "label|command" ...
@@ -9,7 +9,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 py="$("$here/scripts/find_python.sh")"
-state="$(cd "$here/../shared/peers/lammps/shear" && pwd)/sheared_N4000_I0.03_A.data"
+state="$here/scripts/peer/sheared_N4000_I0.03.data"
 rounds="$1"; shift
 declare -A res
 for _ in $(seq "$rounds"); do

@@ -6,12 +6,11 @@
 # About 2 minutes.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-peers="$(cd "$here/../shared/peers/lammps" && pwd)"
 "$here/scripts/setup.sh" "$here/build" >/dev/null
 g="$here/build/granular/granular"
 py="$("$here/scripts/find_python.sh")"
 out="$here/docs/data/granular_dt_study.txt"
-sheared="$peers/shear/sheared_N4000_I0.03_A.data"
+sheared="$here/scripts/peer/sheared_N4000_I0.03.data"
 {
   echo "# granular dt study, $(date -u +%F), $(git -C "$here" describe --always --dirty), $(nproc) cores: $(lscpu | grep 'Model name' | sed 's/.*: *//')"
   echo "# N = 4000 sheared peer state, I = 0.03, kappa2 tangent damping, strain 0.6; columns: kernel dt steps mu mu_err phi phi_err wall_s"

@@ -6,7 +6,8 @@
 #      simd-rsqrt loop where it has AVX-512), N = 4000;
 #   2. O(N): N = 500 ... 256000 (the sheared N = 4000 state replicated), 1 and 2 threads, with the
 #      peak memory of the process;
-#   3. side by side with LAMMPS (Debian lammps, peer deck shared/peers/lammps), interleaved
+#   3. side by side with LAMMPS (Debian lammps, the deck granular export-lammps writes for the
+#      peer state scripts/peer/sheared_N4000_I0.03.data: scripts/lammps_peer.sh), interleaved
 #      ours / LAMMPS x REPEAT, 1 thread / 1 rank and 2 threads / 2 ranks;
 #   4. under load: 1 and 2 threads while one other CPU-bound process runs (N = 4000 and 32000);
 #   5. the machine's two-core ceiling: interleaved rounds (CEILING_ROUNDS, 8) of one thread, two
@@ -16,7 +17,6 @@
 # Every line is one run; repeated runs show the VM's spread. About 7 minutes.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-peers="$(cd "$here/../shared/peers/lammps" && pwd)"
 "$here/scripts/setup.sh" "$here/build" >/dev/null
 g="$here/build/granular/granular"
 py="$("$here/scripts/find_python.sh")"
@@ -49,7 +49,7 @@ row() {  # label, then bench arguments
     row kernel --from "$sheared" --I 0.03 --steps 5000 --kernel simd-rsqrt 2>/dev/null || true  # AVX-512 only
   done
   echo "## 2. O(N), default kernel"
-  for spec in "$tmp/p500.cfg:1:5000" "$peers/iso/packing_N1372.data:1:5000" "$sheared:1:5000" "$sheared:2:1000" "$sheared:4:200"; do
+  for spec in "$tmp/p500.cfg:1:5000" "$lammps_peer_1372:1:5000" "$sheared:1:5000" "$sheared:2:1000" "$sheared:4:200"; do
     IFS=: read -r f rep steps <<< "$spec"
     for t in 1 2; do row size --from "$f" --replicate "$rep" --I 0.03 --steps "$steps" --threads "$t"; done
   done

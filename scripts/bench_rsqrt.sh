@@ -22,7 +22,7 @@ sheared="$lammps_peer_state"
 ns() { "$g" bench --from "$sheared" --I 0.03 --steps 5000 --kernel "$1" --json | "$py" -c "import json,sys; print(round(json.load(sys.stdin)['ns_per_particle_step'], 2))"; }
 {
   echo "# simd, simd-rsqrt and LAMMPS interleaved, $(date -u +%F), $(git -C "$here" describe --always --dirty), $(nproc) cores: $(lscpu | grep 'Model name' | sed 's/.*: *//')"
-  echo "# granular bench --from shared/peers/lammps/shear/sheared_N4000_I0.03_A.data --I 0.03 --steps 5000 --kernel simd|simd-rsqrt; LAMMPS 1 rank, the peer deck, 5000 steps; $rounds rounds"
+  echo "# granular bench --from scripts/peer/sheared_N4000_I0.03.data --I 0.03 --steps 5000 --kernel simd|simd-rsqrt; LAMMPS 1 rank, the peer deck, 5000 steps; $rounds rounds"
   echo "# columns: variant ns_per_particle_step"
   for _ in $(seq "$rounds"); do
     echo "simd $(ns simd)"

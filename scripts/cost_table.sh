@@ -7,13 +7,12 @@
 # for another machine: the campaign plans from the table whose header names its CPU). About 3 minutes.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-peers="$(cd "$here/../shared/peers/lammps" && pwd)"
 "$here/scripts/setup.sh" "$here/build" >/dev/null
 g="$here/build/granular/granular"
 py="$("$here/scripts/find_python.sh")"
 out="${OUT:-$here/docs/data/cost_table.csv}"
 steps="${STEPS:-3000}"
-declare -A file=([1372]="$peers/iso/packing_N1372.data" [4000]="$peers/shear/sheared_N4000_I0.03_A.data")
+declare -A file=([1372]="$here/scripts/peer/packing_N1372.data" [4000]="$here/scripts/peer/sheared_N4000_I0.03.data")
 {
   echo "# granular cost table, $(date -u +%F), $(git -C "$here" describe --always --dirty), $(nproc) cores: $(lscpu | grep 'Model name' | sed 's/.*: *//'), $steps steps per point"
   echo "I,N,kappa,threads,dt,ns_per_particle_step,list_builds_per_1000_steps,wall_s_per_unit_strain,wall_h_per_unit_strain"

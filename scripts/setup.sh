@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Install the Debian 12 packages Frictionless needs (only the missing ones), then configure and build.
+# Install the Debian 12 packages Frictionless needs (only the missing ones; lammps for the side-by-side
+# checks, so that no test is skipped on a fresh machine), then configure and build.
 # Usage: scripts/setup.sh [build-dir] [extra cmake args...]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build}"; shift || true
 pkgs=(build-essential cmake libeigen3-dev libsundials-dev catch2 libcli11-dev nlohmann-json3-dev
-      libtoml11-dev python3-matplotlib python3-numpy)
+      libtoml11-dev python3-matplotlib python3-numpy lammps)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,8 +2,7 @@
 """Table III (the paper's size study, kappa1, zeta = 0.98) against the N = 4000 and N = 500 campaign.
 
 Usage: scripts/table3_summary.py [DIR] [--granular PATH] [--update | --check]
-Reads the paper's Table III from docs/data/paper_values.json (checked against the tabular tab:Nonmu
-of ../shared/paper/peyneau-roux-2008.tex when the paper is there: I, N, mu*, dmu/mu*, mu*100, Phi,
+Reads the paper's Table III from docs/data/paper_values.json (I, N, mu*, dmu/mu*, mu*100, Phi,
 dPhi/Phi, Phi100) and the procedure-D results of the
 campaign in DIR (default docs/data/campaign_table3: D_N<N>_k<kappa>_s<seed>_I<I>.json, from
 `granular campaign docs/data/campaign_table3/plan.toml`). mu* and Phi are `granular fit`'s points
@@ -27,34 +26,11 @@ from generated_block import TABLE_III_KEYS, positional, fit_point, pack_point, g
 here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 args = positional(sys.argv[1:])
 d = args[0] if args else os.path.join(here, "docs", "data", "campaign_table3")
-tex = os.path.join(here, "..", "shared", "paper", "peyneau-roux-2008.tex")
-
-# ---- the paper's Table III: docs/data/paper_values.json (table_III), checked against the tex when the
-# paper is there (../shared/paper), so the transcription cannot drift
-def parse_tex(path):
-    rows = {}
-    body = open(path).read()
-    block = body[: body.index("\\label{tab:Nonmu}")]
-    block = block[block.rindex("\\begin{tabular}"):]
-    I = None
-    for line in block.split("\n"):
-        m = re.search(r"\\multirow\{\d+\}\{\*\}\{\$([0-9.]+) \\times 10\^\{(-?\d+)\}\$\}", line)
-        if m:
-            I = float(m.group(1)) * 10 ** int(m.group(2))
-        cells = [c.strip() for c in line.replace("\\\\", "").split("&")]
-        if I is None or len(cells) != 8:
-            continue
-        n = re.match(r"(\d+)", cells[1])
-        if n:  # a footnote mark on N is footnote a, shear-induced ordering (App. C)
-            rows[(I, int(n.group(1)))] = tuple(float(c) for c in cells[2:]) + ("\\footnotemark" in cells[1],)
-    return rows
-
-
+# ---- the paper's Table III: docs/data/paper_values.json (table_III), typed once (checked cell by cell
+# against the paper's LaTeX table at 693bc20, which the repository does not ship)
 pv = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))
 paper = {(r["I"], r["N"]): tuple(r[k] for k in TABLE_III_KEYS) + (r.get("ordered", False),)
          for r in pv["table_III"]["rows"]}
-if os.path.exists(tex) and parse_tex(tex) != paper:
-    sys.exit("docs/data/paper_values.json table_III differs from the paper's Table III in " + tex)
 
 # ---- our runs
 runs = []

@@ -304,3 +304,8 @@ if(NOT FRICTIONLESS_SANITIZE)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
   set_tests_properties("install: find_package(Frictionless) builds and runs an outside project against the installed libraries" PROPERTIES LABELS slow)
 endif()
+
+# a fresh clone runs every script it documents: nothing refers outside the repository, and the committed data stay lean
+add_test(NAME "docs: no file refers outside the repository, and docs/data stays within its size budget"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/repo_checks.py)
+set_tests_properties("docs: no file refers outside the repository, and docs/data stays within its size budget" PROPERTIES LABELS docs)

@@ -1,5 +1,6 @@
 // granular export-lammps: a configuration as a LAMMPS data file and an input deck with the same
 // contact law and time step (granular/lammps_deck.hpp), to run the state in LAMMPS side by side.
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -16,6 +17,7 @@ struct ExportArgs {
   LammpsDeckOptions deck;
   bool no_velocities = false, fixed_volume = false;
   long replicate = 1;
+  double lammps_gdot = 0;
 };
 
 void refuse_unused_export_options(const CLI::App& app, const ExportArgs& a) {
@@ -40,8 +42,9 @@ int run_export(ExportArgs& a) {
   const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";
   check_writable(data, "--out-dir");
   if (a.replicate < 1 || a.replicate > 16) throw std::invalid_argument("--replicate must be in [1, 16]");
-  Configuration c = load_configuration(a.from, a.material.contact(), 0, static_cast<int>(a.replicate));
-  a.material.refuse_for(c, a.from);
+  if (!std::isfinite(a.lammps_gdot)) throw std::invalid_argument("--gdot must be a finite number");
+  Configuration c = load_configuration(a.from, a.material.contact(), a.lammps_gdot, static_cast<int>(a.replicate));
+  a.material.refuse_for(c, a.from, {"--gdot"});
   if (a.no_velocities)
     for (auto& u : c.u) u = {0, 0, 0};
   a.deck.data_file = "state.data";
@@ -64,6 +67,10 @@ Subcommand export_lammps_command() {
             app.add_option("--skin", a->deck.skin, "neighbor skin [a]")->capture_default_str();
             app.add_option("--steps", a->deck.steps, "steps of fix nve (0: run 0, the state's forces and pressure)")->capture_default_str();
             app.add_option("--thermo-every", a->deck.thermo_every, "steps between thermo lines")->capture_default_str();
+            // a sheared LAMMPS state's velocities carry the streaming profile: without --gdot the sheared deck's
+            // ramp would be added on top of it
+            app.add_option("--gdot", a->lammps_gdot, "LAMMPS files: shear rate of the streaming velocity in the file (removed on reading)")
+                ->capture_default_str();
             app.add_flag("--no-velocities", a->no_velocities, "write the grains at rest (a state to compare forces and stress on)");
             app.add_option("--replicate", a->replicate,
                            "tile the configuration R x R x R times: a start for N beyond one machine's procedure O (the "
