@@ -3,7 +3,7 @@
 // correlated series (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989); automatic plateau
 // choice of Jonsson, Phys. Rev. E 98, 043304 (2018)), the end of an initial transient (MSER,
 // White 1997), the top-percentile mean (the paper's mu^{*,100}, Sec. III.B) and least-squares fits
-// y = y0 + c x^alpha (paper Eqs. 8, 11) and y = y_inf + d N^{-1/2} (Eq. 13).
+// y = y0 + c x^alpha (paper Eqs. 6, 11) and y = y_inf + d N^{-1/2} (Eq. 14).
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -45,7 +45,7 @@ struct BlockingResult {
 // Blocking analysis. Requires at least 2 samples.
 BlockingResult blocking_error(std::span<const double> x);
 
-// The standard deviation of a correlated series and its error (Table III's Delta x, Eq. 10): the
+// The standard deviation of a correlated series and its error (Table III's Delta x, Eq. 5): the
 // blocking error of the mean of the squared deviations d_i = (x_i - xbar)^2 is the error of the
 // variance, and d(sd) = d(var) / (2 sd). Requires at least 2 samples.
 struct FluctuationResult {
@@ -91,7 +91,7 @@ struct FitResult {
 // residual variance (chi2 / dof); sigma given: absolute errors.
 FitResult linear_fit(std::span<const double> u, std::span<const double> y, std::span<const double> sigma = {});
 
-// y = y_inf + d N^{-1/2} (paper Eq. 13): params {y_inf, d}.
+// y = y_inf + d N^{-1/2} (paper Eq. 14): params {y_inf, d}.
 FitResult fit_inverse_sqrt(std::span<const double> N, std::span<const double> y, std::span<const double> sigma = {});
 
 // y = y0 + c x^alpha by Levenberg-Marquardt from a linearised start: params {y0, c, alpha}.

@@ -24,7 +24,7 @@ PackingStats analyze(const Engine& e);
 // The same from e.contacts() already at hand (one walk of the neighbour list serves every measurement).
 PackingStats analyze(const Engine& e, const std::vector<Engine::ContactRecord>& contacts);
 
-// Fabric tensor F = <n (x) n> over the force-carrying contacts (paper Eq. 17) and their mean force.
+// Fabric tensor F = <n (x) n> over the force-carrying contacts (paper Eq. 20) and their mean force.
 struct Fabric {
   Mat3 F = Mat3::Zero();
   long contacts = 0;

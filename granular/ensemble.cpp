@@ -34,8 +34,8 @@ std::vector<SizeRow> static_by_size(std::span<const StaticSample> runs, bool ski
   return out;
 }
 
-Eq13Fit fit_eq13(std::span<const SizeRow> rows) {
-  Eq13Fit f;
+Eq14Fit fit_eq14(std::span<const SizeRow> rows) {
+  Eq14Fit f;
   std::vector<double> Ns, ys, es;
   for (const auto& r : rows) {
     // a mean is known no better than the staircase resolves it: each sample is rounded to a step
@@ -64,7 +64,7 @@ Eq13Fit fit_eq13(std::span<const SizeRow> rows) {
 SweepFits fit_sweep(std::span<const ShearPoint> points, double I_max) {
   SweepFits f;
   f.I_max = I_max;
-  const CurveFit fm = fit_eq8(points, I_max), fp = fit_eq11(points, I_max);
+  const CurveFit fm = fit_eq6(points, I_max), fp = fit_eq11(points, I_max);
   f.points = fm.points;
   if (!fm.ok || !fp.ok) return f;
   f.ok = true;
@@ -195,13 +195,13 @@ CurveChi2 curve_chi2(std::span<const ShearPoint> points, double I_max, bool phi,
 }
 }  // namespace
 
-CurveFit fit_eq8(std::span<const ShearPoint> points, double I_max, double alpha_fixed) {
+CurveFit fit_eq6(std::span<const ShearPoint> points, double I_max, double alpha_fixed) {
   return power_law_fit(points, I_max, alpha_fixed, false);
 }
 CurveFit fit_eq11(std::span<const ShearPoint> points, double I_max, double nu_fixed) {
   return power_law_fit(points, I_max, nu_fixed, true);
 }
-CurveChi2 chi2_eq8(std::span<const ShearPoint> points, double I_max, double mu0, double c, double alpha) {
+CurveChi2 chi2_eq6(std::span<const ShearPoint> points, double I_max, double mu0, double c, double alpha) {
   return curve_chi2(points, I_max, false, mu0, c, alpha);
 }
 CurveChi2 chi2_eq11(std::span<const ShearPoint> points, double I_max, double phi0, double e, double nu) {

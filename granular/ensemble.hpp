@@ -1,6 +1,6 @@
 #pragma once
-// Ensembles of runs: the per-size table of procedure S with the fit of paper Eq. 13, and the fits
-// of a procedure-D sweep (paper Eqs. 8 and 11). Typed in, typed out; JSON is made at the edge
+// Ensembles of runs: the per-size table of procedure S with the fit of paper Eq. 14, and the fits
+// of a procedure-D sweep (paper Eqs. 6 and 11). Typed in, typed out; JSON is made at the edge
 // (granular/cli/report.hpp).
 #include <array>
 #include <cmath>
@@ -11,7 +11,7 @@
 
 namespace fl::granular {
 
-// ---- procedure S: mu_stat per size N (Table IV) and mu_stat = mu_inf + d N^{-1/2} (Eq. 13)
+// ---- procedure S: mu_stat per size N (Table VI) and mu_stat = mu_inf + d N^{-1/2} (Eq. 14)
 struct StaticSample {
   long N = 0;
   double mu_stat = 0, phi_at_tau_max = 0;
@@ -28,7 +28,7 @@ struct SizeRow {
 };
 std::vector<SizeRow> static_by_size(std::span<const StaticSample> runs, bool skip_ordered);
 
-struct Eq13Fit {
+struct Eq14Fit {
   bool ok = false;  // false: fewer than 2 sizes with at least 2 samples (and a spread) each
   // sizes: the sizes fitted (those with a spread; a size with one sample is left out)
   double mu_inf = 0, mu_inf_err = 0, d = 0, d_err = 0, chi2 = 0;
@@ -36,9 +36,9 @@ struct Eq13Fit {
   std::size_t sizes = 0;
 };
 // Weighted by the standard errors of the means; sizes with fewer than 2 samples are left out.
-Eq13Fit fit_eq13(std::span<const SizeRow> rows);
+Eq14Fit fit_eq14(std::span<const SizeRow> rows);
 
-// ---- procedure D sweep: mu*(I) = mu*_0 + c I^alpha (Eq. 8), 1/Phi(I) = 1/Phi*_0 + e I^nu (Eq. 11)
+// ---- procedure D sweep: mu*(I) = mu*_0 + c I^alpha (Eq. 6), 1/Phi(I) = 1/Phi*_0 + e I^nu (Eq. 11)
 struct ShearPoint {
   double I = 0, mu = 0, mu_err = 0, phi = 0, phi_err = 0;
 };
@@ -79,7 +79,7 @@ struct PackMean {
 };
 PackMean pack_mean(std::span<const double> values, std::span<const double> blocking_errors, double scatter_factor = 1.0);
 
-// ---- Eq. 8, mu* = mu*_0 + c I^alpha, and Eq. 11, 1/Phi = 1/Phi_0 + e I^nu, on the points with
+// ---- Eq. 6, mu* = mu*_0 + c I^alpha, and Eq. 11, 1/Phi = 1/Phi_0 + e I^nu, on the points with
 // I <= I_max, weighted by their errors (absolute: chi2 / dof says whether they are right). Free: all
 // three parameters (>= 4 points); exponent fixed (a finite value given): linear in (mu*_0, c) or
 // (1/Phi_0, e) (>= 3 points), the exponent's error 0. params/errors: {mu*_0, c, alpha} or
@@ -95,16 +95,16 @@ struct CurveFit {
   double chi2 = 0;
   int dof = 0;
 };
-CurveFit fit_eq8(std::span<const ShearPoint> points, double I_max = 0.01, double alpha_fixed = NAN);
+CurveFit fit_eq6(std::span<const ShearPoint> points, double I_max = 0.01, double alpha_fixed = NAN);
 CurveFit fit_eq11(std::span<const ShearPoint> points, double I_max = 0.01, double nu_fixed = NAN);
 
-// chi2 of the points with I <= I_max against a given curve (the paper's Tables V, VI): no parameter
+// chi2 of the points with I <= I_max against a given curve (the paper's Tables IV, V): no parameter
 // is fitted, so dof = points; the worst point's z and I are named.
 struct CurveChi2 {
   std::size_t points = 0;
   double chi2 = 0, max_abs_z = 0, I_worst = 0;
 };
-CurveChi2 chi2_eq8(std::span<const ShearPoint> points, double I_max, double mu0, double c, double alpha);
+CurveChi2 chi2_eq6(std::span<const ShearPoint> points, double I_max, double mu0, double c, double alpha);
 CurveChi2 chi2_eq11(std::span<const ShearPoint> points, double I_max, double phi0, double e, double nu);
 
 }  // namespace fl::granular

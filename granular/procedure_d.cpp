@@ -52,7 +52,7 @@ Sample take_sample(const Engine& e, double strain, int profile_slices, std::vect
   q.z = ps.z;
   q.rattlers = ps.rattler_fraction;
   q.p0 = ps.no_contact_fraction;
-  // fabric F = <n (x) n> over force-carrying contacts (paper Eq. 17)
+  // fabric F = <n (x) n> over force-carrying contacts (paper Eq. 20)
   const Fabric fb = fabric(cs);
   const Mat3& F = fb.F;
   q.F12 = F(0, 1); q.F11_F22 = F(0, 0) - F(1, 1); q.F33 = F(2, 2) - 1.0 / 3.0; q.F13 = F(0, 2); q.F23 = F(1, 2);

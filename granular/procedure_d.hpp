@@ -2,9 +2,9 @@
 // Procedure D (paper Sec. II.B.2): simple shear at constant rate gdot = I sqrt(aP/m) through the
 // Lees-Edwards cell, L1 and L3 fixed, L2 free so that sigma_22 = P (or L2 fixed: the fixed-volume
 // variant), from a procedure-O configuration. Time series of the stress, mu = |sigma_12|/sigma_22,
-// Phi, z and delta_e_c (Eq. 6: kinetic energy of the velocity fluctuations per grain); automatic
+// Phi, z and delta_e_c (Eq. 3: kinetic energy of the velocity fluctuations per grain); automatic
 // end of the transient; steady-state averages with blocking errors, relative fluctuations and
-// top-percentile means (Table III); fabric (Eq. 17) and rattlers at the sampling times.
+// top-percentile means (Table III); fabric (Eq. 20) and rattlers at the sampling times.
 // Checkpoints (exact engine state + the samples so far) make a resumed run identical to an
 // uninterrupted one.
 #include <functional>
@@ -75,7 +75,7 @@ struct ShearResult {
   SeriesStats mu, phi, z, delta_e_norm, sigma22, sigma12_abs;  // delta_e_norm = delta_e / (m a^2 gdot^2)
   bool blocking_plateau = false;   // mu and Phi both
   double sigma11_rel = 0, sigma33_rel = 0;
-  double F12 = 0, F11_F22 = 0, F33 = 0, F13 = 0, F23 = 0;  // fabric (Eq. 17)
+  double F12 = 0, F11_F22 = 0, F33 = 0, F13 = 0, F23 = 0;  // fabric (Eq. 20)
   double rattler_fraction = 0, rattler_fraction_recursive = 0;
   bool control_ok = true;          // <sigma_22> = P within control_tol + 3 errors (always true at fixed volume)
   std::vector<double> velocity_profile;  // with profile_slices

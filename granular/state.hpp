@@ -33,7 +33,7 @@ const char* to_string(CellLaw l);
 //   Cell  - as the axes (the CellLaw above; its first-order law is scaled by kappa);
 //   Creep - first order in inertial-number units, gdot sqrt(m/(aP)) = I_S (sigma_12 + tau) / dtau_S,
 //           |gdot| <= rate_max: a kappa-free creep law (a pack that flows at I carries
-//           tau - I dtau_S / I_S, within dtau_S of tau at I = I_S; paper Eq. 8: the material's own
+//           tau - I dtau_S / I_S, within dtau_S of tau at I = I_S; paper Eq. 6: the material's own
 //           d mu*/dI is ~10-50 near the quasistatic limit, the law's dtau_S / I_S = 100 by default).
 enum class ShearLaw { Cell, Creep };
 ShearLaw parse_shear_law(const std::string& s);  // "cell" | "creep"

@@ -7,7 +7,7 @@ docs/validation.md; --check exits 1 when it is out of date)
 
 Reads the variants docs/data/campaign_control/D_N<N>_k<kappa>_s<seed>_I<I>_<tag>.json (plan:
 docs/data/campaign_control/plan.toml) and, for each, the default run of the same pack and I: in
-docs/data/campaign_fits for N = 1372, kappa2 (the runs the Eq. 8 and 11 fits use), in
+docs/data/campaign_fits for N = 1372, kappa2 (the runs the Eq. 6 and 11 fits use), in
 docs/data/campaign_table3 for N = 500, kappa1 (Table III's rows). A point is (N, kappa, I). Per pack the difference
 d = x(variant) - x(default) has the error sqrt(e_v^2 + e_d^2) (blocking errors of the two runs, taken
 as independent); over the packs, the mean difference has the larger of that combined blocking error,

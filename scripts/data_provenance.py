@@ -34,7 +34,7 @@ def main():
     data = os.path.join(ROOT, "docs", "data")
     bad, n_self, n_folder = [], 0, 0
     for p in sorted(glob.glob(os.path.join(data, "**", "*.json"), recursive=True)):
-        if os.path.basename(p) == "paper_values.json":
+        if os.path.basename(p) in ("paper_values.json", "paper_numbering.json"):  # the paper's, typed once: no command made them
             continue
         try:
             j = json.load(open(p))

@@ -1,18 +1,18 @@
 #!/usr/bin/env python3
-"""Eqs. 8 and 11 (the paper's Tables V, VI) fitted to the committed procedure-D data, three ways, and
+"""Eqs. 6 and 11 (the paper's Tables IV, V) fitted to the committed procedure-D data, three ways, and
 the size effect between N = 1372 and 4000 that decides whether N = 1372 may stand for N = 4000.
 
 Usage: scripts/fit_summary.py [--granular PATH] [--update | --check]
 Each dataset (a folder of run results and one N, kappa) goes through `granular fit` (docs/granular.md:
 points are pack means, errors the larger of the combined blocking errors, scaled by the group's
 measured pack scatter, and the packs' standard error), with the paper's exponents fixed (--alpha, --nu) and its curves (--mu-curve, --phi-curve) from
-docs/data/paper_values.json (table_V, table_VI, the row of the dataset's kappa). Verdicts:
+docs/data/paper_values.json (table_IV, table_V, the row of the dataset's kappa). Verdicts:
 z = (ours - paper) / sqrt(err_ours^2 + err_paper^2), |z| <= 2 agrees, for mu*_0 and alpha (free fit),
 mu*_0 (alpha fixed), Phi_0 and nu (free), Phi_0 (nu fixed); and chi2 / points of our points against
 the paper's curve. The paper fits N = 4000; a Phi_0 from N = 1372 is moved to N = 4000 by the paper's
 size law (eq_fitphiN: Phi(N) = Phi_1 - k_1 N^-1/2, measured at kappa1, I = 3.2e-5, its smallest I)
 before the comparison; the size table compares our N = 4000 - 1372 differences with Table III's; the
-Eq. 10 table takes the relative fluctuations at I = 3.2e-5 times sqrt(N), with the larger of the runs'
+Eq. 5 table takes the relative fluctuations at I = 3.2e-5 times sqrt(N), with the larger of the runs'
 blocking errors of the fluctuation (`*_rel_fluct_err`, where the results have it) and the packs' scatter.
 Errors of fits are absolute (from the points' errors); when 1 < chi2/dof <= 4 they are scaled by
 sqrt(chi2/dof) for the verdicts (said in the table); above 4 the form does not describe our points
@@ -28,12 +28,12 @@ import generated_block
 from generated_block import default_group, granular_fit, granular_path, pack_point, publish, scatter_text, whole_run
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-DATASETS = [  # (folder, N, kappa, fitted: False = only in the fluctuation table, Eq. 10)
+DATASETS = [  # (folder, N, kappa, fitted: False = only in the fluctuation table, Eq. 5)
     ("docs/data/campaign_fits", 1372, 8400.0, True),
     ("docs/data/campaign_fits", 4000, 8400.0, True),
     ("docs/data/campaign_table3", 4000, 39000.0, True),
     ("docs/data/cell", 1372, 39000.0, True),
-    ("docs/data/campaign_table3", 500, 39000.0, False),  # Table III's four I: too few points below 0.01 for Eqs. 8, 11
+    ("docs/data/campaign_table3", 500, 39000.0, False),  # Table III's four I: too few points below 0.01 for Eqs. 6, 11
 ]
 I_MAX = 0.01
 
@@ -76,7 +76,7 @@ def power_law_fit(pts):
 
 
 def free_exponent_lines(fl_points, pv):
-    """Eq. 10's exponent left free (Delta mu/mu* = B N^-beta): ours over every size with an error, and
+    """Eq. 5's exponent left free (Delta mu/mu* = B N^-beta): ours over every size with an error, and
     without the smallest; the paper's own Table III entries at I = 3.2e-5 (no errors: a value only).
     Descriptive: the paper's 1/2 rests on five sizes (two of them, 2048 and 2916, not in its tables)."""
     lines = []
@@ -105,7 +105,7 @@ def free_exponent_lines(fl_points, pv):
             parts.append(f"the paper's Table III entries at the same sizes (unweighted, no errors): beta = {pb:.3f}")
         lines.append(f"- {name} = c N^-beta, the exponent free: " + "; ".join(parts) + ".")
     if lines:
-        lines = ["", "The exponent of Eq. 10 left free (descriptive, not a verdict: the paper's 1/2 is fitted on five sizes, "
+        lines = ["", "The exponent of Eq. 5 left free (descriptive, not a verdict: the paper's 1/2 is fitted on five sizes, "
                      "two of them not in its tables; our N = 1372 point is kappa2):"] + lines
     return lines
 
@@ -114,13 +114,13 @@ def main(argv):
     g = granular_path(argv)
     pv = json.load(open(os.path.join(HERE, "docs", "data", "paper_values.json")))
     size_law = pv["eq_fitphiN"]
-    out = ["Fits of Eqs. 8 and 11 on I <= 0.01 (`granular fit`, paper values from `docs/data/paper_values.json`; "
+    out = ["Fits of Eqs. 6 (mu*(I)) and 11 (Phi(I)) on I <= 0.01 (`granular fit`, paper values from `docs/data/paper_values.json`; "
            "|z| <= 2 agrees):", ""]
     verdicts = []
     groups = {}
     fits = {}  # (folder, kappa) -> `granular fit` output (one call per folder and paper row)
     for folder, N, kappa, fitted in DATASETS:
-        v, p = paper_row(pv["table_V"], kappa), paper_row(pv["table_VI"], kappa)
+        v, p = paper_row(pv["table_IV"], kappa), paper_row(pv["table_V"], kappa)
         has_runs = any(f.startswith("D_") and f.endswith(".json") for f in os.listdir(os.path.join(HERE, folder)))
         if (folder, kappa) not in fits:
             fits[(folder, kappa)] = run_fit(g, folder, v, p) if has_runs else {"shear": []}
@@ -145,20 +145,20 @@ def main(argv):
         out.append(scatter_text(grp))
         out.append("")
         out.append("Cost per pack (wall time as run, beside other jobs on this 2-core machine): " + "; ".join(cost) + ".")
-        e8, e11 = grp["eq8"], grp["eq11"]
+        e8, e11 = grp["eq6"], grp["eq11"]
         shift = size_law["k1"] * (1 / math.sqrt(N) - 1 / math.sqrt(4000)) if N != 4000 else 0.0
         shift_err = size_law["k1_err"] * abs(1 / math.sqrt(N) - 1 / math.sqrt(4000))
         rows = []
-        for name, fitted, paper_keys in (("Eq. 8 free", e8["free"], ("mu0", "alpha")),
-                                         ("Eq. 8, alpha fixed at %g" % v["alpha"], e8.get("exponent_fixed", {}), ("mu0",)),
+        for name, fitted, paper_keys in (("Eq. 6 free", e8["free"], ("mu0", "alpha")),
+                                         ("Eq. 6, alpha fixed at %g" % v["alpha"], e8.get("exponent_fixed", {}), ("mu0",)),
                                          ("Eq. 11 free", e11["free"], ("phi0", "nu")),
                                          ("Eq. 11, nu fixed at %g" % p["nu"], e11.get("exponent_fixed", {}), ("phi0",))):
             if "note" in fitted or not fitted:
                 rows.append(f"| {name} | {fitted.get('note', '-')} | |")
                 continue
             scale = math.sqrt(fitted["chi2"] / fitted["dof"]) if fitted["dof"] > 0 and fitted["chi2"] > fitted["dof"] else 1.0
-            ref = v if name.startswith("Eq. 8") else p
-            keys = ("mu0", "c", "alpha") if name.startswith("Eq. 8") else ("phi0", "e", "nu")
+            ref = v if name.startswith("Eq. 6") else p
+            keys = ("mu0", "c", "alpha") if name.startswith("Eq. 6") else ("phi0", "e", "nu")
             par = ", ".join(f"{k} = {fitted[k]:.4g} ± {fitted[k + '_err']:.2g}" for k in keys if fitted[k + "_err"] > 0 or k != keys[2])
             cells = []
             if fitted["dof"] > 0 and fitted["chi2"] / fitted["dof"] > 4:
@@ -178,14 +178,14 @@ def main(argv):
                 corr = f"; corr({keys[0]}, {keys[2]}) = {fitted['correlation'][0][2]:+.2f}"
             rows.append(f"| {name} | {par}; chi2/dof = {fitted['chi2']:.2f}/{fitted['dof']}{corr}"
                         f"{' (errors scaled by %.2f)' % scale if scale > 1 else ''} | " + "; ".join(cells) + " |")
-        for name, c in (("Eq. 8: our points against the paper's curve", e8["against_curve"]),
-                        ("Eq. 11: our points against the paper's curve", e11["against_curve"])):
+        for name, c in (("Eq. 6 (mu*): our points against the paper's curve", e8["against_curve"]),
+                        ("Eq. 11 (Phi): our points against the paper's curve", e11["against_curve"])):
             if c["points"]:
                 rows.append(f"| {name} | chi2 = {c['chi2']:.1f} over {c['points']} points (no parameter fitted) | "
                             f"worst point I = {c['I_worst']:g}, {c['max_abs_z']:.1f} errors off" +
                             (" (not moved for the size effect: N = 1372 against the N = 4000 curve)" if name.startswith("Eq. 11") and N != 4000 else "") + " |")
         out.append("")
-        out.append("| fit | parameters | against the paper (Tables V, VI) |")
+        out.append("| fit | parameters | against the paper (Tables IV, V) |")
         out.append("|---|---|---|")
         out += rows
         out.append("")
@@ -219,10 +219,10 @@ def main(argv):
                 "|---|---|---|---|"] + size_rows
     else:
         out.append("no I with both sizes at one kappa yet.")
-    # Eq. 10 (and its Phi analogue) at I = 3.2e-5: the relative fluctuations times sqrt(N) against the
+    # Eq. 5 (and its Phi analogue) at I = 3.2e-5: the relative fluctuations times sqrt(N) against the
     # paper's prefactors (kappa1); the error is the larger of the runs' blocking errors and the packs' scatter
     out.append("")
-    out.append("Fluctuations at I = 3.2e-5 (Eq. 10: Delta mu / mu* = B N^-1/2, B = %g ± %g; eq_flucrelphi: "
+    out.append("Fluctuations at I = 3.2e-5 (Eq. 5: Delta mu / mu* = B N^-1/2, B = %g ± %g; eq_flucrelphi: "
                "Delta Phi / Phi = A N^-1/2, A = %g ± %g; kappa1 in the paper):" % (
                    pv["eq_flucrelmu"]["B"], pv["eq_flucrelmu"]["B_err"], pv["eq_flucrelphi"]["A"], pv["eq_flucrelphi"]["A_err"]))
     fl_rows = []

@@ -6,7 +6,7 @@ sigma_22-controlled shear agree at the same Phi" checks one such pair with singl
 by a factor; this block measures that factor and the ensembles' agreement over all packs.
 
 z_mu = (mu_B - mu_A) / hypot(err_A, err_B); z_s22 = (sigma22_B - 1) / hypot(err_B, S err_phi_A) with
-S = d ln sigma_22 / d Phi at a fixed shear rate = 2 / (Phi^2 nu e I^nu) (Eq. 11, Table VI at the packs'
+S = d ln sigma_22 / d Phi at a fixed shear rate = 2 / (Phi^2 nu e I^nu) (Eq. 11, Table V at the packs'
 kappa, as the test). rms(z) = 1 when the blocking errors are right.
 
     fixed_volume_summary.py [DIR] [--update | --check]
@@ -29,7 +29,7 @@ src = open(os.path.join(here, "tests", "test_shear.cpp")).read()
 m = re.search(r"kSingleRunErrorFactor = ([0-9.]+);", src)
 if not m or float(m.group(1)) != TEST_FACTOR:
     sys.exit("tests/test_shear.cpp kSingleRunErrorFactor is not the factor this summary reports on")
-table_vi = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))["table_VI"]["rows"]
+table_v = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))["table_V"]["rows"]
 
 pairs = []
 for fa in sorted(glob.glob(os.path.join(d, "A_s*.json")), key=lambda p: int(re.search(r"_s(\d+)", p).group(1))):
@@ -39,7 +39,7 @@ for fa in sorted(glob.glob(os.path.join(d, "A_s*.json")), key=lambda p: int(re.s
     a, b = json.load(open(fa)), json.load(open(fb))
     if not b["fixed_volume"] or a["fixed_volume"] or abs(b["phi"] - a["phi"]) > 1e-9:
         sys.exit(f"{fb}: not a fixed-volume run at {fa}'s Phi")
-    row = min(table_vi, key=lambda r: abs(math.log(r["kappa"] / a["kappa"])))
+    row = min(table_v, key=lambda r: abs(math.log(r["kappa"] / a["kappa"])))
     S = 2 / (a["phi"] ** 2 * row["nu"] * row["e"] * a["I"] ** row["nu"])
     e_mu = math.hypot(a["mu_err"], b["mu_err"])
     e_s = math.hypot(b["sigma22_mean_err"], S * a["phi_err"])
@@ -71,7 +71,7 @@ def stats(key, ekey):
 p0 = pairs[0]
 out = [f"`docs/data/fixed_volume` ({len(pairs)} packs; N = {p0['N']}, kappa = {p0['kappa']:g}, I = {p0['I']:g}, strain "
        f"{p0['strain']:.3g} each; `scripts/pack_scatter.sh fixed-volume`, the protocol of the test_shear case \"fixed-volume and "
-       f"sigma_22-controlled shear agree at the same Phi\"; S = d ln sigma_22 / d Phi = {p0['S']:.0f} from Eq. 11):", ""]
+       f"sigma_22-controlled shear agree at the same Phi\"; S = d ln sigma_22 / d Phi = {p0['S']:.0f} from Phi(I), Eq. 11):", ""]
 out.append("| quantity | mean over packs | s (packs) | rms of z (single-run errors) | packs within the test's 3 x "
            f"{TEST_FACTOR:g} errors |")
 out.append("|---|---|---|---|---|")

@@ -8,14 +8,14 @@ From the current protocol (inertial sigma_22 law, creep shear law), merged by `g
                  while the run is in progress): the campaign's time
                  series (docs/data/campaign_table3/D_N4000_k39000_s*_I3.2e-05.series.csv) once a run finished
     Figs. 5, 7   mu*(I), Phi(I): docs/data/campaign_fits (kappa2), campaign_table3 (kappa1, N = 4000), cell
-                 (N = 1372, both kappa), with our Eq. 8 / 11 fits where a group has enough points, the
-                 paper's Table III points and its Tables V, VI curves (docs/data/paper_values.json)
+                 (N = 1372, both kappa), with our Eq. 6 / 11 fits where a group has enough points, the
+                 paper's Table III points and its Tables IV, V curves (docs/data/paper_values.json)
     Figs. 6, 8   Delta mu / mu*, Delta Phi / Phi against N at each I run at two sizes, with Table III's
-    Fig. 9       <mu_stat>(N): docs/data/static_creep (g_f = 0.5, and g_f = 2 from the fail2 runs), Table IV,
-                 Eq. 13 (the paper's and ours), D's mu*,100 at the lowest I per N, the paper's mu*_0
+    Fig. 9       <mu_stat>(N): docs/data/static_creep (g_f = 0.5, and g_f = 2 from the fail2 runs), Table VI,
+                 Eq. 14 (the paper's and ours), D's mu*,100 at the lowest I per N, the paper's mu*_0
     Fig. 10      Phi(tau) of the largest-N procedure-S samples of docs/data/static_creep
 From the earlier sweep (--sweep-dir, default docs/data/sweep: scripts/validate_sweep.sh, first-order
-sigma_22 law, I <= 1e-2 where that law held): Figs. 2, 3, 4, 14, 15, 16; Fig. 17 from --static-dir
+sigma_22 law, I <= 1e-2 where that law held): Figs. 2, 3, 4, 12, 13, 14; Fig. 15 from --static-dir
 (default docs/data/static, the ordered N = 256 sample).
 Each figure is drawn only when its inputs exist; the script lists what it drew and what it skipped."""
 import argparse
@@ -65,7 +65,7 @@ def controlled(r):
 
 
 def versus_I(runs, fits, key, err, ylabel, name, out_dir, logy=False, fit=None, title=""):
-    """The earlier sweep's observables against I (Figs. 2, 14, 16)."""
+    """The earlier sweep's observables against I (Figs. 2, 12, 14)."""
     groups = {}
     for r in runs:
         if r.get(key) is not None:
@@ -202,7 +202,7 @@ def campaign_groups(g):
     for folder, N, kappa, fitted in fit_summary.DATASETS:
         if not fitted or not any(f.startswith("D_") and f.endswith(".json") for f in os.listdir(os.path.join(HERE, folder))):
             continue
-        v, p = fit_summary.paper_row(PV["table_V"], kappa), fit_summary.paper_row(PV["table_VI"], kappa)
+        v, p = fit_summary.paper_row(PV["table_IV"], kappa), fit_summary.paper_row(PV["table_V"], kappa)
         grp = fit_summary.default_group(fit_summary.run_fit(g, folder, v, p), N, kappa)
         if grp:
             out[(N, kappa)] = grp
@@ -219,24 +219,24 @@ def versus_I_campaigns(groups, key, name, ylabel, out_dir):
         pts = grp["points"]
         ax.errorbar([q["I"] for q in pts], [q[key] for q in pts], yerr=[q[key + "_err"] for q in pts], fmt="o", ms=4,
                     capsize=2, label="ours, N = %d, kappa = %.2g (%s packs)" % (N, kappa, "/".join(sorted({str(q["packs"]) for q in pts}))))
-        f = grp["eq8" if key == "mu" else "eq11"]["free"]
+        f = grp["eq6" if key == "mu" else "eq11"]["free"]
         if "note" not in f:
             fx = [x for x in xs if x <= 0.01]
             if key == "mu":
                 ax.plot(fx, [f["mu0"] + f["c"] * x ** f["alpha"] for x in fx], "-", lw=1,
-                        label="our Eq. 8 fit, N = %d, kappa = %.2g" % (N, kappa))
+                        label="our Eq. 6 fit, N = %d, kappa = %.2g" % (N, kappa))
             else:
                 ax.plot(fx, [1 / (1 / f["phi0"] + f["e"] * x ** f["nu"]) for x in fx], "-", lw=1,
                         label="our Eq. 11 fit, N = %d, kappa = %.2g" % (N, kappa))
     for Nref, mk in ((1372, "s"), (4000, "D")):
         rows = [r for r in PV["table_III"]["rows"] if r["N"] == Nref]
         ax.plot([r["I"] for r in rows], [r[key] for r in rows], mk, mfc="none", color="gray", label="paper Table III, N = %d (kappa1)" % Nref)
-    for row, ls in ((fit_summary.paper_row(PV["table_V" if key == "mu" else "table_VI"], 39000.0), "--"),
-                    (fit_summary.paper_row(PV["table_V" if key == "mu" else "table_VI"], 8400.0), ":")):
+    for row, ls in ((fit_summary.paper_row(PV["table_IV" if key == "mu" else "table_V"], 39000.0), "--"),
+                    (fit_summary.paper_row(PV["table_IV" if key == "mu" else "table_V"], 8400.0), ":")):
         fx = [x for x in xs if x <= 0.01]
         y = ([row["mu0"] + row["c"] * x ** row["alpha"] for x in fx] if key == "mu"
              else [1 / (1 / row["phi0"] + row["e"] * x ** row["nu"]) for x in fx])
-        ax.plot(fx, y, ls, color="gray", lw=0.9, label="paper %s, kappa = %.2g (N = 4000)" % ("Table V" if key == "mu" else "Table VI", row["kappa"]))
+        ax.plot(fx, y, ls, color="gray", lw=0.9, label="paper %s, kappa = %.2g (N = 4000)" % ("Table IV" if key == "mu" else "Table V", row["kappa"]))
     ax.set_xscale("log")
     ax.set_xlabel("inertial number I")
     ax.set_ylabel(ylabel)
@@ -294,17 +294,17 @@ def static_figures(g, out_dir):
         rows = [r for r in grp["by_N"] if r["mu_stat_sem"] is not None]
         ax.errorbar([r["N"] for r in rows], [r["mu_stat_mean"] for r in rows], yerr=[r["mu_stat_sem"] for r in rows], fmt=mk,
                     capsize=3, label="ours, <mu_stat> +- sem, fail strain %g" % gf)
-        f = grp["eq13"]
+        f = grp["eq14"]
         if "mu_inf" in f:
             xs = [200 + 100 * k for k in range(90)]
             ax.plot(xs, [f["mu_inf"] + f["d"] / math.sqrt(x) for x in xs], "-", lw=0.9,
-                    label="our Eq. 13 fit (g_f %g, N >= 500): %.3f + %.2f N^-1/2" % (gf, f["mu_inf"], f["d"]))
-    t4 = PV["table_IV"]["rows"]
+                    label="our Eq. 14 fit (g_f %g, N >= 500): %.3f + %.2f N^-1/2" % (gf, f["mu_inf"], f["d"]))
+    t4 = PV["table_VI"]["rows"]
     ax.errorbar([r["N"] for r in t4], [r["mu_stat"] for r in t4], yerr=[r["std"] for r in t4], fmt="s", mfc="none", capsize=3,
-                color="gray", label="paper Table IV (+- std)")
-    e = PV["eq_13"]
+                color="gray", label="paper Table VI (+- std)")
+    e = PV["eq_14"]
     xs = [200 + 100 * k for k in range(90)]
-    ax.plot(xs, [e["mu_inf"] + e["d"] / math.sqrt(x) for x in xs], "--", color="gray", lw=0.8, label="paper Eq. 13")
+    ax.plot(xs, [e["mu_inf"] + e["d"] / math.sqrt(x) for x in xs], "--", color="gray", lw=0.8, label="paper Eq. 14")
     m0 = PV["mu_star_0"]
     ax.axhspan(m0["value"] - m0["err"], m0["value"] + m0["err"], color="gray", alpha=0.15, label="paper mu*_0 (procedure D)")
     top = static_calibration.d_top1(HERE)
@@ -372,11 +372,11 @@ def force_distributions(runs, static_runs, out_dir):
     ax.set_ylabel("p(f)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
-    save(fig, out_dir, "fig15_force_distribution.png")
+    save(fig, out_dir, "fig13_force_distribution.png")
 
 
 def crystal(static_dir, static_runs, out_dir, granular):
-    """Fig. 17 analogue: the most ordered small S sample at tau_max, grains coloured by local Q6."""
+    """Fig. 15 analogue: the most ordered small S sample at tau_max, grains coloured by local Q6."""
     cands = []
     for r in static_runs:
         bo = r.get("bond_order_tau_max")
@@ -404,7 +404,7 @@ def crystal(static_dir, static_runs, out_dir, granular):
     fig.colorbar(sc, ax=ax, label="local Q6 (fcc 0.574, hcp 0.485)")
     fig.suptitle("procedure S, N = %d, kappa = %.2g, seed %d at tau_max: fcc + hcp-like fraction %.2f (%s)"
                  % (r["N"], r["kappa"], r["seed"], frac, "ordered" if frac > 0.3 else "not ordered"), fontsize=9)
-    path = os.path.join(out_dir, "fig17_bond_order.png")
+    path = os.path.join(out_dir, "fig15_bond_order.png")
     fig.savefig(path, dpi=110)
     plt.close(fig)
     drawn.append(path)
@@ -420,7 +420,7 @@ def main():
     os.makedirs(a.out_dir, exist_ok=True)
     runs, fits = load_sweep(a.sweep_dir)
     versus_I(runs, fits, "delta_e_norm", "delta_e_norm_err", "delta e_c / (m a^2 gdot^2)", "fig02_delta_e_vs_I.png",
-             a.out_dir, logy=True, title="kinetic energy of the velocity fluctuations (Eq. 6), earlier sweep")
+             a.out_dir, logy=True, title="kinetic energy of the velocity fluctuations (Eq. 3), earlier sweep")
     profiles(a.sweep_dir, a.out_dir)
     transient_series(a.out_dir)
     groups = campaign_groups(a.granular)
@@ -429,9 +429,9 @@ def main():
     fluctuations_vs_N(groups, a.out_dir)
     static_figures(a.granular, a.out_dir)
     static_runs = old_static_runs(a.static_dir)
-    versus_I(runs, fits, "z", "z_err", "coordination number z", "fig14_z_vs_I.png", a.out_dir, title="earlier sweep")
+    versus_I(runs, fits, "z", "z_err", "coordination number z", "fig12_z_vs_I.png", a.out_dir, title="earlier sweep")
     force_distributions(runs, static_runs, a.out_dir)
-    versus_I(runs, fits, "F12", None, "fabric F12", "fig16_F12_vs_I.png", a.out_dir, title="earlier sweep")
+    versus_I(runs, fits, "F12", None, "fabric F12", "fig14_F12_vs_I.png", a.out_dir, title="earlier sweep")
     crystal(a.static_dir, static_runs, a.out_dir, a.granular)
     if os.path.realpath(a.out_dir) == os.path.realpath(os.path.join(HERE, "docs", "figures")):
         import figure_inputs

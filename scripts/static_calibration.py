@@ -3,14 +3,14 @@
 
 Usage: static_calibration.py DIR [--granular PATH] [--update | --check]   (reads DIR/S_*.json, writes
 DIR/calibration.txt and prints it; --update also replaces the block between the static_calibration.py
-markers of docs/validation.md; Eq. 13 goes through `granular fit`, PATH or $FRICTIONLESS_GRANULAR or
+markers of docs/validation.md; Eq. 14 goes through `granular fit`, PATH or $FRICTIONLESS_GRANULAR or
 build/granular/granular)
 Per N and kappa, and per N over both kappas: mean, standard deviation and standard error of mu_stat
 at each fail strain that the runs resolve (mu_stat_by_fail_strain, exact replays of the same runs);
 shear-ordered samples (bond-order flag, paper Appendix) are counted apart. A plateau is where the
 mean moves by less than its standard error between neighbouring fail strains. Verdicts against
-Table IV (docs/data/paper_values.json) per N and fail strain, both kappas pooled as the paper does:
-z = (ours - paper) / sqrt(sem_ours^2 + (std_paper / sqrt(S_N))^2); |z| <= 2 agrees. Then Eq. 13 per
+Table VI (docs/data/paper_values.json) per N and fail strain, both kappas pooled as the paper does:
+z = (ours - paper) / sqrt(sem_ours^2 + (std_paper / sqrt(S_N))^2); |z| <= 2 agrees. Then Eq. 14 per
 fail strain (N >= 500) against the paper's mu_inf and d, mu_stat against mu*_0 (the paper: mu_stat >=
 mu*_0 at every N) and against procedure D's top-percentile mu*,100 at the lowest I run (Fig. 9's
 crosses)."""
@@ -79,7 +79,7 @@ def table(runs, fails, table4, label):
         rs = groups[(N, k)]
         out.append("%6d %8s " % (N, k if k == "both" else "%.3g" % k) + " ".join(fmt(at(rs, f)) for f in fails))
     out.append("")
-    out.append("against Table IV (both kappas pooled; z = (ours - paper) / combined standard error)")
+    out.append("against Table VI (both kappas pooled; z = (ours - paper) / combined standard error)")
     for N in sorted({N for (N, k) in groups}):
         if N not in table4:
             continue
@@ -120,7 +120,7 @@ def d_top1(here):
 
 
 def mean_error(row):
-    """The error of a size's mean mu_stat as Eq. 13 weighs it (granular/ensemble.cpp fit_eq13):
+    """The error of a size's mean mu_stat as Eq. 14 weighs it (granular/ensemble.cpp fit_eq14):
     max(sem, delta tau / sqrt(12 n)) — samples that all fell on one staircase step still have the
     staircase's resolution; None for a single sample."""
     sem, n = row["mu_stat_sem"], row["samples"]
@@ -136,12 +136,12 @@ def pack_id(j):
 
 
 def fit_at_fail_strain(g, d, gf):
-    """`granular fit` of the runs in DIR at fail strain gf (N >= 500 for Eq. 13): the default runs where they
+    """`granular fit` of the runs in DIR at fail strain gf (N >= 500 for Eq. 14): the default runs where they
     reach (gf <= their 0.5), beyond it the fail2old runs (the default runs' packs, regenerated bit for bit,
     to a fail strain of 2), and the fail2 runs on packs the default runs did not use (exact replays at
     gf <= 2; a pack is its N, kappa, seed and phi_iso: a seed prepared again by a later engine is another
     pack), one protocol, each pack once; None when no run reaches gf. Shared with scripts/plot_paper_figures.py (Fig. 9).
-    Each size's mu_stat_sem is the error Eq. 13 weighs it with (mean_error)."""
+    Each size's mu_stat_sem is the error Eq. 14 weighs it with (mean_error)."""
     default = glob.glob(os.path.join(d, "S_N*.json"))
     fail2 = glob.glob(os.path.join(d, "S_fail2N*.json"))
     fail2old = glob.glob(os.path.join(d, "S_fail2oldN*.json"))  # the default runs' packs, to g_f = 2
@@ -158,16 +158,16 @@ def fit_at_fail_strain(g, d, gf):
     if len(grps) != 1:
         sys.exit(f"fail strain {gf}: the runs form {len(grps)} protocols, not one")
     for row in grps[0]["by_N"]:
-        row["mu_stat_sem"] = mean_error(row)  # the error Eq. 13 weighed it with
+        row["mu_stat_sem"] = mean_error(row)  # the error Eq. 14 weighed it with
     return grps[0]
 
 
 def size_law(d, by_variant, paper, g, here):
-    """Eq. 13 and Fig. 9 at each fail strain: the default runs where they reach (g <= their 0.5), the fail2
+    """Eq. 14 and Fig. 9 at each fail strain: the default runs where they reach (g <= their 0.5), the fail2
     runs on packs the default runs did not use (exact replays at g <= 2), through `granular fit`."""
-    out = ["", "## Eq. 13 and Fig. 9: mu_stat(N) at each fail strain (`granular fit --fail-strain g --N-min 500`; default",
+    out = ["", "## Eq. 14 and Fig. 9: mu_stat(N) at each fail strain (`granular fit --fail-strain g --N-min 500`; default",
            "## runs, and the fail2 runs on packs the default runs did not use; replays are exact, so both are one protocol)"]
-    eq = paper["eq_13"]
+    eq = paper["eq_14"]
     mu0 = paper["mu_star_0"]
     top = d_top1(here)
     for gf in (0.2, 0.5, 1.0, 2.0):
@@ -177,16 +177,16 @@ def size_law(d, by_variant, paper, g, here):
         out.append(f"g_f = {gf:g}: " + ", ".join(
             f"N = {row['N']} {row['mu_stat_mean']:.4f}" + (f" +- {row['mu_stat_sem']:.4f}" if row["mu_stat_sem"] is not None else "")
             + f" (n={row['samples']})" for row in grp["by_N"]))
-        f13 = grp["eq13"]
+        f13 = grp["eq14"]
         if "mu_inf" in f13:
             z1 = (f13["mu_inf"] - eq["mu_inf"]) / math.hypot(f13["mu_inf_err"], eq["mu_inf_err"])
             z2 = (f13["d"] - eq["d"]) / math.hypot(f13["d_err"], eq["d_err"])
-            out.append(f"  Eq. 13 on {f13['sizes']} sizes: mu_inf = {f13['mu_inf']:.4f} +- {f13['mu_inf_err']:.4f} vs "
+            out.append(f"  Eq. 14 on {f13['sizes']} sizes: mu_inf = {f13['mu_inf']:.4f} +- {f13['mu_inf_err']:.4f} vs "
                        f"{eq['mu_inf']} +- {eq['mu_inf_err']} (z = {z1:+.1f} {'agrees' if abs(z1) <= 2 else 'disagrees'}), "
                        f"d = {f13['d']:.2f} +- {f13['d_err']:.2f} vs {eq['d']} +- {eq['d_err']} (z = {z2:+.1f} "
                        f"{'agrees' if abs(z2) <= 2 else 'disagrees'}), chi2/dof = {f13['chi2']:.2f}/{f13['dof']}")
         else:
-            out.append(f"  Eq. 13: {f13.get('note', 'not fitted')}")
+            out.append(f"  Eq. 14: {f13.get('note', 'not fitted')}")
         cmp = []
         for row in grp["by_N"]:
             if row["mu_stat_sem"] is None:
@@ -369,7 +369,7 @@ def main():
     d = args[0]
     here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     paper = json.load(open(os.path.join(here, "docs", "data", "paper_values.json")))
-    table4 = {r["N"]: r for r in paper["table_IV"]["rows"]}
+    table4 = {r["N"]: r for r in paper["table_VI"]["rows"]}
     by_variant = {}
     for f in sorted(glob.glob(os.path.join(d, "S_*.json"))):
         by_variant.setdefault(variant_of(f), []).append(json.load(open(f)))

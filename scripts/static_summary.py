@@ -3,9 +3,9 @@
 
 Usage: static_summary.py S1.json [S2.json ...]
 One line per run; then per N, over the samples not flagged 'ordered' (shear-induced crystals,
-paper Appendix; they are counted apart): mean, standard deviation (Table IV's Delta mu_stat) and
+paper Appendix; they are counted apart): mean, standard deviation (Table VI's Delta mu_stat) and
 standard error of mu_stat, mean Phi_iso and Phi at tau_max with the mean change; then the fit of
-Eq. 13, mu_stat = mu_inf + d N^-1/2, weighted by the standard errors (the same weighted least
+Eq. 14, mu_stat = mu_inf + d N^-1/2, weighted by the standard errors (the same weighted least
 squares as `granular static`'s own fit, repeated here over several files)."""
 import json
 import math
@@ -59,7 +59,7 @@ def main():
         b = (S * Suy - Su * Sy) / D
         a = (Suu * Sy - Su * Suy) / D
         chi2 = sum(wi * (yi - a - b * ui) ** 2 for wi, ui, yi in zip(w, u, ys))
-        print("fit of Eq. 13 over N = %s: mu_inf = %.4f +- %.4f, d = %.3f +- %.3f (chi2 = %.2f, dof = %d)"
+        print("fit of Eq. 14 over N = %s: mu_inf = %.4f +- %.4f, d = %.3f +- %.3f (chi2 = %.2f, dof = %d)"
               % (",".join(map(str, Ns)), a, math.sqrt(Suu / D), b, math.sqrt(S / D), chi2, len(Ns) - 2))
 
 

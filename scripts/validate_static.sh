@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Documented validation of procedure S (not CI): packs prepared with procedure O, then
-# `granular static` on all of them in parallel, with the per-size means and the fit of Eq. 13.
+# `granular static` on all of them in parallel, with the per-size means and the fit of Eq. 14.
 # Usage: scripts/validate_static.sh [N:samples ...]   (default: 256:4 500:4)
-# Samples alternate between kappa2 = 8.4e3 and kappa1 = 3.9e4, as Table IV aggregates both.
+# Samples alternate between kappa2 = 8.4e3 and kappa1 = 3.9e4, as Table VI aggregates both.
 # Extra options for `granular static` via STATIC_OPTS (e.g. STATIC_OPTS="--budget 8000000");
 # output directory via OUT (default docs/data/static); parallel runs via JOBS (default: all cores). N = 256 and 500, 4 samples each: 32 min on 2 cores (measured).
 set -euo pipefail

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Documented validation of procedure D over I (not CI): one N = 1372, kappa1 = 3.9e4 pack
 # (procedure O, seed 1), sheared at I = 3.2e-4 ... 0.1 in parallel (`granular sweep`), with the
-# fits of Eqs. 8 and 11 on I <= 0.01, profiles, p(f) and bond order; then the size series at
+# fits of Eqs. 6 and 11 on I <= 0.01, profiles, p(f) and bond order; then the size series at
 # I = 3.2e-3 (N = 256, 500; 1372 is in the sweep) for Figs. 6 and 8.
 # Results in docs/data/sweep/. About 45 minutes on 2 cores (the I = 3.2e-4 run dominates).
 set -euo pipefail

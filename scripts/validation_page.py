@@ -28,9 +28,11 @@ GENERATORS = [  # (script, its arguments); each takes --check / --update
     ("scripts/bench_summary.py", []),
     ("scripts/bad_input_summary.py", []),
     ("tutorials/check_tutorials.py", []),
+    ("scripts/status_table.py", []),  # README's status table, from the blocks written above
+    ("scripts/paper_refs.py", []),  # the paper's numbering: docs/paper_numbering.md and every citation
     ("scripts/options_reference.py", []),  # the options reference of docs/granular.md, docs/slider.md (--help)
 ]
-CHECKS = ["scripts/readme_claims.py", "scripts/data_provenance.py", "scripts/figure_inputs.py"]  # they only check
+CHECKS = ["scripts/repo_checks.py", "scripts/readme_claims.py", "scripts/data_provenance.py", "scripts/figure_inputs.py"]  # they only check
 
 
 def run(script, args):

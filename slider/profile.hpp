@@ -1,5 +1,5 @@
 #pragma once
-// Periodic surface profiles y = h(x) of the slider toy model (paper Sec. III.E, Fig. 13;
+// Periodic surface profiles y = h(x) of the slider toy model (paper Sec. III.E, Fig. 11;
 // docs/slider.md, Methods). Peak-to-peak height H, wavelength lambda, mean height 0.
 //
 // A profile is a sequence of *facets*: smooth pieces joined at corners. Smooth profiles (sine,
@@ -50,7 +50,7 @@ public:
 
   // Maximum slope max h'(x) (= static friction mu_S, spec) and where it is reached in [0, lambda).
   virtual double max_slope(double* x_at = nullptr) const;
-  // A lowest point of the profile in [0, lambda) (the isotropic "equilibrium" O of Fig. 13).
+  // A lowest point of the profile in [0, lambda) (the isotropic "equilibrium" O of Fig. 11).
   virtual double lowest_point() const;
 
 protected:

@@ -168,12 +168,12 @@ add_test(NAME "docs: the correlation strains and strain-window fluctuations in v
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/fluctuation_windows.py --check)
 add_test(NAME "docs: the procedure-O verdicts in validation.md are up to date with the packs in docs/data"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/procedure_o_summary.py --check)
-add_test(NAME "docs: the Eq. 8 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
+add_test(NAME "docs: the Eq. 6 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/fit_summary.py --granular $<TARGET_FILE:granular> --check)
 set_tests_properties("docs: the sigma_22-law verdicts in validation.md are up to date with docs/data/cell"
                      "docs: the control-parameter verdicts of the slow regime in validation.md are up to date with docs/data/campaign_control"
                      "docs: the procedure-O verdicts in validation.md are up to date with the packs in docs/data"
-                     "docs: the Eq. 8 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
+                     "docs: the Eq. 6 and Eq. 11 fits and the size effect in validation.md are up to date with the campaigns' data"
                      "docs: the N = 4000 Table III verdicts in validation.md are up to date with docs/data/campaign_table3"
                      "docs: the correlation strains and strain-window fluctuations in validation.md are up to date with the time series of docs/data"
                      "docs: the procedure-S calibration in validation.md is up to date with docs/data/static_creep"
@@ -263,8 +263,8 @@ add_test(NAME "granular campaign --dry-run: a run at half the default dt is esti
 add_test(NAME "granular campaign: a plan option its run's subcommand does not take, or takes but the run would not use, is an error naming the run, before anything runs"
          COMMAND ${CMAKE_COMMAND} -DGRANULAR=$<TARGET_FILE:granular> -DSRC=${CMAKE_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_campaign_bad_option.cmake)
-# granular fit: the merge of runs into points (pack means, errors) and Eq. 13, recomputed independently
-add_test(NAME "granular fit: points are pack means with the larger of scatter-scaled blocking and between-pack errors, never pooling protocols; Eq. 13 is the weighted line in N^-1/2"
+# granular fit: the merge of runs into points (pack means, errors) and Eq. 14, recomputed independently
+add_test(NAME "granular fit: points are pack means with the larger of scatter-scaled blocking and between-pack errors, never pooling protocols; Eq. 14 is the weighted line in N^-1/2"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fit.py $<TARGET_FILE:granular>)
 # the error rule of a multi-pack point in the generated blocks (fluctuations, top percentiles)
 add_test(NAME "a point of packs carries the larger of its runs' own errors, combined as a mean's, and the between-pack error, a run without its own taking its siblings'"
@@ -309,3 +309,11 @@ endif()
 add_test(NAME "docs: no file refers outside the repository, and docs/data stays within its size budget"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/repo_checks.py)
 set_tests_properties("docs: no file refers outside the repository, and docs/data stays within its size budget" PROPERTIES LABELS docs)
+
+# one numbering of the paper: every Eq./Fig./Table cited in README, docs and tutorials is the paper's (its LaTeX text)
+add_test(NAME "docs: every equation, table and figure of the paper cited in README, docs and tutorials is one of the paper's, about what the text says"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/paper_refs.py --check)
+set_tests_properties("docs: every equation, table and figure of the paper cited in README, docs and tutorials is one of the paper's, about what the text says" PROPERTIES LABELS docs)
+add_test(NAME "docs: README's status table is the one the verdicts of docs/validation.md give"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/status_table.py --check)
+set_tests_properties("docs: README's status table is the one the verdicts of docs/validation.md give" PROPERTIES LABELS docs)

@@ -10,7 +10,7 @@ independent computation from the same committed JSON files:
 - procedure S (docs/data/static_creep, the default protocol, and the fail2 runs on other packs): mu_stat
   at a smaller fail strain is the run's own replay (mu_stat_by_fail_strain), a pack is its N, kappa,
   seed and phi_iso (the same seed prepared by another engine is another pack), the per-N mean pools
-  both kappa, and Eq. 13 is the weighted straight line in N^-1/2 (closed form here) through the sizes
+  both kappa, and Eq. 14 is the weighted straight line in N^-1/2 (closed form here) through the sizes
   N >= 500.
 
     check_fit.py GRANULAR
@@ -102,23 +102,31 @@ def check_static(g):
     out = fit(g, files + ["--fail-strain", str(g_f)])
     if len(out["static"]) != 1:
         sys.exit(f"the default-protocol runs split into {len(out['static'])} groups")
-    byN = {}
+    byN, step = {}, {}
     for f in files:
         j = json.load(open(f))
         if j.get("ordered"):
             continue
         v = next(c["mu_stat"] for c in j["mu_stat_by_fail_strain"] if abs(c["fail_strain"] - g_f) < 1e-12)
         byN.setdefault(j["N"], []).append(v)
+        step.setdefault(j["N"], []).append(j["tau_step"])
     grp = out["static"][0]
     rows = []
     for r in grp["by_N"]:
         xs = byN[r["N"]]
         m = sum(xs) / len(xs)
-        sem = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs))
         close(r["mu_stat_mean"], m, f"mu_stat at N = {r['N']}")
-        close(r["mu_stat_sem"], sem, f"its standard error at N = {r['N']}")
-        if r["N"] >= 500:
-            rows.append((1 / math.sqrt(r["N"]), m, sem))
+        sem = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1) / len(xs)) if len(xs) > 1 else None
+        if sem is None:
+            if r["mu_stat_sem"] is not None:
+                sys.exit(f"one sample at N = {r['N']}, yet a standard error {r['mu_stat_sem']}")
+        else:
+            close(r["mu_stat_sem"], sem, f"its standard error at N = {r['N']}")
+        # the mean is known no better than the tau staircase resolves it: a floor of step / sqrt(12 n)
+        # (two samples on the same step have sem = 0); a size with one sample has no spread and is left out
+        err = max(sem, max(step[r["N"]]) / math.sqrt(12 * len(xs))) if len(xs) > 1 else 0
+        if r["N"] >= 500 and err > 0:
+            rows.append((1 / math.sqrt(r["N"]), m, err))
     # weighted least squares y = a + b u, closed form
     w = [1 / s ** 2 for _, _, s in rows]
     S, Su, Sy = sum(w), sum(wi * u for wi, (u, _, _) in zip(w, rows)), sum(wi * y for wi, (_, y, _) in zip(w, rows))
@@ -126,10 +134,10 @@ def check_static(g):
     Suy = sum(wi * u * y for wi, (u, y, _) in zip(w, rows))
     D = S * Suu - Su ** 2
     a, b = (Suu * Sy - Su * Suy) / D, (S * Suy - Su * Sy) / D
-    close(grp["eq13"]["mu_inf"], a, "Eq. 13 mu_inf", 1e-9)
-    close(grp["eq13"]["d"], b, "Eq. 13 d", 1e-9)
-    close(grp["eq13"]["mu_inf_err"], math.sqrt(Suu / D), "Eq. 13 mu_inf error", 1e-9)
-    print(f"procedure S: {len(files)} runs at fail strain {g_f}, Eq. 13 on {len(rows)} sizes as documented")
+    close(grp["eq14"]["mu_inf"], a, "Eq. 14 mu_inf", 1e-9)
+    close(grp["eq14"]["d"], b, "Eq. 14 d", 1e-9)
+    close(grp["eq14"]["mu_inf_err"], math.sqrt(Suu / D), "Eq. 14 mu_inf error", 1e-9)
+    print(f"procedure S: {len(files)} runs at fail strain {g_f}, Eq. 14 on {len(rows)} sizes as documented")
 
 
 def check_ensembles(g):

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The error rule of a point made of packs (scripts/generated_block.pack_point), which the Table III,
-Eq. 10, cell and static blocks use for fluctuations and top percentiles: the larger of the runs' own
+Eq. 5, cell and static blocks use for fluctuations and top percentiles: the larger of the runs' own
 errors combined as a mean's and the between-pack standard error; a run whose own error is missing
 (older results, or a top-percentile error withheld below one independent excursion) takes its
 siblings' rms error; a single pack without an error has none. Each case's expected value is worked

@@ -12,11 +12,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 CHECKER = os.path.join(HERE, "..", "scripts", "readme_claims.py")
 BLOCK = """# validation
 <!-- fits begin -->
-| Eq. 8 free | mu0 = 0.1057 ± 0.0019, alpha = 0.471 ± 0.036 | mu0 0.1057 vs 0.1000 ± 0.0030: z = +1.6, agrees; alpha 0.4710 vs 0.3900 ± 0.0200: z = +2.0, agrees |
+| Eq. 6 free | mu0 = 0.1057 ± 0.0019, alpha = 0.471 ± 0.036 | mu0 0.1057 vs 0.1000 ± 0.0030: z = +1.6, agrees; alpha 0.4710 vs 0.3900 ± 0.0200: z = +2.0, agrees |
 Eq. 12: Phi*_0 = Phi_0 + k_1 / sqrt(4000) = 0.64087 ± 0.00015 vs 0.641 ± 0.0005: z = -0.2, agrees.
 Verdicts: disagreeing: N = 500, kappa = 3.9e+04, I = 3.2e-5, B sqrt(N) (z = -2.5).
 Verdicts: disagreeing: I = 0.032 N = 4000 mu* (z = +3.1, +0.9 %).
-| Eq. 8: our points against the paper's curve | chi2 = 14.9 over 7 points | worst point I = 1e-05, 2.7 errors off |
+| Eq. 6: our points against the paper's curve | chi2 = 14.9 over 7 points | worst point I = 1e-05, 2.7 errors off |
 <!-- fits end -->
 <!-- static begin -->
 N = 256, mu_stat: paper 0.246 +- 0.022: g_f = 0.2: 0.201, z = -3.4 low; g_f = 0.5: 0.212, z = -2.8 low
@@ -27,7 +27,7 @@ outside a block: alpha z = +3.3
 CASES = [  # (README text, expected exit status, what it shows)
     ("the free fit's α = 0.47 ± 0.04 sits at the edge (z = +2.0).", 0, "alpha's own verdict"),
     ("Eq. 12's Φ\\*_0 = 0.6409 (z = −0.2).", 0, "Phi*_0's verdict, minus sign as README types it"),
-    ("Δμ/μ\\* at N = 500 is low (z = −2.5).", 0, "B sqrt(N) is Eq. 10's Delta mu/mu*, N matching"),
+    ("Δμ/μ\\* at N = 500 is low (z = −2.5).", 0, "B sqrt(N) is Eq. 5's Delta mu/mu*, N matching"),
     ("with the default fail strain (0.5) μ_stat is low at N = 256 and 500 (z = −2.8, −1.6).", 0,
      "a list of z's, each on its own N's line at g_f = 0.5"),
     ("μ_stat at N = 256 rises (N = 256: to z = −2.8 at a fail strain of 0.5).", 0, "fail strain named after the z"),

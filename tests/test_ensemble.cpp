@@ -1,5 +1,5 @@
-// Ensembles of runs (granular/ensemble.hpp): the per-size table of procedure S with Eq. 13, and
-// the fits of a procedure-D sweep (Eqs. 8 and 11), on data with known answers.
+// Ensembles of runs (granular/ensemble.hpp): the per-size table of procedure S with Eq. 14, and
+// the fits of a procedure-D sweep (Eqs. 6 and 11), on data with known answers.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -24,10 +24,10 @@ TEST_CASE("per-size table: mean, standard deviation and standard error; ordered 
   CHECK(static_by_size(runs, false)[0].samples == 3);
 }
 
-TEST_CASE("Eq. 13 fit recovers mu_inf and d from exact data, leaving out sizes without a spread") {
+TEST_CASE("Eq. 14 fit recovers mu_inf and d from exact data, leaving out sizes without a spread") {
   std::vector<SizeRow> rows;
   for (long N : {256L, 500L, 1372L, 4000L}) rows.push_back({N, 4, 0.091 + 2.87 / std::sqrt(double(N)), 0.01, 0.005, 0.64});
-  const Eq13Fit f = fit_eq13(rows);
+  const Eq14Fit f = fit_eq14(rows);
   REQUIRE(f.ok);
   CHECK(f.mu_inf == Approx(0.091).margin(1e-9));
   CHECK(f.d == Approx(2.87).margin(1e-7));
@@ -37,23 +37,23 @@ TEST_CASE("Eq. 13 fit recovers mu_inf and d from exact data, leaving out sizes w
   rows[1].samples = 1;
   rows[1].sem = NAN;
   rows[1].mean = 9.0;  // (would pull the line far off if it were used)
-  const Eq13Fit g = fit_eq13(rows);
+  const Eq14Fit g = fit_eq14(rows);
   REQUIRE(g.ok);
   CHECK(g.sizes == 3);
   CHECK(g.mu_inf == Approx(0.091).margin(1e-9));
   for (int k : {2, 3}) { rows[k].samples = 1; rows[k].sem = NAN; }
-  CHECK_FALSE(fit_eq13(rows).ok);  // one size with a spread is not a fit
+  CHECK_FALSE(fit_eq14(rows).ok);  // one size with a spread is not a fit
 }
 
-TEST_CASE("Eq. 13: a size whose samples all fell on one staircase step weighs as delta tau / sqrt(12 n), not infinitely or not at all") {
+TEST_CASE("Eq. 14: a size whose samples all fell on one staircase step weighs as delta tau / sqrt(12 n), not infinitely or not at all") {
   std::vector<SizeRow> rows;
   for (long N : {256L, 500L, 1372L, 4000L}) rows.push_back({N, 4, 0.091 + 2.87 / std::sqrt(double(N)), 0.01, 0.005, 0.64});
   rows[3].std = 0;  // four samples on the same step: no measured spread
   rows[3].sem = 0;
   rows[3].mean += 0.004;  // and off the line by less than a step
-  CHECK(fit_eq13(rows).sizes == 3);  // without a resolution it cannot be weighed: left out
+  CHECK(fit_eq14(rows).sizes == 3);  // without a resolution it cannot be weighed: left out
   for (auto& r : rows) r.resolution = 0.005;
-  const Eq13Fit f = fit_eq13(rows);
+  const Eq14Fit f = fit_eq14(rows);
   REQUIRE(f.ok);
   CHECK(f.sizes == 4);
   // its error 0.005 / sqrt 48 = 0.0007 is 7x smaller than the others' (0.005): the curve goes
@@ -65,7 +65,7 @@ TEST_CASE("Eq. 13: a size whose samples all fell on one staircase step weighs as
   CHECK(f.mu_inf_err > 0);
 }
 
-TEST_CASE("sweep fits recover the paper's Eq. 8 and Eq. 11 parameters from exact points with I <= 0.01") {
+TEST_CASE("sweep fits recover the paper's Eq. 6 and Eq. 11 parameters from exact points with I <= 0.01") {
   std::vector<ShearPoint> pts;
   for (double I : {1e-5, 3.2e-5, 1e-4, 3.2e-4, 1e-3, 3.2e-3, 1e-2, 0.1}) {
     const double mu = I > 0.01 ? 9.0 : 0.101 + 0.37 * std::pow(I, 0.38);  // the I > 0.01 point must be ignored
@@ -142,7 +142,7 @@ TEST_CASE("packs that scatter three times their blocking errors give a pooled sc
 }
 
 namespace {
-// Eq. 8 and Eq. 11 points at the paper's seven I <= 0.01 with Gaussian noise of the given errors
+// Eq. 6 and Eq. 11 points at the paper's seven I <= 0.01 with Gaussian noise of the given errors
 std::vector<ShearPoint> noisy_points(std::mt19937_64& rng, double mu_err, double phi_err) {
   std::normal_distribution<double> g(0, 1);
   std::vector<ShearPoint> pts;
@@ -154,11 +154,11 @@ std::vector<ShearPoint> noisy_points(std::mt19937_64& rng, double mu_err, double
 }
 }  // namespace
 
-TEST_CASE("with the exponent fixed at the true one, Eq. 8 and Eq. 11 are linear fits that recover the other two parameters") {
+TEST_CASE("with the exponent fixed at the true one, Eq. 6 and Eq. 11 are linear fits that recover the other two parameters") {
   std::mt19937_64 rng(1);
   auto pts = noisy_points(rng, 0.0, 0.0);
   for (auto& p : pts) { p.mu_err = 1e-3; p.phi_err = 1e-4; }
-  const CurveFit m = fit_eq8(pts, 0.01, 0.38), p = fit_eq11(pts, 0.01, 0.39);
+  const CurveFit m = fit_eq6(pts, 0.01, 0.38), p = fit_eq11(pts, 0.01, 0.39);
   REQUIRE(m.ok);
   REQUIRE(p.ok);
   CHECK(m.exponent_fixed);
@@ -172,9 +172,9 @@ TEST_CASE("with the exponent fixed at the true one, Eq. 8 and Eq. 11 are linear 
   CHECK(p.params[1] == Approx(0.1786).margin(1e-11));
   // three points are enough with the exponent fixed, not for the free fit
   pts.resize(3);
-  CHECK(fit_eq8(pts, 0.01, 0.38).ok);
-  CHECK_FALSE(fit_eq8(pts, 0.01).ok);
-  CHECK_FALSE(fit_eq8(pts, 0.01).why.empty());
+  CHECK(fit_eq6(pts, 0.01, 0.38).ok);
+  CHECK_FALSE(fit_eq6(pts, 0.01).ok);
+  CHECK_FALSE(fit_eq6(pts, 0.01).why.empty());
 }
 
 TEST_CASE("the free fits' errors are the parameters' scatter over noisy replicas, and their correlation matrix is symmetric with a unit diagonal") {
@@ -187,7 +187,7 @@ TEST_CASE("the free fits' errors are the parameters' scatter over noisy replicas
   double chi2_mu = 0, chi2_phi = 0, err_mu0 = 0, err_alpha = 0, err_phi0 = 0, corr_sum = 0;
   for (int r = 0; r < R; ++r) {
     const auto pts = noisy_points(rng, 2e-3, 1e-4);
-    const CurveFit m = fit_eq8(pts), p = fit_eq11(pts);
+    const CurveFit m = fit_eq6(pts), p = fit_eq11(pts);
     REQUIRE(m.ok);
     REQUIRE(p.ok);
     mu0.push_back(m.params[0]); alpha.push_back(m.params[2]);
@@ -222,7 +222,7 @@ TEST_CASE("chi2 against the true curve averages the number of points; a wrong cu
   double mean = 0;
   for (int r = 0; r < 400; ++r) {
     const auto pts = noisy_points(rng, 2e-3, 1e-4);
-    mean += chi2_eq8(pts, 0.01, 0.101, 0.40, 0.38).chi2 / 400;
+    mean += chi2_eq6(pts, 0.01, 0.101, 0.40, 0.38).chi2 / 400;
   }
   CHECK(mean == Approx(7.0).epsilon(0.12));
   const auto pts = noisy_points(rng, 0.0, 0.0);

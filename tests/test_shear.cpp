@@ -106,13 +106,13 @@ TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one"
 }
 
 namespace {
-// Table VI's row of Eq. 11 (1/Phi = 1/Phi_0 + e I^nu) at the stiffness nearest kappa
-nlohmann::json table_vi_row(double kappa) {
+// Table V's row of Eq. 11 (1/Phi = 1/Phi_0 + e I^nu) at the stiffness nearest kappa
+nlohmann::json table_v_row(double kappa) {
   std::ifstream f(FRICTIONLESS_SOURCE_DIR "/docs/data/paper_values.json");
   REQUIRE(f);
   const nlohmann::json paper = nlohmann::json::parse(f);
   nlohmann::json best;
-  for (const auto& row : paper.at("table_VI").at("rows"))
+  for (const auto& row : paper.at("table_V").at("rows"))
     if (best.is_null() || std::abs(std::log(row.at("kappa").get<double>() / kappa)) <
                               std::abs(std::log(best.at("kappa").get<double>() / kappa)))
       best = row;
@@ -140,7 +140,7 @@ TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi: mu*
   ShearResult B = procedure_d(*b, of, 5);
   // At a fixed shear rate sigma_22 ~ 1/I^2, and Eq. 11 ties I to Phi: d ln sigma_22 / d Phi =
   // 2 / (Phi^2 nu e I^nu), ~170 here, so the imposed Phi's error (A's) moves sigma_22 too.
-  const nlohmann::json eq11 = table_vi_row(c.contact.kappa);
+  const nlohmann::json eq11 = table_v_row(c.contact.kappa);
   const double eInu = eq11.at("e").get<double>() * std::pow(o.I, eq11.at("nu").get<double>());
   const double slope = 2.0 / (phi * phi * eq11.at("nu").get<double>() * eInu);
   const double k = kSingleRunErrorFactor;

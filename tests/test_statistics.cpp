@@ -52,7 +52,7 @@ TEST_CASE("blocking error of i.i.d. data equals sigma / sqrt(n) within 10%") {
   CHECK(b.mean == Approx(3.0).margin(4 * b.error));
 }
 
-TEST_CASE("the error of an AR(1) series' standard deviation equals the analytic one within 15% (the fluctuations of Table III and Eq. 10)") {
+TEST_CASE("the error of an AR(1) series' standard deviation equals the analytic one within 15% (the fluctuations of Table III and Eq. 5)") {
   for (double phi : {0.0, 0.9}) {
     const std::size_t n = 1 << 19;
     auto x = ar1(phi, n, 11);

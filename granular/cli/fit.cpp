@@ -1,11 +1,11 @@
 // granular fit: the results of many runs (campaign folders, JSON files) merged into points and fitted.
 // Procedure D: runs of one material and cell control (N, kappa, zeta, damping convention, cell law and
 // its parameters, rate cap, dt, fixed volume) at one I are the packs of a point (pack_mean); each such
-// group is fitted by Eq. 8 (mu*) and Eq. 11 (Phi) three ways: free, exponent fixed (--alpha, --nu),
-// and chi2 against given curves (--mu-curve, --phi-curve, e.g. the paper's Tables V and VI).
-// Procedure S: mu_stat per N over both kappa (Table IV aggregates them), shear-ordered samples left
+// group is fitted by Eq. 6 (mu*) and Eq. 11 (Phi) three ways: free, exponent fixed (--alpha, --nu),
+// and chi2 against given curves (--mu-curve, --phi-curve, e.g. the paper's Tables IV and V).
+// Procedure S: mu_stat per N over both kappa (Table VI aggregates them), shear-ordered samples left
 // out, at the runs' fail strain or a smaller one (--fail-strain: the exact replay the JSON lists), and
-// Eq. 13, mu_stat = mu_inf + d N^{-1/2}, on N >= --N-min.
+// Eq. 14, mu_stat = mu_inf + d N^{-1/2}, on N >= --N-min.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -218,19 +218,19 @@ json shear_groups(const std::vector<Input>& in, const FitArgs& a, int& left_out)
       fit_pts.push_back({pk.I, m.mean, m.err, p.mean, p.err});
     }
     g["points"] = pts;
-    json e8{{"free", fit_json(fit_eq8(fit_pts, a.I_max), mu_names)}};
+    json e8{{"free", fit_json(fit_eq6(fit_pts, a.I_max), mu_names)}};
     json e11{{"free", fit_json(fit_eq11(fit_pts, a.I_max), phi_names)}};
-    if (std::isfinite(a.alpha)) e8["exponent_fixed"] = fit_json(fit_eq8(fit_pts, a.I_max, a.alpha), mu_names);
+    if (std::isfinite(a.alpha)) e8["exponent_fixed"] = fit_json(fit_eq6(fit_pts, a.I_max, a.alpha), mu_names);
     if (std::isfinite(a.nu)) e11["exponent_fixed"] = fit_json(fit_eq11(fit_pts, a.I_max, a.nu), phi_names);
     if (!a.mu_curve.empty()) {
       const auto c = parse_curve(a.mu_curve, "--mu-curve");
-      e8["against_curve"] = chi2_json(chi2_eq8(fit_pts, a.I_max, c[0], c[1], c[2]), c, mu_names);
+      e8["against_curve"] = chi2_json(chi2_eq6(fit_pts, a.I_max, c[0], c[1], c[2]), c, mu_names);
     }
     if (!a.phi_curve.empty()) {
       const auto c = parse_curve(a.phi_curve, "--phi-curve");
       e11["against_curve"] = chi2_json(chi2_eq11(fit_pts, a.I_max, c[0], c[1], c[2]), c, phi_names);
     }
-    g["eq8"] = e8;
+    g["eq6"] = e8;
     g["eq11"] = e11;
     out.push_back(g);
   }
@@ -254,7 +254,7 @@ double mu_stat_at(const Input& r, double g) {
   throw std::runtime_error(r.path + ": --fail-strain " + std::to_string(g) + " is not among the fail strains it lists (mu_stat_by_fail_strain)");
 }
 
-// The protocol of a procedure-S run: runs that share it (over both kappa, as Table IV) form one group.
+// The protocol of a procedure-S run: runs that share it (over both kappa, as Table VI) form one group.
 std::string static_key(const json& j, double fail_strain) {
   char b[400];
   std::snprintf(b, sizeof b, "method=%s shear_law=%s I_S=%.6g dtau_S=%.6g cell_law=%s max_rate=%.6g tau_step=%.6g budget=%.6g fail_strain=%.6g zeta=%.6g",
@@ -297,7 +297,7 @@ json static_groups(const std::vector<Input>& in, const FitArgs& a) {
       if (row.N >= a.N_min) fit_rows.push_back(row);
     }
     out.push_back({{"group", key}, {"runs", runs.size()}, {"shear_ordered_left_out", ordered}, {"N_min", a.N_min},
-                   {"by_N", by_N}, {"eq13", to_json(fit_eq13(fit_rows))}});
+                   {"by_N", by_N}, {"eq14", to_json(fit_eq14(fit_rows))}});
   }
   return out;
 }
@@ -308,14 +308,14 @@ void print_text(const json& out) {
     for (const auto& p : g["points"])
       std::printf("%10.3g %5d %10.4f %10.4f %10.5f %10.5f\n", p["I"].get<double>(), p["packs"].get<int>(), p["mu"].get<double>(),
                   p["mu_err"].get<double>(), p["phi"].get<double>(), p["phi_err"].get<double>());
-    std::printf("Eq. 8: %s\nEq. 11: %s\n\n", g["eq8"].dump().c_str(), g["eq11"].dump().c_str());
+    std::printf("Eq. 6: %s\nEq. 11: %s\n\n", g["eq6"].dump().c_str(), g["eq11"].dump().c_str());
   }
   for (const auto& g : out["static"]) {
     std::printf("procedure S: %s\n%8s %8s %10s %10s\n", g["group"].get<std::string>().c_str(), "N", "samples", "mu_stat", "sem");
     for (const auto& r : g["by_N"])
       std::printf("%8ld %8ld %10.4f %10s\n", r["N"].get<long>(), r["samples"].get<long>(), r["mu_stat_mean"].get<double>(),
                   r["mu_stat_sem"].is_number() ? std::to_string(r["mu_stat_sem"].get<double>()).c_str() : "-");
-    std::printf("Eq. 13 (N >= %ld): %s\n\n", g["N_min"].get<long>(), g["eq13"].dump().c_str());
+    std::printf("Eq. 14 (N >= %ld): %s\n\n", g["N_min"].get<long>(), g["eq14"].dump().c_str());
   }
 }
 
@@ -339,18 +339,18 @@ int run_fit(const FitArgs& a) {
 }  // namespace
 
 Subcommand fit_command() {
-  return {"fit", "merge run results (files, campaign folders) into points with pack errors; fit Eqs. 8, 11, 13",
+  return {"fit", "merge run results (files, campaign folders) into points with pack errors; fit Eqs. 6, 11, 14",
           [](CLI::App& app) -> Action {
             auto a = std::make_shared<FitArgs>();
             app.add_option("inputs", a->inputs, "result JSON files or folders of them (granular shear/static --json, campaign outputs)")
                 ->required();
-            app.add_option("--I-max", a->I_max, "fit Eqs. 8 and 11 on the points with I <= this (the paper: 0.01)")->capture_default_str();
-            app.add_option("--alpha", a->alpha, "also fit Eq. 8 with alpha fixed at this value (Table V: 0.38 kappa1, 0.39 kappa2)");
-            app.add_option("--nu", a->nu, "also fit Eq. 11 with nu fixed at this value (Table VI: 0.39 kappa1, 0.42 kappa2)");
-            app.add_option("--mu-curve", a->mu_curve, "chi2 of the mu* points against mu0,c,alpha (e.g. Table V: 0.101,0.40,0.38)");
-            app.add_option("--phi-curve", a->phi_curve, "chi2 of the Phi points against phi0,e,nu (e.g. Table VI: 0.6398,0.1786,0.39)");
+            app.add_option("--I-max", a->I_max, "fit Eqs. 6 and 11 on the points with I <= this (the paper: 0.01)")->capture_default_str();
+            app.add_option("--alpha", a->alpha, "also fit Eq. 6 with alpha fixed at this value (Table IV: 0.38 kappa1, 0.39 kappa2)");
+            app.add_option("--nu", a->nu, "also fit Eq. 11 with nu fixed at this value (Table V: 0.39 kappa1, 0.42 kappa2)");
+            app.add_option("--mu-curve", a->mu_curve, "chi2 of the mu* points against mu0,c,alpha (e.g. Table IV: 0.101,0.40,0.38)");
+            app.add_option("--phi-curve", a->phi_curve, "chi2 of the Phi points against phi0,e,nu (e.g. Table V: 0.6398,0.1786,0.39)");
             app.add_option("--fail-strain", a->fail_strain, "procedure S: mu_stat at this fail strain (<= the runs'; default: each run's own)");
-            app.add_option("--N-min", a->N_min, "procedure S: fit Eq. 13 on the sizes N >= this (the paper leaves out the smallest)")
+            app.add_option("--N-min", a->N_min, "procedure S: fit Eq. 14 on the sizes N >= this (the paper leaves out the smallest)")
                 ->capture_default_str();
             app.add_flag("--include-failed-control", a->include_failed_control,
                          "keep procedure-D runs whose sigma_22 control failed (control_ok false); left out by default");

@@ -17,8 +17,8 @@ json to_json(const SizeRow& r) {
           {"mu_stat_sem", number_or_null(r.sem)}, {"mu_stat_resolution", r.resolution}, {"phi_at_tau_max_mean", r.phi_mean}};
 }
 
-json to_json(const Eq13Fit& f) {
-  if (!f.ok) return {{"note", "the fit of Eq. 13 needs at least 2 sizes with at least 2 samples each"}};
+json to_json(const Eq14Fit& f) {
+  if (!f.ok) return {{"note", "the fit of Eq. 14 needs at least 2 sizes with at least 2 samples each"}};
   return {{"mu_inf", f.mu_inf}, {"mu_inf_err", f.mu_inf_err}, {"d", f.d}, {"d_err", f.d_err},
           {"chi2", f.chi2},     {"dof", f.dof},               {"sizes", f.sizes}};
 }

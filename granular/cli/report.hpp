@@ -16,7 +16,7 @@ void put_material(json& j, const HertzContact& c);
 // the cell law's keys: cell_law, its parameters (cell_mass, cell_damping or relax_time), max_rate
 void put_cell_law(json& j, CellLaw law, double mass, double damping, double relax_time, double max_rate);
 json to_json(const SizeRow& r);
-json to_json(const Eq13Fit& f);
+json to_json(const Eq14Fit& f);
 json to_json(const SweepFits& f);
 
 // procedure D: the summary (the keys of docs/granular.md), the time series and the profile series

@@ -1,5 +1,5 @@
 // granular static: procedure S (stepwise shear stress, mu_stat = tau_max / P); several packs in
-// parallel with the per-size table and the fit of Eq. 13.
+// parallel with the per-size table and the fit of Eq. 14.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -27,7 +27,7 @@ struct StaticArgs {
   bool json_out = false;
 };
 
-// by_N and the Eq. 13 fit of an ensemble (with or without the shear-ordered samples)
+// by_N and the Eq. 14 fit of an ensemble (with or without the shear-ordered samples)
 json size_table(const std::vector<StaticResult>& res, bool skip_ordered, json& fit) {
   std::vector<StaticSample> runs;
   for (const auto& r : res)
@@ -35,7 +35,7 @@ json size_table(const std::vector<StaticResult>& res, bool skip_ordered, json& f
   const std::vector<SizeRow> rows = static_by_size(runs, skip_ordered);
   json t = json::array();
   for (const auto& row : rows) t.push_back(to_json(row));
-  fit = to_json(fit_eq13(rows));
+  fit = to_json(fit_eq14(rows));
   return t;
 }
 
@@ -114,7 +114,7 @@ int run_static(StaticArgs& a) {
   else {
     out["runs"] = json::array();
     for (auto& r : res) out["runs"].push_back(to_json(r));
-    // per size: mean, standard deviation (Table IV's Delta mu_stat) and standard error; with
+    // per size: mean, standard deviation (Table VI's Delta mu_stat) and standard error; with
     // --bond-order, shear-ordered samples (Appendix: a crystal, another material state) are left
     // out of by_N and of the fit, and listed in by_N_all with them
     json fit;
@@ -140,7 +140,7 @@ int run_static(StaticArgs& a) {
       std::printf("%6zu %8llu %8.4f %9.5f %9.5f %9.5f %7.3f %8ld %8.1f%s\n", r.N, r.seed, r.mu_stat, r.phi_iso, m.phi,
                   m.gamma, m.z, r.steps, r.wall_s, r.failed ? "" : "  (tau limit reached: lower bound)");
     }
-    if (out.contains("by_N")) std::cout << "by N: " << out["by_N"].dump() << "\nfit (Eq. 13): " << out["fit"].dump() << "\n";
+    if (out.contains("by_N")) std::cout << "by N: " << out["by_N"].dump() << "\nfit (Eq. 14): " << out["fit"].dump() << "\n";
   }
   return 0;
 }
@@ -153,7 +153,7 @@ Subcommand static_command() {
             StaticOptions& so = a->so;
             a->budget = double(so.step_budget);  // a double so that 5e7 is accepted
             app.add_option("--from", a->from,
-                           "procedure-O configuration(s) (ours, or LAMMPS data); several: run in parallel, fit Eq. 13");
+                           "procedure-O configuration(s) (ours, or LAMMPS data); several: run in parallel, fit mu_stat(N), Eq. 14");
             app.add_option("--checkpoint", so.checkpoint,
                            "after every equilibrated tau write FILE (the state) and FILE.static (records, options); "
                            "inside a tau too, every --checkpoint-steps steps and at SIGINT/SIGTERM (with FILE.at_max)");

@@ -1,4 +1,4 @@
-// granular sweep: procedure D over a list of I (parallel runs), with the fits of Eqs. 8 and 11.
+// granular sweep: procedure D over a list of I (parallel runs), with the fits of Eqs. 6 and 11.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -118,7 +118,7 @@ int run_sweep(const SweepArgs& a) {
 }  // namespace
 
 Subcommand sweep_command() {
-  return {"sweep", "procedure D over a list of I (parallel runs) with the fits of Eqs. 8 and 11",
+  return {"sweep", "procedure D over a list of I (parallel runs) with the fits of Eqs. 6 and 11 (mu*(I), Phi(I))",
           [](CLI::App& app) -> Action {
             auto a = std::make_shared<SweepArgs>();
             app.add_option("--from", a->from, "procedure-O configuration (ours, or a LAMMPS data file)")->required();

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Draw mu*(I) and Phi(I) of a sweep against the paper's fits (Eqs. 8 and 11, Tables V and VI).
+"""Draw mu*(I) and Phi(I) of a sweep against the paper's fits (Eqs. 6 and 11, Tables IV and V).
 
 Usage: plot_sweep.py SWEEP.csv OUT.png
 SWEEP.csv from `granular sweep --out`. The paper's curves are for N = 4000 at the sweep's kappa
@@ -26,7 +26,7 @@ def main(argv):
     paper = json.load(open(os.path.join(HERE, "..", "..", "docs", "data", "paper_values.json")))
     kappa = c["kappa"][0]
     near = lambda rows: min(rows, key=lambda r: abs(r["kappa"] - kappa))  # noqa: E731
-    v, w = near(paper["table_V"]["rows"]), near(paper["table_VI"]["rows"])
+    v, w = near(paper["table_IV"]["rows"]), near(paper["table_V"]["rows"])
     Is = sorted(c["I"])
     grid = [min(Is) * (max(Is) / min(Is)) ** (k / 100) for k in range(101)]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
@@ -39,7 +39,7 @@ def main(argv):
             continue
         tag = "" if ls == "-" else " (extrapolated)"
         a1.semilogx(g, [v["mu0"] + v["c"] * x ** v["alpha"] for x in g], "k" + ls, lw=1,
-                    label=None if labelled else f"paper Eq. 8, κ = {v['kappa']:.2g}{tag}")
+                    label=None if labelled else f"paper Eq. 6, κ = {v['kappa']:.2g}{tag}")
         a2.semilogx(g, [1 / (1 / w["phi0"] + w["e"] * x ** w["nu"]) for x in g], "k" + ls, lw=1,
                     label=None if labelled else f"paper Eq. 11, κ = {w['kappa']:.2g}{tag}")
         labelled = True
