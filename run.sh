@@ -4,7 +4,7 @@
 # bead pack (N = 256, procedure O) and draws a slice and its force network into out/pack.png.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-"$here/scripts/setup.sh" "$here/build"
+SETUP_TARGETS="slider granular" "$here/scripts/setup.sh" "$here/build"
 py="$("$here/scripts/find_python.sh")"
 out="$here/out"
 mkdir -p "$out"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages Frictionless needs (only the missing ones; lammps for the side-by-side
 # checks, so that no test is skipped on a fresh machine), then configure and build.
-# Usage: scripts/setup.sh [build-dir] [extra cmake args...]
+# Usage: [SETUP_TARGETS="t1 t2"] scripts/setup.sh [build-dir] [extra cmake args...]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$here/build}"; shift || true
@@ -18,4 +18,7 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build "$build" -j"$(nproc)"
+# SETUP_TARGETS (e.g. "slider granular"): build only those (run.sh needs no test binaries)
+targets=()
+for t in ${SETUP_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$build" -j"$(nproc)" "${targets[@]}"

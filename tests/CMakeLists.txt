@@ -317,3 +317,6 @@ set_tests_properties("docs: every equation, table and figure of the paper cited 
 add_test(NAME "docs: README's status table is the one the verdicts of docs/validation.md give"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/status_table.py --check)
 set_tests_properties("docs: README's status table is the one the verdicts of docs/validation.md give" PROPERTIES LABELS docs)
+add_test(NAME "tutorials: grade.py marks a right answer right and a wrong one wrong, and the prose check fails a number changed in the text"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_tutorial_key.py)
+set_tests_properties("tutorials: grade.py marks a right answer right and a wrong one wrong, and the prose check fails a number changed in the text" PROPERTIES LABELS tutorials)

@@ -11,9 +11,13 @@ fails. Blocks whose first line carries a `# ~N minutes` comment (N >= 1) are ski
 their results are precomputed in the tutorial's folder.
 
 Then each entry of tutorials/answer_key.toml is checked: the number it names (a regex on the
-block's output, or a key of a JSON file the block wrote) must lie within `tol` of `expect`. The
-key records where each expected value comes from (analytic, the paper, or a measurement with its
-command). Finally the repository must be unchanged: no tutorial writes outside the student's folder.
+block's output, or a key of a JSON file the block wrote) must lie within `tol` of `expect` (an entry
+with `require = true` only needs its pattern in the output: a refusal the text promises). The key
+records where each expected value comes from (analytic, the paper, or a measurement with its
+command). Then the prose: every number a tutorial's README or TEACHER.md follows with
+`<!--key:ID-->` must lie within the entry's `tol` of what the run printed (or within half a unit of
+its last digit, where the text rounds more coarsely), and name an entry that exists; a number changed
+in the text fails. Finally the repository must be unchanged: no tutorial writes outside the student's folder.
 
 --answer-key prints the answer key as the Markdown table of tutorials/TEACHER.md; --check / --update
 compare / write that block (the table is generated from the same file the check uses).
@@ -88,20 +92,59 @@ def number(entry, outputs, lab):
         value = json.load(open(path))
         for k in entry["json"].split("."):
             value = value[int(k)] if isinstance(value, list) else value[k]
-        return float(value)
+        return float(value) * entry.get("scale", 1.0)
     out = outputs[entry["block"]]
     m = re.search(entry["pattern"], out, re.MULTILINE)
     if not m:
         raise ValueError(f"pattern {entry['pattern']!r} not found in the output of `{entry['block']}`")
-    return float(m.group(1))
+    if entry.get("require"):
+        return None
+    return float(m.group(1)) * entry.get("scale", 1.0)
+
+
+SUPER = str.maketrans("⁻⁺⁰¹²³⁴⁵⁶⁷⁸⁹", "-+0123456789")
+TAGGED = re.compile(r"([0-9]+(?:\.[0-9]+)?)(?:\s?[·×]\s?10([⁻⁺]?[⁰¹²³⁴⁵⁶⁷⁸⁹]+))?\s?%?<!--key:([A-Za-z0-9_.-]+)-->")
+
+
+def tagged_numbers(path):
+    """(line, text as typed, value, half a unit of its last digit, id) of every tagged number of a file."""
+    out = []
+    text = open(path, encoding="utf-8").read()
+    for m in TAGGED.finditer(text):
+        mant, exp = m.group(1), int(m.group(2).translate(SUPER)) if m.group(2) else 0
+        digits = len(mant.split(".")[1]) if "." in mant else 0
+        out.append((text.count("\n", 0, m.start()) + 1, m.group(0), float(mant) * 10.0 ** exp,
+                    0.5 * 10.0 ** (exp - digits), m.group(3)))
+    return out
+
+
+def check_prose(key, values, files):
+    """Every tagged number of the files' text against the value its entry measured (values: id -> value;
+    an id without a value was not run here and is skipped)."""
+    by_id = {e["id"]: e for e in key["answer"] if "id" in e}
+    failures, checked = [], 0
+    for f in files:
+        for line, typed, v, half, tid in tagged_numbers(f):
+            where = f"{os.path.relpath(f, ROOT)}:{line}: '{typed}'"
+            e = by_id.get(tid)
+            if e is None:
+                failures.append(f"{where} names no entry of the answer key")
+                continue
+            if tid not in values:
+                continue  # its block did not run here (another tutorial, or a precomputed one)
+            tol = max(e["tol"], half)
+            checked += 1
+            if abs(v - values[tid]) > tol * (1 + 1e-9):
+                failures.append(f"{where}: the text says {v:g}, the run printed {values[tid]:.6g} (tolerance {tol:.2g})")
+    return failures, checked
 
 
 def answer_table(key):
     rows = ["| tutorial | question / section | quantity | expected | tolerance | where the value comes from |",
             "|---|---|---|---|---|---|"]
     for e in key["answer"]:
-        rows.append(f"| {e['tutorial']} | {e.get('where', '')} | {e['quantity']} | {e['expect']:.6g} | ± {e['tol']:.2g} | "
-                    f"{e['source']} |")
+        expect, tol = ("refused", "–") if e.get("require") else (f"{e['expect']:.6g}", f"± {e['tol']:.2g}")
+        rows.append(f"| {e['tutorial']} | {e.get('where', '')} | {e['quantity']} | {expect} | {tol} | {e['source']} |")
     return "\n".join(rows) + "\n"
 
 
@@ -143,6 +186,7 @@ def main(argv):
             print(f"[tutorials] {t}: `{head}` {status} in {dt:.1f} s", flush=True)
             if r.returncode != 0:
                 failures.append(f"{t}: `{head}` exited {r.returncode}:\n{(r.stdout + r.stderr)[-1500:]}")
+    values = {}
     for e in key["answer"]:
         if e["tutorial"] not in labs:
             continue
@@ -156,11 +200,20 @@ def main(argv):
         except (OSError, ValueError, KeyError, IndexError) as ex:
             failures.append(f"{e['tutorial']} {e['quantity']}: {ex}")
             continue
+        if v is None:  # a required text, found
+            print(f"[tutorials] {e['tutorial']} {e['quantity']}: ok")
+            continue
+        if "id" in e:
+            values[e["id"]] = v
         ok = abs(v - e["expect"]) <= e["tol"]
         print(f"[tutorials] {e['tutorial']} {e['quantity']}: {v:.6g} (key {e['expect']:.6g} ± {e['tol']:.2g}) "
               f"{'ok' if ok else 'OUTSIDE'}")
         if not ok:
             failures.append(f"{e['tutorial']} {e['quantity']}: {v:.6g}, the answer key says {e['expect']:.6g} ± {e['tol']:.2g}")
+    prose, checked = check_prose(key, values, [os.path.join(HERE, t, "README.md") for t in tutorials] +
+                                 [os.path.join(HERE, "TEACHER.md")])
+    failures += prose
+    print(f"[tutorials] {checked} numbers of the tutorials' text checked against what the blocks printed")
     after = repo_state()
     if before is not None and after != before:
         changed = sorted(set(after) ^ set(before))
