@@ -54,7 +54,7 @@ void impose_solid_fraction(Configuration& c, double phi) {
   c.has_dynamics = false;  // the forces of the old cell do not hold in the new one
 }
 
-std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int threads) {
+std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int threads, const Backend& backend) {
   check_material(c.contact);
   // a configuration must be a pack of unit spheres: not a dilute gas, not squeezed, no grain
   // inside another (the force law is meant for overlaps of a few 1e-3 a)
@@ -69,6 +69,7 @@ std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt, int t
   EngineOptions eo;
   eo.dt = resolve_dt(dt, c.contact);
   eo.threads = threads;
+  eo.backend = backend;
   auto e = std::make_unique<Engine>(Model{c.contact, eo}, c);
   for (const auto& k : e->contacts())
     if (k.overlap > 0.5) {

@@ -33,7 +33,7 @@ void impose_solid_fraction(Configuration& c, double phi);
 
 // Engine continuing a configuration of our format exactly (forces, accelerations, cell rates and
 // stress restored), with time step dt (0: the material's default_dt) and OpenMP threads.
-std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt = 0, int threads = 1);
+std::unique_ptr<Engine> continue_engine(const Configuration& c, double dt = 0, int threads = 1, const Backend& backend = Backend{});
 
 // A configuration of either format ready for a procedure: ours as it is; a LAMMPS data file takes
 // the material `lammps_material` and its lab velocities become peculiar ones for the shear rate

@@ -67,6 +67,10 @@ Engine::Engine(const Model& model, State state) : model_(model), st_(std::move(s
 #endif
   if (st_.cell.min_width() < 2 * (1.0 + opt.skin))
     throw std::invalid_argument("cell too small for the cutoff: every width must exceed 2 (a + skin)");
+  if (opt.backend.kernel == PairKernel::SimdRsqrt && opt.backend.simd != SimdTarget::Avx512)
+    throw ParameterError("kernel", std::string("the force loop simd-rsqrt needs the AVX-512 loops; this run's are ") +
+                                       to_string(opt.backend.simd));
+  ws_.nl.use(opt.backend.simd);
   check_control(st_.control);
   k_ = c.coeffs();
   const std::size_t n = st_.s.size();
@@ -230,7 +234,7 @@ void Engine::advance_cell(double dt) {
 void Engine::compute_forces(const std::vector<Vec3>& uu) {
   const int n = static_cast<int>(st_.s.size());
   const double* rows = nullptr;
-  if (reads_packed_rows(model_.options.kernel)) {
+  if (reads_packed_rows(model_.options.backend.kernel)) {
     if (&uu != &ws_.upred || !ws_.rows_fresh) pack_rows(uu);  // else kick_drift packed them
     rows = ws_.rows;
   }
@@ -275,10 +279,12 @@ void Engine::compute_forces(const std::vector<Vec3>& uu) {
 // rows for the vectorised kernel); forces on grains >= jsplit go to *foreign.
 void Engine::pair_loop(int i0, int i1, int jsplit, std::vector<ForeignForce>* foreign, const Vec3* u, const double* rows,
                        double* S) {
-  const PairLoop L{st_.s.data(), u, st_.f.data(), ws_.nl.start().data(), ws_.nl.neighbors().data(),
-                   ws_.nl.owners().data(), rows, i0, i1, jsplit, foreign,
-                   frame(), k_, k_.cv != 0.0, model_.contact.clamp, ws_.sigma22_only};
-  pair_forces(model_.options.kernel, L, S);
+  PairLoop L{st_.s.data(), u, st_.f.data(), ws_.nl.start().data(), ws_.nl.neighbors().data(),
+             ws_.nl.owners().data(), rows, i0, i1, jsplit, foreign,
+             frame(), k_, k_.cv != 0.0, model_.contact.clamp, ws_.sigma22_only};
+  L.roots = model_.options.backend.roots;
+  L.target = model_.options.backend.simd;
+  pair_forces(model_.options.backend.kernel, L, S);
 }
 
 // packed rows {s, 0, u, 0}: one aligned 64-byte line per grain for the vectorised gather
@@ -370,12 +376,12 @@ void Engine::kick_drift(double dt) {
   double dmax2 = 0;
   const int nt = model_.options.threads;
   if (nt == 1) {
-    dmax2 = granular::kick_drift(stage, 0, nn);
+    dmax2 = granular::kick_drift(stage, 0, nn, model_.options.backend.simd);
   } else {
 #pragma omp parallel num_threads(nt) reduction(max : dmax2)
     {
       const auto [i0, i1] = thread_range(nn);
-      dmax2 = granular::kick_drift(stage, i0, i1);
+      dmax2 = granular::kick_drift(stage, i0, i1, model_.options.backend.simd);
     }
   }
   ws_.dmax2 = dmax2;
@@ -401,7 +407,7 @@ DriftStage Engine::begin_drift(double dt) {
   const double tilt_mid = 0.5 * (c0.tilt - (c.flips - c0.flips) * c0.L1 + c.tilt);
   const bool velocities = !ws_.advanced;
   return {st_.u.data(), st_.s.data(), st_.a.data(), ws_.upred.data(), ws_.disp.data(),
-          reads_packed_rows(model_.options.kernel) ? ws_.rows : nullptr, dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid,
+          reads_packed_rows(model_.options.backend.kernel) ? ws_.rows : nullptr, dt, 1.0 / L1m, 1.0 / L2m, 1.0 / L3m, tilt_mid,
           velocities};
 }
 
@@ -423,13 +429,13 @@ void Engine::kick_and_measure(double dt) {
   double k6[6] = {0, 0, 0, 0, 0, 0};
   const int nt = model_.options.threads;
   if (nt == 1) {
-    granular::kick(stage, 0, nn, stress_now ? k6 : nullptr);
+    granular::kick(stage, 0, nn, stress_now ? k6 : nullptr, model_.options.backend.simd);
   } else {
     std::vector<std::array<double, 6>> kt(nt, std::array<double, 6>{0, 0, 0, 0, 0, 0});
 #pragma omp parallel num_threads(nt)
     {
       const auto [i0, i1] = thread_range(nn);
-      granular::kick(stage, i0, i1, stress_now ? kt[thread_index()].data() : nullptr);
+      granular::kick(stage, i0, i1, stress_now ? kt[thread_index()].data() : nullptr, model_.options.backend.simd);
     }
     for (int t = 0; t < nt; ++t)
       for (int q = 0; q < 6; ++q) k6[q] += kt[t][q];
@@ -530,7 +536,7 @@ void Engine::run_team(long nsteps) {
   };
   auto drift_part = [&](int v) {
     const auto [g0, g1] = grains(v);
-    sums[v].dmax = granular::kick_drift(drift, g0, g1);
+    sums[v].dmax = granular::kick_drift(drift, g0, g1, model_.options.backend.simd);
   };
   auto rebuild_due = [&] {  // the same answer on every thread: the data stay fixed until the kick
     double dmax2 = 0;
@@ -566,7 +572,7 @@ void Engine::run_team(long nsteps) {
       for (const ForeignForce& ff : ws_.foreign[q])
         if (ff.j >= g0 && ff.j < g1) { st_.f[ff.j].x += ff.fx; st_.f[ff.j].y += ff.fy; st_.f[ff.j].z += ff.fz; }
     sums[v].K.fill(0.0);
-    granular::kick(kick_stage(dt), g0, g1, stress_now ? sums[v].K.data() : nullptr);
+    granular::kick(kick_stage(dt), g0, g1, stress_now ? sums[v].K.data() : nullptr, model_.options.backend.simd);
   };
   auto end_step = [&] {
     double S[7] = {0, 0, 0, 0, 0, 0, 0}, k6[6] = {0, 0, 0, 0, 0, 0};
@@ -619,7 +625,7 @@ void Engine::run_team(long nsteps) {
   };
 
   // Segments of steps, planned and timed by thread 0 (team_schedule.hpp): together or solo.
-  const TeamSchedule::Policy policy = TeamSchedule::policy_from_env();
+  const TeamSchedule::Policy policy = model_.options.backend.team;
   TeamSchedule::Segment plan[2] = {{false, 0}, {false, 0}};  // by parity: a late reader never sees the next plan
   long done = 0;
   std::chrono::steady_clock::time_point seg_start{};

@@ -62,9 +62,9 @@ FL_TARGET_AVX512 double drift_avx512(const DriftStage& d, long i0, long i1) {
 #endif
 }  // namespace
 
-double kick_drift(const DriftStage& d, long i0, long i1) {
+double kick_drift(const DriftStage& d, long i0, long i1, SimdTarget target) {
 #if defined(FL_MULTI_TARGET)
-  switch (simd_target()) {
+  switch (target) {
     case SimdTarget::Avx512: return drift_avx512(d, i0, i1);
     case SimdTarget::Avx2: return drift_avx2(d, i0, i1);
     default: break;
@@ -124,9 +124,9 @@ FL_TARGET_AVX512 void kick_avx512(const KickStage& k, long i0, long i1, double* 
 #endif
 }  // namespace
 
-void kick(const KickStage& k, long i0, long i1, double* K) {
+void kick(const KickStage& k, long i0, long i1, double* K, SimdTarget target) {
 #if defined(FL_MULTI_TARGET)
-  switch (simd_target()) {
+  switch (target) {
     case SimdTarget::Avx512: kick_avx512(k, i0, i1, K); return;
     case SimdTarget::Avx2: kick_avx2(k, i0, i1, K); return;
     default: break;

@@ -2,6 +2,7 @@
 // The grain stages of the velocity-Verlet step (engine.hpp gives the equations), as loops over a
 // range of grains so that one thread or several run the same code. Compiled for AVX-512, AVX2+FMA
 // and the baseline, picked at run time (simd_target.hpp).
+#include "simd_target.hpp"
 #include "vec3.hpp"
 
 namespace fl::granular {
@@ -15,7 +16,7 @@ struct DriftStage {
   double dt, iL1, iL2, iL3, tilt_mid;  // h_mid^{-1} of the cell at mid-step
   bool velocities = true;
 };
-double kick_drift(const DriftStage& d, long i0, long i1);
+double kick_drift(const DriftStage& d, long i0, long i1, SimdTarget target);  // on that instruction set
 
 // u += dt/2 (f - G u_pred);  a = f - G u;  K += u (x) u (xx yy zz xy xz yz) when K (K[1] only when
 // yy_only: a step whose stress only the sigma_22 law reads).
@@ -29,6 +30,6 @@ struct KickStage {
   bool yy_only = false;
   bool advance = false;
 };
-void kick(const KickStage& k, long i0, long i1, double* K);
+void kick(const KickStage& k, long i0, long i1, double* K, SimdTarget target);
 
 }  // namespace fl::granular

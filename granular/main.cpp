@@ -10,9 +10,7 @@
 #include <vector>
 
 #include "cli/subcommand.hpp"
-#include "granular/pair_forces.hpp"
-#include "granular/simd_target.hpp"
-#include "granular/team_schedule.hpp"
+#include "granular/backend.hpp"
 
 int main(int argc, char** argv) {
   fl::set_command_line(argc, argv);
@@ -23,7 +21,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", [] {
     std::string isa;
     try {
-      isa = fl::granular::to_string(fl::granular::simd_target());
+      isa = fl::granular::to_string(fl::granular::cli::backend_from_environment().simd);
     } catch (const std::exception& e) {
       isa = std::string("not chosen: ") + e.what();
     }
@@ -56,12 +54,12 @@ int main(int argc, char** argv) {
   }
   fl::install_interrupt_handlers();  // SIGINT / SIGTERM: save the checkpoint, then exit 128 + signal
   try {
-    // the force loop and instruction set of this run: the bits of a trajectory depend on them
-    fl::set_provenance_field("engine", {{"kernel", fl::granular::to_string(fl::granular::default_pair_kernel())},
-                                        {"simd_target", fl::granular::to_string(fl::granular::simd_target())}});
-    // a bad FRICTIONLESS_ROOTS or FRICTIONLESS_TEAM fails here, not inside a force loop or a team
-    fl::granular::root_placement();
-    fl::granular::TeamSchedule::policy_from_env();
+    // the environment, read once here (the library reads none): a bad FRICTIONLESS_* fails before any
+    // work; the force loop and instruction set go into the provenance (a trajectory's bits depend on them)
+    const fl::granular::Backend backend = fl::granular::cli::backend_from_environment();
+    fl::granular::cli::set_engine_backend(backend);
+    fl::set_provenance_field("engine", {{"kernel", fl::granular::to_string(backend.kernel)},
+                                        {"simd_target", fl::granular::to_string(backend.simd)}});
     for (auto& [sub, action] : actions)
       if (*sub) return action();
   } catch (const fl::Interrupted& e) {

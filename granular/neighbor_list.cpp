@@ -129,7 +129,7 @@ void NeighborList::rows(int part) {
   for (int c = -1; c <= nb[2]; ++c) wz[c + 1] = (c + nb[2]) % nb[2];
   // the candidates in bins [q0, q1) of the binned order, each written and kept by advancing the count
 #if defined(FL_MULTI_TARGET)
-  const bool avx512 = simd_target() == SimdTarget::Avx512;
+  const bool avx512 = target_ == SimdTarget::Avx512;
 #endif
   auto scan = [&](int q0, int q1, int i, const Vec3& si, std::size_t& kept) {
     if (kept + std::size_t(q1 - q0) + 8 > cand.size()) cand.resize(2 * (kept + std::size_t(q1 - q0) + 8));

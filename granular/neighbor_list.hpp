@@ -8,11 +8,14 @@
 #include <vector>
 
 #include "lees_edwards_cell.hpp"
+#include "simd_target.hpp"
 
 namespace fl::granular {
 
 class NeighborList {
 public:
+  // the instruction set of the candidate scan (the same list on every one)
+  void use(SimdTarget t) { target_ = t; }
   void build(const std::vector<Vec3>& s, const LeesEdwardsCell& cell, double cutoff) {
     bin(s, cell, cutoff, 1);
     rows(0);
@@ -52,6 +55,7 @@ private:
   bool brute_ = false;  // fewer than 3 bins along an axis: bin() built the list by brute force
   std::vector<std::vector<int>> part_j_;
   long builds_ = 0;
+  SimdTarget target_ = SimdTarget::Baseline;
 };
 
 }  // namespace fl::granular

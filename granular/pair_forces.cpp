@@ -7,7 +7,6 @@
 #include "avx512_image.hpp"
 #include "exact_roots.hpp"
 #include <cstdint>
-#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -15,51 +14,40 @@
 
 namespace fl::granular {
 
-namespace {
-// "simd-rsqrt" exists only where its AVX-512 loop was compiled and the CPU runs it
-bool rsqrt_available() {
-#if defined(FL_MULTI_TARGET)
-  return simd_target() == SimdTarget::Avx512;
-#else
-  return false;
-#endif
-}
-PairKernel kernel_named(const std::string& s, const char* what) {
+PairKernel auto_pair_kernel(SimdTarget t) { return t == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar; }
+
+PairKernel pair_kernel_named(const std::string& s, SimdTarget t) {
   if (s == "scalar") return PairKernel::Scalar;
   if (s == "simd") return PairKernel::Simd;
   if (s == "simd-rsqrt") {
-    if (!rsqrt_available())
-      throw std::invalid_argument(std::string(what) + " simd-rsqrt needs the AVX-512 loops; this run's are " +
-                                  to_string(simd_target()) + " (the CPU, the build or FRICTIONLESS_SIMD)");
+    // its loop exists only where the AVX-512 loops were compiled and the run uses them
+#if defined(FL_MULTI_TARGET)
+    const bool available = t == SimdTarget::Avx512;
+#else
+    const bool available = false;
+#endif
+    if (!available)
+      throw std::invalid_argument(std::string("the force loop simd-rsqrt needs the AVX-512 loops; this run's are ") +
+                                  to_string(t) + " (the CPU, the build or the chosen instruction set)");
     return PairKernel::SimdRsqrt;
   }
-  if (s == "auto") return simd_target() == SimdTarget::Avx512 ? PairKernel::Simd : PairKernel::Scalar;
-  throw std::invalid_argument(std::string(what) + " must be 'auto', 'scalar', 'simd' or 'simd-rsqrt', got '" + s + "'");
+  if (s == "auto") return auto_pair_kernel(t);
+  throw std::invalid_argument("the force loop must be 'auto', 'scalar', 'simd' or 'simd-rsqrt', got '" + s + "'");
 }
-}  // namespace
 
-PairKernel parse_pair_kernel(const std::string& s) { return kernel_named(s, "--kernel"); }
-PairKernel default_pair_kernel() {
-  static const PairKernel k = [] {
-    const char* env = std::getenv("FRICTIONLESS_KERNEL");
-    return kernel_named(env ? env : "auto", "FRICTIONLESS_KERNEL");
-  }();
-  return k;
-}
-RootPlacement root_placement() {
-  static const RootPlacement r = [] {
-    const char* env = std::getenv("FRICTIONLESS_ROOTS");
-    const std::string s = env ? env : "auto";
-    if (s == "divider") return RootPlacement::Divider;
-    if (s == "mixed") return RootPlacement::Mixed;
-    if (s != "auto") throw std::invalid_argument("FRICTIONLESS_ROOTS must be 'auto', 'divider' or 'mixed', got '" + s + "'");
+RootPlacement auto_root_placement() {
 #if defined(FL_MULTI_TARGET)
-    return __builtin_cpu_is("intel") ? RootPlacement::Mixed : RootPlacement::Divider;
+  return __builtin_cpu_is("intel") ? RootPlacement::Mixed : RootPlacement::Divider;
 #else
-    return RootPlacement::Divider;
+  return RootPlacement::Divider;
 #endif
-  }();
-  return r;
+}
+
+RootPlacement root_placement_named(const std::string& s) {
+  if (s == "divider") return RootPlacement::Divider;
+  if (s == "mixed") return RootPlacement::Mixed;
+  if (s != "auto") throw std::invalid_argument("the root placement must be 'auto', 'divider' or 'mixed', got '" + s + "'");
+  return auto_root_placement();
 }
 const char* to_string(RootPlacement r) { return r == RootPlacement::Mixed ? "mixed" : "divider"; }
 const char* to_string(PairKernel k) {
@@ -652,7 +640,7 @@ void pair_forces(PairKernel kernel, const PairLoop& L, double* S, SimdTarget tar
   }
 }
 
-void pair_forces(PairKernel kernel, const PairLoop& L, double* S) { pair_forces(kernel, L, S, simd_target()); }
+void pair_forces(PairKernel kernel, const PairLoop& L, double* S) { pair_forces(kernel, L, S, L.target); }
 
 
 }  // namespace fl::granular

@@ -28,18 +28,19 @@ enum class PairKernel { Scalar, Simd, SimdRsqrt };
 // else Scalar (AVX2 ties with it, the SSE2 baseline is 2x slower; docs/performance.md).
 // "simd-rsqrt": Simd with the square roots and the division by vrsqrt14pd and Newton steps (AVX-512
 // only; for CPUs whose 512-bit square roots are slow, docs/performance.md).
-PairKernel parse_pair_kernel(const std::string& s);
-// The engine's default: FRICTIONLESS_KERNEL (auto | scalar | simd | simd-rsqrt; unset: auto).
-PairKernel default_pair_kernel();
+// Throws std::invalid_argument for another name, or simd-rsqrt without the AVX-512 loops.
+PairKernel pair_kernel_named(const std::string& s, SimdTarget t);
+PairKernel auto_pair_kernel(SimdTarget t);
 const char* to_string(PairKernel k);
 // Where the AVX-512 Simd loop takes the contact's square roots and division (d, 1/d, sqrt h,
 // sqrt sqrt h): Divider - all four on vsqrtpd / vdivpd; Mixed - 1/d and sqrt sqrt h on the FMA
 // ports (exact_roots.hpp), so that the two units work side by side. The same bits either way: a pure
-// speed choice. FRICTIONLESS_ROOTS = auto | divider | mixed (unset: auto - Mixed on Intel CPUs, whose
+// speed choice (backend.hpp): auto | divider | mixed (auto - Mixed on Intel CPUs, whose
 // 512-bit divider bounds the loop, Divider elsewhere; docs/performance.md). Throws
-// std::invalid_argument for another value (the program's start checks it).
+// std::invalid_argument for another name.
 enum class RootPlacement { Divider, Mixed };
-RootPlacement root_placement();
+RootPlacement root_placement_named(const std::string& s);
+RootPlacement auto_root_placement();
 const char* to_string(RootPlacement r);
 // The vectorised loops read each grain's position and velocity from the packed rows (PairLoop::rows).
 inline bool reads_packed_rows(PairKernel k) { return k != PairKernel::Scalar; }
@@ -62,12 +63,13 @@ struct PairLoop {
   // AVX-512: the contacts compacted before the square roots and the scatter (the same bits as the
   // loop over every entry, which a test runs with false)
   bool compact_contacts = true;
-  RootPlacement roots = root_placement();  // where that loop's square roots run (the same bits)
+  RootPlacement roots = RootPlacement::Divider;  // where that loop's square roots run (the same bits)
+  SimdTarget target = SimdTarget::Baseline;     // the instruction set of pair_forces(kernel, loop, S)
 };
 
 // Accumulates forces into loop.f and sum F d n (x) n into S[0..5] (xx yy zz xy xz yz), the number of
 // overlapping pairs into S[6]; with loop.sigma22_only only S[1] and S[6] (the same bits as in a full
-// sum: each component is its own sum).
+// sum: each component is its own sum). On loop.target's instruction set.
 void pair_forces(PairKernel kernel, const PairLoop& loop, double* S);
 // The same on a given instruction set (tests: every path this CPU can run).
 void pair_forces(PairKernel kernel, const PairLoop& loop, double* S, SimdTarget target);

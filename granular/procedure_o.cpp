@@ -99,6 +99,7 @@ PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(cons
   eo.dt = resolve_dt(o.dt, o.contact);
   eo.skin = o.skin;
   eo.threads = o.threads;
+  eo.backend = o.backend;
   PrepareResult res;
   res.engine = std::make_unique<Engine>(o.contact, cell, std::move(s), std::move(u), ctl, eo);
   Engine& e = *res.engine;

@@ -44,6 +44,7 @@ struct PrepareOptions {
   EquilibriumTolerances tol;
   long max_steps = 20000000;
   int check_interval = 100;
+  Backend backend;  // how the loops run (backend.hpp): never the pack
 };
 
 struct PrepareResult {

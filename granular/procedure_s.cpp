@@ -350,7 +350,7 @@ StaticResult procedure_s(Engine& e, const StaticOptions& o, unsigned long long s
   res.mu_stat = res.records.back().tau;
   // what is asked of the state at tau_max, once (it is the saved state: a resumed run has it too)
   if (o.force_bins > 0 || o.bond_order) {
-    auto m = continue_engine(res.at_max, e.options().dt);
+    auto m = continue_engine(res.at_max, e.options().dt, 1, e.options().backend);
     if (o.force_bins > 0) res.pf_at_tau_max = force_distribution(m->contacts(), o.force_bins);
     if (o.bond_order) res.bond_tau_max = bond_order(*m);
   }

@@ -1,36 +1,31 @@
 #include "simd_target.hpp"
 
-#include <cstdlib>
 #include <stdexcept>
 
 namespace fl::granular {
 
-namespace {
-SimdTarget choose() {
-  const char* env = std::getenv("FRICTIONLESS_SIMD");
-  const std::string want = env ? env : "";
-  if (!want.empty() && want != "baseline" && want != "avx2" && want != "avx512")
-    throw std::invalid_argument("FRICTIONLESS_SIMD must be baseline, avx2 or avx512, got '" + want + "'");
-  if (want == "baseline") return SimdTarget::Baseline;
+SimdTarget widest_simd_target() {
 #if defined(FL_MULTI_TARGET)
   __builtin_cpu_init();
-  const bool v4 = __builtin_cpu_supports("x86-64-v4"), v3 = __builtin_cpu_supports("x86-64-v3");
-  if (want == "avx512" && !v4) throw std::invalid_argument("FRICTIONLESS_SIMD=avx512, but this CPU has no AVX-512");
-  if (want == "avx2" && !v3) throw std::invalid_argument("FRICTIONLESS_SIMD=avx2, but this CPU has no AVX2+FMA");
-  if (want == "avx2") return SimdTarget::Avx2;
-  if (v4) return SimdTarget::Avx512;
-  if (v3) return SimdTarget::Avx2;
-#else
-  if (!want.empty())
-    throw std::invalid_argument("FRICTIONLESS_SIMD=" + want + ", but this build has only the baseline loops");
+  if (__builtin_cpu_supports("x86-64-v4")) return SimdTarget::Avx512;
+  if (__builtin_cpu_supports("x86-64-v3")) return SimdTarget::Avx2;
 #endif
   return SimdTarget::Baseline;
 }
-}  // namespace
 
-SimdTarget simd_target() {
-  static const SimdTarget t = choose();
-  return t;
+SimdTarget simd_target_named(const std::string& want) {
+  if (want != "auto" && want != "baseline" && want != "avx2" && want != "avx512")
+    throw std::invalid_argument("the instruction set must be auto, baseline, avx2 or avx512, got '" + want + "'");
+  if (want == "auto") return widest_simd_target();
+  if (want == "baseline") return SimdTarget::Baseline;
+#if defined(FL_MULTI_TARGET)
+  __builtin_cpu_init();
+  if (want == "avx512" && !__builtin_cpu_supports("x86-64-v4")) throw std::invalid_argument("avx512, but this CPU has no AVX-512");
+  if (want == "avx2" && !__builtin_cpu_supports("x86-64-v3")) throw std::invalid_argument("avx2, but this CPU has no AVX2+FMA");
+  return want == "avx2" ? SimdTarget::Avx2 : SimdTarget::Avx512;
+#else
+  throw std::invalid_argument(want + ", but this build has only the baseline loops");
+#endif
 }
 
 const char* to_string(SimdTarget t) {

@@ -12,6 +12,7 @@
 
 #include "hertz_contact.hpp"
 #include "lees_edwards_cell.hpp"
+#include "backend.hpp"
 #include "pair_forces.hpp"
 
 namespace fl::granular {
@@ -68,7 +69,7 @@ struct EngineOptions {
   double skin = 0.1;   // Verlet skin, in units of a (changes no result bit; 0.1 measured 3-5 % faster than 0.2)
   int threads = 1;
   long sort_interval = 1000;   // reorder grains along the bins every this many steps (cache locality); 0: never
-  PairKernel kernel = default_pair_kernel();  // force loop (pair_forces.hpp): vectorised, or the scalar reference
+  Backend backend;     // how the loops are compiled and scheduled (backend.hpp): never what they compute
 };
 
 struct Model {

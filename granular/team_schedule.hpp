@@ -12,10 +12,9 @@
 //            probe that landed on the core another process held) costs a few probes, not a run
 //            (measured on an Intel VM beside a busy process: one solo probe at 1.5x the team's
 //            time, then the team held for 40 probes at 1.4x the solo time).
-// FRICTIONLESS_TEAM=team|solo fixes the choice (auto: the default).
+// A program may fix the choice (backend.hpp; granular: FRICTIONLESS_TEAM=team|solo; auto: the default).
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -26,13 +25,11 @@ public:
   enum class Policy { Auto, Team, Solo };
   struct Segment { bool solo; long len; };
 
-  static Policy policy_from_env() {
-    const char* e = std::getenv("FRICTIONLESS_TEAM");
-    const std::string p = e ? e : "auto";
+  static Policy policy_named(const std::string& p) {
     if (p == "auto") return Policy::Auto;
     if (p == "team") return Policy::Team;
     if (p == "solo") return Policy::Solo;
-    throw std::invalid_argument("FRICTIONLESS_TEAM must be auto, team or solo, got '" + p + "'");
+    throw std::invalid_argument("the team policy must be auto, team or solo, got '" + p + "'");
   }
 
   // the next segment of at most left steps

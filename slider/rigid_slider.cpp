@@ -461,13 +461,6 @@ EventAction RigidSlider::on_event(double t, double* y, std::span<const int> fire
     case Ev::MissedLanding:
       break;  // handled before the switch (the run stops)
   }
-  static const bool trace = std::getenv("SLIDER_TRACE") != nullptr;
-  if (trace) {
-    static const char* names[] = {"piston-force", "normal-force", "facet-end", "facet-begin", "catch-up",
-                                  "landing", "velocity-zero", "missed-landing"};
-    std::fprintf(stderr, "[event] t=%.12g %s: %s -> %s facet %ld x=%.9g y=%.9g vx=%.6g vy=%.6g\n", t,
-                 names[static_cast<int>(ev)], to_string(m), to_string(mode_), facet_, y[X], y[Y], y[VX], y[VY]);
-  }
   if (failed()) return EventAction::Stop;
   if (arrested_ && p_.drive == Drive::Force) return EventAction::Stop;
   return EventAction::Continue;

@@ -3,6 +3,7 @@
 // "fixture: pack N = .., seed ..", FIXTURES_SETUP) with `granular prepare`; a test binary run by
 // hand makes a missing one itself (the same procedure O with the default options) and stores it.
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -16,6 +17,27 @@
 #endif
 
 namespace fl::granular::testing {
+
+// The test programs' edge: FRICTIONLESS_SIMD, _KERNEL, _ROOTS and _TEAM read once, as granular's main
+// reads them (the library reads no environment), so that `FRICTIONLESS_SIMD=avx2 ctest` runs every
+// engine of the tests on that instruction set. A bad value fails the test that first asks.
+inline const Backend& backend() {
+  static const Backend b = [] {
+    BackendSettings s;
+    if (const char* e = std::getenv("FRICTIONLESS_SIMD")) s.simd = e;
+    if (const char* e = std::getenv("FRICTIONLESS_KERNEL")) s.kernel = e;
+    if (const char* e = std::getenv("FRICTIONLESS_ROOTS")) s.roots = e;
+    if (const char* e = std::getenv("FRICTIONLESS_TEAM")) s.team = e;
+    return resolve_backend(s);
+  }();
+  return b;
+}
+inline EngineOptions options() {
+  EngineOptions o;
+  o.backend = backend();
+  return o;
+}
+inline std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c, 0, 1, backend()); }
 
 inline std::string fixture_path(std::size_t N, unsigned long long seed) {
   return std::string(FRICTIONLESS_FIXTURE_DIR) + "/pack_N" + std::to_string(N) + "_s" + std::to_string(seed) + ".cfg";
@@ -32,6 +54,7 @@ inline const Configuration& fixture_pack(std::size_t N, unsigned long long seed)
     c = read_configuration(path);
   } else {
     PrepareOptions o;
+    o.backend = backend();
     o.N = N;
     o.seed = seed;
     auto r = procedure_o(o);

@@ -61,13 +61,13 @@ std::unique_ptr<Engine> gas_engine(std::size_t N, double phi, double vscale, uns
     mean.x += u[i].x / N; mean.y += u[i].y / N; mean.z += u[i].z / N;
   }
   for (auto& v : u) { v.x -= mean.x; v.y -= mean.y; v.z -= mean.z; }
-  EngineOptions eo;
+  EngineOptions eo = testing::options();
   eo.dt = dt > 0 ? dt : default_dt(c);
   return std::make_unique<Engine>(c, cell, s, u, ctl, eo);
 }
 
 const Engine& packing256() {
-  static std::unique_ptr<Engine> e = continue_engine(testing::fixture_pack(256, 3));
+  static std::unique_ptr<Engine> e = testing::engine_of(testing::fixture_pack(256, 3));
   return *e;
 }
 }  // namespace
@@ -119,6 +119,7 @@ TEST_CASE("zeta = 0: total energy is conserved without drift over 1e6 steps") {
   // a small dense packing (procedure O), then undamped with random velocities: a vibrating,
   // rearranging contact network at the default time step
   PrepareOptions o;
+  o.backend = testing::backend();
   o.N = 32;
   o.seed = 2;
   auto e0 = std::move(procedure_o(o).engine);
@@ -192,7 +193,7 @@ TEST_CASE("stress tensor: virial of a hand-built configuration equals the analyt
   const double d = 1.0 - h;
   std::vector<Vec3> r{{2.0, 2.0, 2.0}, {2.0 + d / std::sqrt(2.0), 2.0 + d / std::sqrt(2.0), 2.0}};
   std::vector<Vec3> s{cell.to_scaled(r[0]), cell.to_scaled(r[1])}, u{{0.1, 0, 0}, {0, 0, 0}};
-  EngineOptions eo;
+  EngineOptions eo = testing::options();
   Engine e(c, cell, s, u, CellControl{}, eo);
   Mat3 contact_part;
   Mat3 sig = e.compute_stress(&contact_part);
@@ -214,11 +215,11 @@ TEST_CASE("stress tensor: the contact part equals -(1/V) dE/d(strain) on a rando
     if (comp == 1) cell.L2 *= 1 + eps;
     if (comp == 2) cell.L3 *= 1 + eps;
     if (comp == 3) cell.tilt += eps * cell.L2;  // simple shear x1 += eps x2
-    EngineOptions eo;
+    EngineOptions eo = testing::options();
     Engine e(c0.contact, cell, c0.s, c0.u, CellControl{}, eo);
     return e.potential_energy();
   };
-  EngineOptions eo;
+  EngineOptions eo = testing::options();
   Engine e0(c0.contact, c0.cell, c0.s, c0.u, CellControl{}, eo);
   Mat3 sc;
   e0.compute_stress(&sc);
@@ -410,7 +411,7 @@ TEST_CASE("two OpenMP threads compute the same forces and stress as one") {
   CellControl ctl;
   ctl.shear_rate = 0.05;
   ctl.stress_axis[1] = true;
-  EngineOptions e1, e2;
+  EngineOptions e1 = testing::options(), e2 = testing::options();
   e2.threads = 2;
   Engine A(c.contact, c.cell, c.s, c.u, ctl, e1), B(c.contact, c.cell, c.s, c.u, ctl, e2);
   A.run(200);
@@ -432,16 +433,16 @@ TEST_CASE("a two-thread run gives the same bits whether its threads run together
   CellControl ctl;
   ctl.shear_rate = 0.5;  // list builds within the run
   ctl.stress_axis[1] = true;
-  EngineOptions o;
+  EngineOptions o = testing::options();
   o.threads = 2;
-  auto run = [&](const char* policy) {
-    setenv("FRICTIONLESS_TEAM", policy, 1);
-    auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, ctl, o);
+  auto run = [&](TeamSchedule::Policy policy) {
+    EngineOptions po = o;
+    po.backend.team = policy;
+    auto e = std::make_unique<Engine>(c.contact, c.cell, c.s, c.u, ctl, po);
     e->run(1500);
-    unsetenv("FRICTIONLESS_TEAM");
     return e;
   };
-  auto team = run("team"), solo = run("solo");
+  auto team = run(TeamSchedule::Policy::Team), solo = run(TeamSchedule::Policy::Solo);
   INFO("list builds " << team->neighbor_builds());
   REQUIRE(team->neighbor_builds() > 3);
   CHECK(solo->neighbor_builds() == team->neighbor_builds());
@@ -452,10 +453,6 @@ TEST_CASE("a two-thread run gives the same bits whether its threads run together
   CHECK(differ == 0);
   CHECK(team->stress()(0, 1) == solo->stress()(0, 1));
   CHECK(team->cell().L2 == solo->cell().L2);
-  setenv("FRICTIONLESS_TEAM", "sometimes", 1);
-  Engine bad(c.contact, c.cell, c.s, c.u, ctl, o);
-  CHECK_THROWS_WITH(bad.run(10), Catch::Contains("FRICTIONLESS_TEAM"));
-  unsetenv("FRICTIONLESS_TEAM");
 }
 
 // The team's schedule on a simulated machine: each segment's wall time is its steps times the
@@ -509,7 +506,7 @@ TEST_CASE("sigma_22-controlled steps that sum only sigma_22 give the same trajec
   ctl.shear_rate = 0.5;  // list builds within the run
   ctl.stress_axis[1] = true;
   for (int threads : {1, 2}) {
-    EngineOptions o;
+    EngineOptions o = testing::options();
     o.threads = threads;
     o.sort_interval = 300;  // spatial sorts inside the run too (a team lists the sorted grains in parts)
     Engine lean(c.contact, c.cell, c.s, c.u, ctl, o), full(c.contact, c.cell, c.s, c.u, ctl, o);
@@ -558,7 +555,7 @@ TEST_CASE("the neighbour list built in parts (one per thread) and assembled in p
 }
 
 TEST_CASE("the binned neighbour list (its vectorised scan where the CPU has AVX-512) holds exactly the brute-force list's pairs in a sheared, tilted cell") {
-  auto pack = continue_engine(testing::fixture_pack(256, 1));
+  auto pack = testing::engine_of(testing::fixture_pack(256, 1));
   Engine* e = pack.get();
   CellControl k = e->control();
   k.shear_rate = 0.03;
@@ -578,7 +575,7 @@ TEST_CASE("the binned neighbour list (its vectorised scan where the CPU has AVX-
 }
 
 TEST_CASE("stress-controlled shear: sigma_12 is driven to -tau with sigma_aa = P (procedure S control law)") {
-  auto pack = continue_engine(testing::fixture_pack(128, 3));
+  auto pack = testing::engine_of(testing::fixture_pack(128, 3));
   Engine* e = pack.get();
   const double gamma0 = e->cell().gamma();
   CellControl k = e->control();
@@ -606,7 +603,7 @@ TEST_CASE("creep shear law: gdot = I_S (sigma_12 + tau) / dtau_S whatever kappa,
   for (double kappa : {8.4e3, 3.9e4}) {
     Configuration ck = c;
     ck.contact.kappa = kappa;
-    auto e = continue_engine(ck);
+    auto e = testing::engine_of(ck);
     CellControl k = e->control();
     for (int a = 0; a < 3; ++a) { k.stress_axis[a] = true; k.target_axis[a] = 1.0; }
     k.stress_shear = true;
@@ -640,7 +637,7 @@ TEST_CASE("creep shear law: gdot = I_S (sigma_12 + tau) / dtau_S whatever kappa,
   }
   CellControl bad;
   bad.creep_stress = 0;
-  auto e = continue_engine(c);
+  auto e = testing::engine_of(c);
   CHECK_THROWS_WITH(e->set_control(bad), Catch::Contains("dtau_S"));
 }
 

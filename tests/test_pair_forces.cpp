@@ -71,8 +71,8 @@ struct PairScene {
     CellControl ctl;
     ctl.shear_rate = 0.03;
     ctl.stress_axis[1] = true;
-    EngineOptions o;
-    o.kernel = PairKernel::Scalar;
+    EngineOptions o = testing::options();
+    o.backend.kernel = PairKernel::Scalar;
     o.dt = default_dt(c.contact);
     Engine e(c.contact, c.cell, c.s, c.u, ctl, o);
     while (e.cell().gamma() < 0.3) e.run(100);
@@ -91,7 +91,7 @@ struct PairScene {
   double* pack_rows(std::vector<double>& store) const { return packed_rows(s, u, store); }
   Evaluation run(PairKernel kernel, SimdTarget target, bool damping, bool clamp, int i0 = 0, int i1 = -1,
                  bool compact = true, bool sigma22_only = false, std::vector<ForeignForce>* foreign = nullptr,
-                 RootPlacement roots = root_placement()) const {
+                 RootPlacement roots = auto_root_placement()) const {
     const int n = static_cast<int>(s.size());
     if (i1 < 0) i1 = n;
     Evaluation e;
@@ -269,12 +269,12 @@ TEST_CASE("a sheared run with a vectorised kernel follows the scalar one (same c
   ctl.stress_axis[1] = true;
   std::vector<PairKernel> kernels{PairKernel::Simd};
 #if defined(FL_MULTI_TARGET)
-  if (simd_target() == SimdTarget::Avx512) kernels.push_back(PairKernel::SimdRsqrt);
+  if (testing::backend().simd == SimdTarget::Avx512) kernels.push_back(PairKernel::SimdRsqrt);
 #endif
   for (PairKernel k : kernels) {
-    EngineOptions a, b;
-    a.kernel = PairKernel::Scalar;
-    b.kernel = k;
+    EngineOptions a = testing::options(), b = testing::options();
+    a.backend.kernel = PairKernel::Scalar;
+    b.backend.kernel = k;
     Engine A(c.contact, c.cell, c.s, c.u, ctl, a), B(c.contact, c.cell, c.s, c.u, ctl, b);
     A.run(100);
     B.run(100);
@@ -285,19 +285,34 @@ TEST_CASE("a sheared run with a vectorised kernel follows the scalar one (same c
   }
 }
 
-TEST_CASE("FRICTIONLESS_SIMD names the instruction set; parse_pair_kernel refuses an unknown kernel") {
-  CHECK_THROWS_WITH(parse_pair_kernel("fast"), Catch::Contains("'auto', 'scalar', 'simd' or 'simd-rsqrt'"));
-  CHECK(parse_pair_kernel("scalar") == PairKernel::Scalar);
+TEST_CASE("the backend's settings name an instruction set, a force loop, a root placement and a team policy, and refuse another name naming the parameter") {
+  const SimdTarget w = widest_simd_target();
+  CHECK_THROWS_WITH(pair_kernel_named("fast", w), Catch::Contains("'auto', 'scalar', 'simd' or 'simd-rsqrt'"));
+  CHECK(pair_kernel_named("scalar", w) == PairKernel::Scalar);
   // simd-rsqrt where the AVX-512 loops run, a clear refusal elsewhere (never a silent fallback)
   bool avx512_loops = false;
 #if defined(FL_MULTI_TARGET)
-  avx512_loops = simd_target() == SimdTarget::Avx512;
+  avx512_loops = widest_simd_target() == SimdTarget::Avx512;
 #endif
-  if (avx512_loops) CHECK(parse_pair_kernel("simd-rsqrt") == PairKernel::SimdRsqrt);
-  else CHECK_THROWS_WITH(parse_pair_kernel("simd-rsqrt"), Catch::Contains("needs the AVX-512 loops"));
-  if (!std::getenv("FRICTIONLESS_KERNEL")) CHECK(parse_pair_kernel("auto") == default_pair_kernel());
-  const std::string t = to_string(simd_target());
+  if (avx512_loops) CHECK(pair_kernel_named("simd-rsqrt", w) == PairKernel::SimdRsqrt);
+  else CHECK_THROWS_WITH(pair_kernel_named("simd-rsqrt", w), Catch::Contains("needs the AVX-512 loops"));
+  CHECK_THROWS_WITH(pair_kernel_named("simd-rsqrt", SimdTarget::Baseline), Catch::Contains("needs the AVX-512 loops"));
+  CHECK(pair_kernel_named("auto", w) == Backend{}.kernel);
+  const std::string t = to_string(w);
   CHECK((t == "baseline" || t == "avx2" || t == "avx512"));
+  // the backend as a program resolves it: every setting checked, the error naming its parameter
+  CHECK(resolve_backend({}).simd == w);
+  CHECK(resolve_backend({"baseline", "scalar", "divider", "solo"}).team == TeamSchedule::Policy::Solo);
+  for (const auto& [bad, name] : std::vector<std::pair<BackendSettings, std::string>>{
+           {{"sse9", "auto", "auto", "auto"}, "simd"}, {{"auto", "fast", "auto", "auto"}, "kernel"},
+           {{"auto", "auto", "abacus", "auto"}, "roots"}, {{"auto", "auto", "auto", "sometimes"}, "team"}}) {
+    try {
+      resolve_backend(bad);
+      FAIL("resolve_backend accepted a bad " << name);
+    } catch (const ParameterError& e) {
+      CHECK(e.parameter == name);
+    }
+  }
 }
 
 TEST_CASE("the Verlet skin changes no bit of a sheared trajectory (out-of-contact entries add exact zeros)") {
@@ -307,11 +322,11 @@ TEST_CASE("the Verlet skin changes no bit of a sheared trajectory (out-of-contac
   ctl.stress_axis[1] = true;
   std::vector<PairKernel> kernels{PairKernel::Scalar, PairKernel::Simd};
 #if defined(FL_MULTI_TARGET)
-  if (simd_target() == SimdTarget::Avx512) kernels.push_back(PairKernel::SimdRsqrt);
+  if (testing::backend().simd == SimdTarget::Avx512) kernels.push_back(PairKernel::SimdRsqrt);
 #endif
   for (PairKernel k : kernels) {
-    EngineOptions a, b;
-    a.kernel = b.kernel = k;
+    EngineOptions a = testing::options(), b = testing::options();
+    a.backend.kernel = b.backend.kernel = k;
     a.skin = 0.1;
     b.skin = 0.3;
     Engine A(c.contact, c.cell, c.s, c.u, ctl, a), B(c.contact, c.cell, c.s, c.u, ctl, b);

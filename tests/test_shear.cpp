@@ -16,7 +16,7 @@ using namespace fl::granular;
 namespace {
 const Configuration& pack(std::size_t N) { return testing::fixture_pack(N, 5); }
 const Configuration& pack256() { return pack(256); }
-std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
+std::unique_ptr<Engine> engine_of(const Configuration& c) { return testing::engine_of(c); }
 // The standard deviation of one run's `key` between independent packs, for this file's N = 500, I = 0.1,
 // strain 5 runs: from the committed sigma_22-controlled runs of that protocol (docs/data/fixed_volume,
 // scripts/pack_scatter.sh fixed-volume), the pack of this file's seed left out. A single run's blocking

@@ -17,7 +17,7 @@ using namespace fl::granular;
 
 namespace {
 const Configuration& pack(std::size_t N, unsigned long long seed) { return testing::fixture_pack(N, seed); }
-std::unique_ptr<Engine> engine_of(const Configuration& c) { return continue_engine(c); }
+std::unique_ptr<Engine> engine_of(const Configuration& c) { return testing::engine_of(c); }
 
 // mu_stat of the committed calibration (docs/data/static_creep: N = 256, both kappa, the default
 // protocol) at fail strain g: the mean and standard deviation over its packs (not shear-ordered)

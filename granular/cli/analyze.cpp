@@ -22,7 +22,7 @@ int run_analyze(const AnalyzeArgs& a) {
   Configuration c = load_configuration(a.file, a.material.contact(), a.gdot);
   a.material.refuse_for(c, a.file, {"--gdot"});
   if (!c.has_material) c.control.shear_rate = a.gdot;  // ours continue with their own rates
-  const auto e = continue_engine(c);
+  const auto e = continue_engine(c, 0, 1, engine_backend());
   const auto cs = e->contacts();
   const PackingStats st = analyze(*e, cs);
   const BondOrder bo = a.bond ? bond_order(*e) : BondOrder{};

@@ -43,10 +43,17 @@ int run_bench(const BenchArgs& a) {
   eo.dt = resolve_dt(a.dt, c.contact);
   eo.threads = static_cast<int>(a.threads);
   eo.skin = a.skin;
-  eo.kernel = parse_pair_kernel(a.kernel);
-  // the provenance names the loop this run used (main set the environment's default)
-  set_provenance_field("engine", {{"kernel", to_string(eo.kernel)}, {"simd_target", to_string(simd_target())},
-                                  {"roots", to_string(root_placement())}});
+  eo.backend = engine_backend();
+  if (a.kernel != "auto") {  // --kernel auto: the program's default (FRICTIONLESS_KERNEL, or the CPU's)
+    try {
+      eo.backend.kernel = pair_kernel_named(a.kernel, eo.backend.simd);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--kernel: ") + e.what());
+    }
+  }
+  // the provenance names the loop this run used (main recorded the program's default)
+  set_provenance_field("engine", {{"kernel", to_string(eo.backend.kernel)}, {"simd_target", to_string(eo.backend.simd)},
+                                  {"roots", to_string(eo.backend.roots)}});
   c.control = ctl;
   Engine e(Model{c.contact, eo}, c);
   e.set_control(ctl);  // shear at --I whatever the file's own control (a held shear takes its rate now)
@@ -66,8 +73,8 @@ int run_bench(const BenchArgs& a) {
   }
   const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double pps = double(e.size()) * a.steps / w;
-  json j{{"N", e.size()}, {"steps", a.steps}, {"threads", a.threads}, {"kernel", to_string(eo.kernel)}, {"simd_target", to_string(simd_target())},
-         {"roots", to_string(root_placement())}, {"dt", eo.dt}, {"I", a.I},
+  json j{{"N", e.size()}, {"steps", a.steps}, {"threads", a.threads}, {"kernel", to_string(eo.backend.kernel)}, {"simd_target", to_string(eo.backend.simd)},
+         {"roots", to_string(eo.backend.roots)}, {"dt", eo.dt}, {"I", a.I},
          {"sigma22_control", !a.fixed_volume}, {"wall_s", w}, {"particle_steps_per_s", pps},
          {"ns_per_particle_step", 1e9 / pps}, {"neighbor_builds", e.neighbor_builds() - b0},
          {"pairs_in_list", e.neighbor_pairs()}, {"mu", std::abs(e.stress()(0, 1)) / e.stress()(1, 1)},

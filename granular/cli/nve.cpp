@@ -35,7 +35,7 @@ int run_nve(const NveArgs& a) {
   c.steps = 0;  // a new run with its own clock: the step count schedules the grains' spatial sorts,
   c.time = 0;   // hence the rounding of the sums (the same pack at another step count: other bits)
   for (double& r : c.erate) r = 0;
-  auto ep = continue_engine(c, a.dt, 1);  // the pack checks (solid fraction, nested grains) of every subcommand
+  auto ep = continue_engine(c, a.dt, 1, engine_backend());  // the pack checks (solid fraction, nested grains) of every subcommand
   Engine& e = *ep;
   e.set_control(CellControl{});  // fixed cell: no strain rates, no stress control
   const double dt = e.options().dt;

@@ -68,6 +68,7 @@ int do_prepare(Scene& s, bool json_out) {
   o.tol = {s.force_tol, s.stress_tol, s.kinetic_tol};
   o.max_steps = s.max_steps;
   o.check_interval = static_cast<int>(s.check_interval);
+  o.backend = engine_backend();
   std::unique_ptr<CsvWriter> series;
   if (!s.series.empty()) {
     std::vector<Column> cols{{"step", "1"}, {"t", "sqrt(m/(aP))"}, {"phi", "1"}, {"sigma11", "P"}, {"sigma22", "P"},

@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <vector>
 
@@ -74,5 +75,38 @@ std::function<void(const std::string&)> progress_printer(const std::string& tag)
     std::fprintf(stderr, "%s%s\n", tag.c_str(), m.c_str());
   };
 }
+
+}  // namespace fl::granular::cli
+
+namespace fl::granular::cli {
+
+namespace {
+Backend& program_backend() {
+  static Backend b;  // the program's own choice, set once by main (the library holds none)
+  return b;
+}
+}  // namespace
+
+Backend backend_from_environment() {
+  static const struct { const char* parameter; const char* variable; std::string BackendSettings::*field; } vars[] = {
+      {"simd", "FRICTIONLESS_SIMD", &BackendSettings::simd},
+      {"kernel", "FRICTIONLESS_KERNEL", &BackendSettings::kernel},
+      {"roots", "FRICTIONLESS_ROOTS", &BackendSettings::roots},
+      {"team", "FRICTIONLESS_TEAM", &BackendSettings::team},
+  };
+  BackendSettings s;
+  for (const auto& v : vars)
+    if (const char* e = std::getenv(v.variable)) s.*v.field = e;
+  try {
+    return resolve_backend(s);
+  } catch (const ParameterError& e) {
+    for (const auto& v : vars)
+      if (e.parameter == v.parameter) throw std::invalid_argument(std::string(v.variable) + ": " + e.what());
+    throw;
+  }
+}
+
+const Backend& engine_backend() { return program_backend(); }
+void set_engine_backend(const Backend& b) { program_backend() = b; }
 
 }  // namespace fl::granular::cli

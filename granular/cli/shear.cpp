@@ -51,7 +51,7 @@ int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the opti
     if (!a.resume.empty()) throw std::invalid_argument("--phi applies to --from (a checkpoint keeps its cell)");
     impose_solid_fraction(c, a.phi);
   }
-  auto e = continue_engine(c, a.dt, static_cast<int>(a.threads));
+  auto e = continue_engine(c, a.dt, static_cast<int>(a.threads), engine_backend());
   std::vector<Sample> prev;
   long start_step = -1;
   double wall_before = 0;  // NaN after read_samples: a checkpoint of an earlier version, without it

@@ -86,7 +86,7 @@ int run_static(StaticArgs& a) {
   parallel_jobs(
       cfgs.size(), a.jobs,
       [&](std::size_t i) {
-        auto e = continue_engine(cfgs[i], a.dt, static_cast<int>(a.threads));
+        auto e = continue_engine(cfgs[i], a.dt, static_cast<int>(a.threads), engine_backend());
         // a resumed run: its records, checked against these options and the engine's own dt
         std::optional<StaticCheckpoint> ck;
         if (!a.resume.empty()) ck = read_static_checkpoint(a.resume, a.so, cfgs[i].steps, e->options().dt);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "granular/backend.hpp"
 #include "granular/configuration.hpp"
 
 namespace fl::granular::cli {
@@ -31,6 +32,12 @@ Subcommand campaign_command();
 Subcommand export_lammps_command();
 Subcommand nve_command();
 Subcommand fit_command();
+
+// The program's edge: the FRICTIONLESS_* environment (docs/granular.md), read once by main into the
+// engine's backend (granular/backend.hpp), which every subcommand hands to its engines.
+Backend backend_from_environment();  // throws std::invalid_argument naming the variable
+const Backend& engine_backend();
+void set_engine_backend(const Backend& b);
 
 // The material of a LAMMPS data file (ours carry theirs): --kappa, --zeta, --damping-convention.
 struct MaterialFlags {

@@ -62,7 +62,7 @@ int run_sweep(const SweepArgs& a) {
   parallel_jobs(
       Is.size(), a.jobs,
       [&](std::size_t i) {
-        auto e = continue_engine(c, 0, 1);
+        auto e = continue_engine(c, 0, 1, engine_backend());
         ShearOptions o = base;
         o.I = Is[i];
         o.strain = strains[i];
