@@ -28,6 +28,27 @@ void commit_temporary(const std::string& tmp, const std::string& path) {
 }
 }  // namespace
 
+void check_distinct_files(const std::vector<std::pair<std::string, std::string>>& outputs,
+                          const std::vector<std::pair<std::string, std::string>>& inputs) {
+  namespace fs = std::filesystem;
+  auto same = [](const std::string& a, const std::string& b) {
+    std::error_code ec;
+    if (fs::weakly_canonical(fs::absolute(a), ec) == fs::weakly_canonical(fs::absolute(b), ec)) return true;
+    return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
+  };
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    if (outputs[i].first.empty()) continue;
+    for (std::size_t j = i + 1; j < outputs.size(); ++j)
+      if (!outputs[j].first.empty() && same(outputs[i].first, outputs[j].first))
+        throw std::invalid_argument(outputs[i].second + " and " + outputs[j].second + " name the same file '" +
+                                    outputs[i].first + "': each output needs a file of its own");
+    for (const auto& [in, flag] : inputs)
+      if (!in.empty() && same(outputs[i].first, in))
+        throw std::invalid_argument(outputs[i].second + " names the input of " + flag + " ('" + in +
+                                    "'): the run would write over its own input");
+  }
+}
+
 void check_writable(const std::string& path, const std::string& what) {
   namespace fs = std::filesystem;
   if (path.empty()) throw std::invalid_argument(what + ": empty file name");

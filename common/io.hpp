@@ -52,6 +52,12 @@ std::string short_message(const std::string& what, std::size_t max_chars = 600);
 // Throws std::invalid_argument naming `what` (e.g. "--out") when `path` cannot be written: it is a
 // directory, or its directory is missing or not writable. Called before the work starts.
 void check_writable(const std::string& path, const std::string& what);
+// Throws std::invalid_argument naming both flags when two of a run's outputs, or an output and an
+// input, are one file (the same path once made absolute, or the same inode where the file exists):
+// one result would be written over the other, or over the run's own input. Empty paths are skipped.
+// Each item: {path, flag}.
+void check_distinct_files(const std::vector<std::pair<std::string, std::string>>& outputs,
+                          const std::vector<std::pair<std::string, std::string>>& inputs = {});
 // A temporary file name next to path, unique to this process and call (two runs writing the same
 // file never share a temporary).
 std::string temporary_name(const std::string& path);

@@ -1,6 +1,7 @@
 // granular: the 3D frictionless bead-pack engine (Peyneau & Roux 2008, Sec. II). A registry of
 // subcommands (cli/registry.cpp), one file each under cli/; the science is in the library.
 #include "common/interrupt.hpp"
+#include "common/option_scope.hpp"
 #include "common/provenance.hpp"
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
   }
   fl::install_interrupt_handlers();  // SIGINT / SIGTERM: save the checkpoint, then exit 128 + signal
   try {
+    fl::refuse_non_finite(app);
     // the environment, read once here (the library reads none): a bad FRICTIONLESS_* fails before any
     // work; the force loop and instruction set go into the provenance (a trajectory's bits depend on them)
     const fl::granular::Backend backend = fl::granular::cli::backend_from_environment();

@@ -1,6 +1,7 @@
 // slider: the paper's toy model (Peyneau & Roux 2008, Sec. III.E; docs/slider.md). Options in
 // cli_options.cpp, the model in the slider library, reports in report.cpp.
 #include "common/interrupt.hpp"
+#include "common/option_scope.hpp"
 #include "common/provenance.hpp"
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   }
   fl::install_interrupt_handlers();  // SIGINT / SIGTERM: stop cleanly, exit 128 + signal
   try {
+    fl::refuse_non_finite(app);
     resolve(app, a);
     if (!a.sweep.empty()) {
       const std::vector<double> Is = parse_number_list(a.sweep, "--sweep-I");

@@ -320,3 +320,9 @@ set_tests_properties("docs: README's status table is the one the verdicts of doc
 add_test(NAME "tutorials: grade.py marks a right answer right and a wrong one wrong, and the prose check fails a number changed in the text"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_tutorial_key.py)
 set_tests_properties("tutorials: grade.py marks a right answer right and a wrong one wrong, and the prose check fails a number changed in the text" PROPERTIES LABELS tutorials)
+# an empty --out-dir (the shell's "") would put the deck into the filesystem root: refused (the
+# bad-input harness cannot pass an empty argument, so bash does)
+add_test(NAME "bad input: export-lammps: an empty --out-dir is refused, nothing is written into the root"
+         COMMAND bash -c "rm -f /state.data.fl-test; out=$($<TARGET_FILE:granular> export-lammps --from ${FIXTURE_DIR}/pack_N64_s4.cfg --out-dir '' 2>&1); rc=$?; echo \"$out\"; [ $rc -ne 0 ] && [ $rc -lt 128 ] && echo refused-ok")
+set_tests_properties("bad input: export-lammps: an empty --out-dir is refused, nothing is written into the root" PROPERTIES
+  LABELS bad_input FIXTURES_REQUIRED granular_packs PASS_REGULAR_EXPRESSION "--out-dir is empty[^\n]*\nrefused-ok")

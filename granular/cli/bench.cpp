@@ -72,6 +72,11 @@ int run_bench(const BenchArgs& a) {
     e.run(a.steps);
   }
   const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // a timing of a blown-up run is no timing: the same check as the procedures' step driver
+  if (const std::string b = e.blowup(); !e.finite() || !b.empty())
+    throw std::runtime_error("bench: the run blew up (" + (b.empty() ? std::string("a non-finite velocity, force or stress") : b) +
+                             ") at --dt " + std::to_string(eo.dt) + "; the material's default dt is " +
+                             std::to_string(resolve_dt(0, c.contact)) + ": no timing of it is reported");
   const double pps = double(e.size()) * a.steps / w;
   json j{{"N", e.size()}, {"steps", a.steps}, {"threads", a.threads}, {"kernel", to_string(eo.backend.kernel)}, {"simd_target", to_string(eo.backend.simd)},
          {"roots", to_string(eo.backend.roots)}, {"dt", eo.dt}, {"I", a.I},

@@ -39,6 +39,8 @@ int run_export(ExportArgs& a) {
   if (!(a.deck.relax_time > 0)) throw std::invalid_argument("--relax-time must be > 0");
   if (!(a.deck.max_rate > 0)) throw std::invalid_argument("--max-rate must be > 0");
   a.deck.control_sigma22 = !a.fixed_volume;
+  // an empty name would put the files at "/state.data": the filesystem root
+  if (a.out_dir.empty()) throw std::invalid_argument("--out-dir is empty: name the directory for state.data and in.granular");
   const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";
   check_writable(data, "--out-dir");
   if (a.replicate < 1 || a.replicate > 16) throw std::invalid_argument("--replicate must be in [1, 16]");

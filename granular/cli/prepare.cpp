@@ -168,10 +168,13 @@ void refuse_unused_flags(const CLI::App& app, const Scene& s) {
 int run_prepare(PrepareArgs& a) {
   if (!a.scene_file.empty()) load_scene(a.scene_file, a.scene);
   validate_scene(a.scene);
-  // every output is checked before the work: none is written if another would fail
-  for (const auto& [path, flag] : {std::pair{a.scene.out, "--out"}, {a.scene.lammps, "--lammps"}, {a.scene.xyz, "--xyz"},
-                                   {a.scene.summary, "--summary"}, {a.scene.series, "--series"}})
+  // every output is checked before the work: none is written if another would fail, and no two are one file
+  const std::vector<std::pair<std::string, std::string>> outputs{{a.scene.out, "--out"}, {a.scene.lammps, "--lammps"},
+                                                                 {a.scene.xyz, "--xyz"}, {a.scene.summary, "--summary"},
+                                                                 {a.scene.series, "--series"}};
+  for (const auto& [path, flag] : outputs)
     if (!path.empty()) check_writable(path, flag);
+  check_distinct_files(outputs, {{a.scene_file, "the scene file"}});
   if (a.print_scene) { std::cout << scene_toml(a.scene); return 0; }
   return do_prepare(a.scene, a.json_out);
 }
