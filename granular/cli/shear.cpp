@@ -27,6 +27,27 @@ struct ShearArgs {
   bool json_out = false, allow_control_failure = false;
 };
 
+// A resumed run continues the checkpoint's protocol: a cell law or parameter other than the one the
+// run was started with would mix two protocols under one label, so it is refused, naming both values.
+void refuse_other_control(const CellControl& k, const ShearOptions& o) {
+  auto refuse = [](const std::string& flag, const std::string& mine, const std::string& theirs) {
+    throw std::invalid_argument(flag + " " + mine + " differs from the checkpoint's " + theirs +
+                                " (resume with the run's own value; a new protocol starts --from a pack)");
+  };
+  auto num = [](double x) { char b[32]; std::snprintf(b, sizeof b, "%.6g", x); return std::string(b); };
+  if (k.stress_axis[1] == o.fixed_volume)
+    refuse("--fixed-volume", o.fixed_volume ? "(given)" : "(not given)", k.stress_axis[1] ? "sigma_22 control" : "fixed volume");
+  if (k.law != o.cell_law) refuse("--cell-law", to_string(o.cell_law), to_string(k.law));
+  if (o.fixed_volume) return;  // no sigma_22 law: its parameters do not act
+  if (k.law == CellLaw::Inertial) {
+    if (k.mass != o.cell_mass) refuse("--cell-mass", num(o.cell_mass), num(k.mass));
+    if (k.damping != o.cell_damping) refuse("--cell-damping", num(o.cell_damping), num(k.damping));
+  } else if (k.relax_time != o.relax_time) {
+    refuse("--relax-time", num(o.relax_time), num(k.relax_time));
+  }
+  if (k.max_rate != std::max(o.max_rate, o.I)) refuse("--max-rate", num(std::max(o.max_rate, o.I)), num(k.max_rate));
+}
+
 int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the options were parsed
   if (a.from.empty() == a.resume.empty()) throw std::invalid_argument("give exactly one of --from or --resume");
   // outputs are checked before the run: a bad path fails now, not after hours of shear
@@ -62,6 +83,7 @@ int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the opti
       throw std::invalid_argument("--I " + std::to_string(a.so.I) + " differs from the checkpoint's I = " +
                                   std::to_string(ck_I) + " (resume with the run's own --I)");
     if (a.so.checkpoint.empty()) a.so.checkpoint = a.resume;
+    refuse_other_control(c.control, a.so);
   }
   const auto print = progress_printer();
   const ShearResult r = procedure_d(*e, a.so, c.seed, prev, start_step,
