@@ -2,6 +2,7 @@
 
 #include "provenance.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -60,6 +61,14 @@ void check_writable(const std::string& path, const std::string& what) {
     throw std::invalid_argument(what + " '" + path + "': the directory '" + dir.string() + "' does not exist");
   if (::access(dir.c_str(), W_OK) != 0)
     throw std::invalid_argument(what + " '" + path + "': the directory '" + dir.string() + "' is not writable");
+  // the writers' temporary beside the file, made and removed now: a directory that refuses new files
+  // (/proc, a read-only mount) or a name too long is found before the work, not after it
+  const std::string probe = temporary_name(path);
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0)
+    throw std::invalid_argument(what + " '" + path + "': cannot create a file there (" + std::strerror(errno) + ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 std::string hex_float(double x) {

@@ -45,7 +45,7 @@ void add_options(CLI::App& app, SliderArgs& a) {
   app.add_option("--stiffness", c.stiffness, "soft method: stiffness number kappa_s = k H / W (deflection H / kappa_s)");
   app.add_option("--contact-damping", c.contact_damping, "soft method: contact damping ratio zeta_n (c = 2 zeta_n sqrt(k M))");
   app.add_flag("--clamp-force", c.clamp, "soft method: clamp contact forces at zero (contacts end when the force vanishes)");
-  app.add_option("--timeseries", c.timeseries, "write the trajectory (t, x, y, vx, vy, x_piston, F_piston, N, mode) to this CSV");
+  app.add_option("--timeseries", c.timeseries, "write the trajectory (t, x, y, vx, vy, x_piston and F_piston with the piston drive, N, mode) to this CSV");
   app.add_option("--samples-per-period", c.samples_per_period, "time-series samples per period lambda/V");
   app.add_option("--sweep-I", a.sweep, "sweep the piston drive over I_s: 'a,b,c' or 'log:FROM:TO:COUNT'; prints a table");
   app.add_option("--sweep-out", a.sweep_out, "sweep: also write the table to this CSV");

@@ -1,6 +1,7 @@
 // slider: the paper's toy model (Peyneau & Roux 2008, Sec. III.E; docs/slider.md). Options in
 // cli_options.cpp, the model in the slider library, reports in report.cpp.
 #include "common/interrupt.hpp"
+#include "common/io.hpp"
 #include "common/option_scope.hpp"
 #include "common/provenance.hpp"
 #include <CLI/CLI.hpp>
@@ -43,6 +44,10 @@ int main(int argc, char** argv) {
   try {
     fl::refuse_non_finite(app);
     resolve(app, a);
+    // the outputs are checked before the run: a bad path fails now, not after the sweep
+    if (!a.sweep_out.empty()) fl::check_writable(a.sweep_out, "--sweep-out");
+    if (!a.c.timeseries.empty()) fl::check_writable(a.c.timeseries, "--timeseries");
+    fl::check_distinct_files({{a.sweep_out, "--sweep-out"}, {a.c.timeseries, "--timeseries"}});
     if (!a.sweep.empty()) {
       const std::vector<double> Is = parse_number_list(a.sweep, "--sweep-I");
       const auto points = sweep_I(a.c, Is, a.threads, [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); });

@@ -204,15 +204,21 @@ RunSummary run_experiment(RunConfig c) {
     }
   }
   if (!c.timeseries.empty()) {
-    ts = std::make_unique<CsvWriter>(c.timeseries, std::vector<Column>{{"t", "time"}, {"x", "length"}, {"y", "length"},
-        {"vx", "length/time"}, {"vy", "length/time"}, {"x_piston", "length"}, {"F_piston", "force"},
-        {"N", "force"}, {"mode", "0=pushed,1=surface,2=flight,3=rest,-1=soft"}});
+    // a column that does not apply to the run is absent, never NaN or 0 (the force drive has no piston)
+    const bool piston = p.drive == Drive::Piston;
+    std::vector<Column> cols{{"t", "time"}, {"x", "length"}, {"y", "length"}, {"vx", "length/time"}, {"vy", "length/time"}};
+    if (piston) cols.insert(cols.end(), {{"x_piston", "length"}, {"F_piston", "force"}});
+    cols.insert(cols.end(), {{"N", "force"}, {"mode", "0=pushed,1=surface,2=flight,3=rest,-1=soft"}});
+    ts = std::make_unique<CsvWriter>(c.timeseries, cols);
     const double dt_out = (p.drive == Drive::Piston ? T : std::sqrt(p.M * lambda / p.W)) / c.samples_per_period;
     obs.push_back({dt_out, [&](double tt, const double* yy) {
       double Fp, N;
       forces(tt, yy, Fp, N);
-      const double xp = p.drive == Drive::Piston ? (rigid ? rigid->piston_position(tt) : soft->piston_position(tt)) : NaN;
-      ts->row({tt, yy[IX], yy[IYP], yy[IVX], yy[IVY], xp, Fp, N, rigid ? double(static_cast<int>(rigid->mode())) : -1.0});
+      const double mode = rigid ? double(static_cast<int>(rigid->mode())) : -1.0;
+      if (piston)
+        ts->row({tt, yy[IX], yy[IYP], yy[IVX], yy[IVY], rigid ? rigid->piston_position(tt) : soft->piston_position(tt), Fp, N, mode});
+      else
+        ts->row({tt, yy[IX], yy[IYP], yy[IVX], yy[IVY], N, mode});
     }});
   }
   RunResult rr = run(*sys, *integ, t, y, stop, obs);
@@ -241,7 +247,6 @@ RunSummary run_experiment(RunConfig c) {
                   "inaccurate (try a smaller --dt, --rtol or --event-tol)", s.energy_residual);
     throw std::runtime_error(b);
   }
-  if (ts) ts->close();
   s.impact_loss_fraction = Wd > 0 ? loss / Wd : NaN;
   s.x_final = y[IX];
 
@@ -306,6 +311,7 @@ RunSummary run_experiment(RunConfig c) {
     s.takeoffs_per_period = NaN;
   }
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (ts) ts->close();  // only now: a run that failed a check above leaves no file under the final name
   return s;
 }
 
