@@ -326,3 +326,11 @@ add_test(NAME "bad input: export-lammps: an empty --out-dir is refused, nothing 
          COMMAND bash -c "rm -f /state.data.fl-test; out=$($<TARGET_FILE:granular> export-lammps --from ${FIXTURE_DIR}/pack_N64_s4.cfg --out-dir '' 2>&1); rc=$?; echo \"$out\"; [ $rc -ne 0 ] && [ $rc -lt 128 ] && echo refused-ok")
 set_tests_properties("bad input: export-lammps: an empty --out-dir is refused, nothing is written into the root" PROPERTIES
   LABELS bad_input FIXTURES_REQUIRED granular_packs PASS_REGULAR_EXPRESSION "--out-dir is empty[^\n]*\nrefused-ok")
+# a stray PMI_SIZE without its rank (a shell left over from an MPI job) is no MPI launch: refused,
+# not a campaign that runs half its plan and exits 0
+add_test(NAME "granular campaign: PMI_SIZE without PMI_RANK is refused, not taken for rank 0 of 2"
+         COMMAND ${CMAKE_COMMAND} -E env PMI_SIZE=2
+                 ${CMAKE_COMMAND} "-DREGEX=PMI_SIZE is set but PMI_RANK is not" -DWORK=${CMAKE_CURRENT_BINARY_DIR}/env_pmi
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake -- $<TARGET_FILE:granular> campaign
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/campaign_tiny.toml --dry-run)
+set_tests_properties("granular campaign: PMI_SIZE without PMI_RANK is refused, not taken for rank 0 of 2" PROPERTIES LABELS bad_input)

@@ -108,3 +108,15 @@ endif()
 if(err MATCHES "start D_N64" OR EXISTS ${fdir}/D_N64_k8400_s4_I0.1.log OR EXISTS ${fdir}/D_N64_k8400_s4_I0.1.json)
   message(FATAL_ERROR "the run on the failed pack was started:\n${err}")
 endif()
+
+# a result cut short (a full disk, a killed writer) is not a finished run: the campaign runs it again
+set(cut ${WORK}/serial/campaign_tiny/D_N64_k8400_s5_I0.1.json)
+file(READ ${cut} whole)
+string(SUBSTRING "${whole}" 0 100 half)
+file(WRITE ${cut} "${half}")
+execute_process(COMMAND ${GRANULAR} campaign ${plan} --dry-run --cost-table ${SRC}/docs/data/cost_table.csv
+                WORKING_DIRECTORY ${WORK}/serial RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT "${out}${err}" MATCHES "D_N64_k8400_s5_I0.1 +est")
+  message(FATAL_ERROR "a result cut to 100 bytes still counts as done:\n${out}${err}")
+endif()
+file(WRITE ${cut} "${whole}")

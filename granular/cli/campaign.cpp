@@ -74,10 +74,43 @@ std::string self_exe() {
   return p.string();
 }
 
-int env_int(const char* a, const char* b, int fallback) {
-  for (const char* k : {a, b})
-    if (const char* v = std::getenv(k)) return std::atoi(v);
-  return fallback;
+// A run counts as done only when its result is whole: a JSON object (a file cut short by a full disk
+// or a killed writer does not parse, and is run again rather than counted for ever).
+bool finished_result(const std::string& p) {
+  if (!nonempty(p)) return false;
+  try {
+    std::ifstream in(p);
+    const json d = json::parse(in);
+    return d.is_object() && d.contains("provenance");
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// This process's MPI rank and size, from the launcher's variables (Open MPI's, else PMI's). Both of
+// one family or neither: a stray PMI_SIZE left in a shell would otherwise make a lone campaign run
+// one rank's share of the plan and exit 0.
+std::pair<int, int> mpi_rank_size() {
+  auto var = [](const char* k) -> std::optional<int> {
+    const char* v = std::getenv(k);
+    if (!v) return std::nullopt;
+    char* end = nullptr;
+    const long x = std::strtol(v, &end, 10);
+    if (end == v || *end != 0 || x < 0 || x > 1000000)
+      throw std::invalid_argument(std::string(k) + "='" + v + "' is not an MPI rank or size");
+    return static_cast<int>(x);
+  };
+  for (const auto& [rk, sk] : {std::pair{"OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"}, std::pair{"PMI_RANK", "PMI_SIZE"}}) {
+    const auto r = var(rk), s = var(sk);
+    if (!r && !s) continue;
+    if (!r || !s)
+      throw std::invalid_argument(std::string(r ? rk : sk) + " is set but " + (r ? sk : rk) +
+                                  " is not: not an MPI launch (unset it to run the whole plan here)");
+    if (*s < 1 || *r >= *s)
+      throw std::invalid_argument("bad MPI rank " + std::to_string(*r) + " of " + std::to_string(*s) + " (" + rk + ", " + sk + ")");
+    return {*r, *s};
+  }
+  return {0, 1};
 }
 
 std::string clock_in(double seconds) {
@@ -197,7 +230,7 @@ void write_summary(const Campaign& c, const std::string& path) {
   for (const auto& r : c.runs) {
     const std::string j = c.out + "/" + r.name() + ".json";
     std::string status = "pending", mu, mue, phi, phie, mus, wall;
-    if (nonempty(j)) {
+    if (nonempty(j)) {  // a whole result is done; a cut one is unreadable (and run again)
       try {
         std::ifstream in(j);
         const json d = json::parse(in);
@@ -225,8 +258,7 @@ int run_campaign(const CampaignArgs& a) {
   std::string cost_path;  // a table named on the command line must be there; the default ones may be absent
   const CostTable cost = a.cost_tables.empty() ? choose_cost_table(default_cost_tables(), this_cpu(), cost_path)
                                                : choose_cost_table(a.cost_tables, this_cpu(), cost_path, "--cost-table");
-  const int rank = env_int("OMPI_COMM_WORLD_RANK", "PMI_RANK", 0), size = env_int("OMPI_COMM_WORLD_SIZE", "PMI_SIZE", 1);
-  if (size < 1 || rank < 0 || rank >= size) throw std::invalid_argument("bad MPI rank " + std::to_string(rank) + " of " + std::to_string(size));
+  const auto [rank, size] = mpi_rank_size();
   fs::create_directories(c.out);
   const std::string summary = c.out + "/summary.csv";
   if (a.summary_only) {
@@ -242,7 +274,7 @@ int run_campaign(const CampaignArgs& a) {
   for (std::size_t i : runs_of_rank(c, rank, size)) {
     const CampaignRun& r = c.runs[i];
     const std::string pcfg = c.out + "/" + r.pack() + ".cfg", pjson = c.out + "/" + r.pack() + ".json";
-    if (packs.insert(r.pack()).second && !(nonempty(pcfg) && nonempty(pjson))) {
+    if (packs.insert(r.pack()).second && !(nonempty(pcfg) && finished_result(pjson))) {
       Task p;
       p.name = r.pack();
       p.argv = {exe, "prepare", "--N", std::to_string(r.N), "--kappa", fmt(r.kappa), "--zeta", fmt(r.zeta), "--seed",
@@ -257,7 +289,7 @@ int run_campaign(const CampaignArgs& a) {
     }
     if (r.procedure == 'O') continue;
     const std::string name = r.name(), json_path = c.out + "/" + name + ".json", ck = c.out + "/ck_" + name + ".cfg";
-    if (nonempty(json_path)) continue;
+    if (finished_result(json_path)) continue;
     Task t;
     t.name = name;
     if (const auto it = pack_tasks.find(r.pack()); it != pack_tasks.end()) t.pack_task = it->second;
@@ -328,7 +360,7 @@ int run_campaign(const CampaignArgs& a) {
         // its pack failed (checked before waiting for the pack's JSON, which a failed pack never gets)
         if (t.pack_task >= 0 && tasks[t.pack_task].failed) { t.done = t.failed = true; ++finished; continue; }
         // a pack is ready when its JSON exists: only a successful prepare gets one (a failed one may leave its .cfg)
-        if (t.pack_task >= 0 && !nonempty(tasks[t.pack_task].json)) continue;
+        if (t.pack_task >= 0 && !finished_result(tasks[t.pack_task].json)) continue;
         if (!take_lock(t)) {  // another campaign runs it: look again on the next pass
           if (!t.elsewhere) {
             std::fprintf(stderr, "[campaign] %s: another campaign runs it (its log %s is locked); not here\n", t.name.c_str(), t.log.c_str());
@@ -337,7 +369,7 @@ int run_campaign(const CampaignArgs& a) {
           t.elsewhere = true;
           continue;
         }
-        if (nonempty(t.json)) {  // finished by another campaign since this one started
+        if (finished_result(t.json)) {  // finished by another campaign since this one started
           release_lock(t);
           t.done = true;
           ++finished;
