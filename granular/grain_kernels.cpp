@@ -62,7 +62,7 @@ FL_TARGET_AVX512 double drift_avx512(const DriftStage& d, long i0, long i1) {
 #endif
 }  // namespace
 
-double kick_drift(const DriftStage& d, long i0, long i1, SimdTarget target) {
+double kick_drift(const DriftStage& d, long i0, long i1, [[maybe_unused]] SimdTarget target) {
 #if defined(FL_MULTI_TARGET)
   switch (target) {
     case SimdTarget::Avx512: return drift_avx512(d, i0, i1);
@@ -124,7 +124,7 @@ FL_TARGET_AVX512 void kick_avx512(const KickStage& k, long i0, long i1, double* 
 #endif
 }  // namespace
 
-void kick(const KickStage& k, long i0, long i1, double* K, SimdTarget target) {
+void kick(const KickStage& k, long i0, long i1, double* K, [[maybe_unused]] SimdTarget target) {
 #if defined(FL_MULTI_TARGET)
   switch (target) {
     case SimdTarget::Avx512: kick_avx512(k, i0, i1, K); return;
