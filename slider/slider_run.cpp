@@ -211,7 +211,7 @@ RunSummary run_experiment(RunConfig c) {
     cols.insert(cols.end(), {{"N", "force"}, {"mode", "0=pushed,1=surface,2=flight,3=rest,-1=soft"}});
     ts = std::make_unique<CsvWriter>(c.timeseries, cols);
     const double dt_out = (p.drive == Drive::Piston ? T : std::sqrt(p.M * lambda / p.W)) / c.samples_per_period;
-    obs.push_back({dt_out, [&](double tt, const double* yy) {
+    obs.push_back({dt_out, [&, piston](double tt, const double* yy) {  // piston by value: the block ends before the run
       double Fp, N;
       forces(tt, yy, Fp, N);
       const double mode = rigid ? double(static_cast<int>(rigid->mode())) : -1.0;
