@@ -312,9 +312,14 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   // |sigma_12| and its relative fluctuation (the kappa-independence check of Sec. III.F.1)
   r.sigma12_abs = series_stats(tailf([](const Sample& q) { return std::abs(q.s12); }));
   // a miss beyond the tolerance and beyond 3 blocking errors of the mean (a short run's
-  // statistical scatter is not a control failure)
+  // statistical scatter is not a control failure) - and, since large errors would let any mean
+  // pass, within absolute bounds on the miss and on the fluctuation (kControlMiss, kControlFluct:
+  // over the 160 validated sigma_22-controlled runs of docs/data the largest are 0.035 and 0.26; an
+  // N = 64 pack at twice the default dt misses by 0.155 with 0.66: docs/reliability.md)
   const double e22 = std::isfinite(r.sigma22.err) ? r.sigma22.err : 0.0;
-  r.control_ok = o.fixed_volume || std::abs(r.sigma22.mean - 1.0) <= o.control_tol + 3 * e22;
+  const double miss = std::abs(r.sigma22.mean - 1.0);
+  r.control_ok = o.fixed_volume || (miss <= o.control_tol + 3 * e22 && miss <= kControlMiss &&
+                                    !(r.sigma22.rel_fluct > kControlFluct));
   r.sigma11_rel = mean(tailf([](const Sample& q) { return q.s11; })) - 1.0;
   r.sigma33_rel = mean(tailf([](const Sample& q) { return q.s33; })) - 1.0;
   r.F12 = mean(tailf([](const Sample& q) { return q.F12; }));

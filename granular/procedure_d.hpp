@@ -19,6 +19,9 @@
 
 namespace fl::granular {
 
+// control_ok's absolute bounds (procedure_d.cpp): |<sigma_22>/P - 1| and sigma_22's relative fluctuation
+inline constexpr double kControlMiss = 0.05, kControlFluct = 0.5;
+
 struct ShearOptions {
   double I = 1e-2;                // inertial number = gdot in reduced units
   double strain = 5.0;            // total shear strain to reach
@@ -27,7 +30,8 @@ struct ShearOptions {
   double relax_time = 0.01, max_rate = 1e-3;  // first-order sigma_22 law (faster than procedure O's: the shear drives it)
   CellLaw cell_law = CellLaw::Inertial;       // the sigma_22 law (engine.hpp)
   double cell_mass = 0.01, cell_damping = 0.05;  // inertial law: c_W, zeta_c (docs/validation.md, cell law)
-  double control_tol = 1e-2;      // control_ok = false when |<sigma_22>/P - 1| > control_tol + 3 (its blocking error)
+  double control_tol = 1e-2;      // control_ok = false when |<sigma_22>/P - 1| > control_tol + 3 (its blocking error),
+                                  // or > kControlMiss, or its relative fluctuation > kControlFluct
   int profile_slices = 0;         // > 0: average velocity profile v1(x2) over the steady state (and each sample's)
   bool bond_order = false;        // Q4, Q6, fcc/hcp fractions of the final state (Appendix)
   int force_bins = 0;             // > 0: p(f), f = F_N / <F_N>, histogram at the samples of the steady state

@@ -103,10 +103,15 @@ int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the opti
     std::printf("  %.1f s\n", r.wall_s);
   }
   if (!r.control_ok) {
-    std::fprintf(stderr,
-                 "granular: %s: the sigma_22 control failed: <sigma_22>/P = %.5f misses 1 by more than --control-tol %g "
-                 "plus 3 of its errors (the averages above are not at sigma_22 = P)\n",
-                 a.allow_control_failure ? "warning" : "error", r.sigma22.mean, a.so.control_tol);
+    const double miss = std::abs(r.sigma22.mean - 1.0);
+    char why[200];
+    if (miss > kControlMiss || r.sigma22.rel_fluct > kControlFluct)
+      std::snprintf(why, sizeof why, "misses 1 by %.3g (bound %g) with a relative fluctuation of %.3g (bound %g): "
+                    "is dt too large for the contacts?", miss, kControlMiss, r.sigma22.rel_fluct, kControlFluct);
+    else
+      std::snprintf(why, sizeof why, "misses 1 by more than --control-tol %g plus 3 of its errors", a.so.control_tol);
+    std::fprintf(stderr, "granular: %s: the sigma_22 control failed: <sigma_22>/P = %.5f %s (the averages above are "
+                 "not at sigma_22 = P)\n", a.allow_control_failure ? "warning" : "error", r.sigma22.mean, why);
     if (!a.allow_control_failure) return 3;
   }
   return 0;
@@ -121,7 +126,7 @@ void add_cell_law_flags(CLI::App& app, ShearOptions& so, std::string& law) {
       ->capture_default_str();
   app.add_option("--relax-time", so.relax_time, "first-order law: relaxation time tau_c")->capture_default_str();
   app.add_option("--max-rate", so.max_rate, "largest cell strain rate (at least I)")->capture_default_str();
-  app.add_option("--control-tol", so.control_tol, "control_ok when |<sigma_22>/P - 1| <= this + 3 blocking errors of the mean")->capture_default_str();
+  app.add_option("--control-tol", so.control_tol, "control_ok when |<sigma_22>/P - 1| <= this + 3 blocking errors of the mean (and <= 0.05, with a relative fluctuation <= 0.5)")->capture_default_str();
 }
 
 // The cell-law options a run uses: the inertial law's or the first-order law's, none at fixed volume.
