@@ -50,12 +50,12 @@ def table_vi(b):
     body = b.get("static_calibration.py", "")
     sec = body[body.find("## variant: fail2 "):]
     sec = sec[:sec.find("\n## ", 5)]
-    rows = re.findall(r"N = (\d+), mu_stat: paper [^\n]*?g_f = 2: (" + NUM + r"), z = (" + NUM + ")", sec)
+    rows = re.findall(r"N = (\d+), mu_stat: paper [^\n]*?g_f = 2: (" + NUM + r"), z = (" + NUM + r") (\w+)", sec)
     if not rows:
         return None
     z = [float(r[2]) for r in rows]
-    k = sum(abs(x) <= 2 for x in z)
-    per = ", ".join(f"N = {n}: {float(v):.3f}" for n, v, _ in rows)
+    k = sum(r[3] == "agrees" for r in rows)  # the block's own verdict (its z is rounded for print)
+    per = ", ".join(f"N = {n}: {float(v):.3f}" for n, v, _, _ in rows)
     return status(k, len(z)), f"{k} of {len(z)} sizes agree ({per})", spread(z)
 
 
@@ -65,9 +65,11 @@ def eq14(b):
     if not m:
         return None
     z = zs(m.group(2))
-    k = sum(abs(x) <= 2 for x in z)
+    k = len(re.findall(r"z = " + NUM + r" agrees", m.group(2)))  # the block's own verdicts
     mu = re.search(r"mu_inf = (" + NUM + r" \+- " + NUM + ")", m.group(2))
-    return status(k, len(z)), f"{k} of {len(z)} parameters agree on {m.group(1)} sizes (μ_∞ = {mu.group(1).replace('+-', '±')})", spread(z)
+    d = re.search(r"d = (" + NUM + r" \+- " + NUM + ")", m.group(2))
+    return (status(k, len(z)), f"{k} of {len(z)} parameters agree on {m.group(1)} sizes (μ_∞ = {mu.group(1).replace('+-', '±')}, "
+            f"d = {d.group(1).replace('+-', '±')})", spread(z))
 
 
 def samples(b):
