@@ -97,7 +97,7 @@ public:
   // compute_stress from contacts() already at hand (saves walking the neighbour list again).
   Mat3 compute_stress(const std::vector<ContactRecord>& contacts, Mat3* contact_part = nullptr) const;
   Vec3 momentum() const;  // total (peculiar)
-  // For tests: recompute forces now (no integration step).
+  // Recompute the forces, accelerations and stress of the positions now (no integration step).
   void refresh_forces();
 
   // ---- FIRE minimisation (Bitzek et al., PRL 97, 170201 (2006); granular/fire.hpp drives it) over

@@ -334,3 +334,8 @@ add_test(NAME "granular campaign: PMI_SIZE without PMI_RANK is refused, not take
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_input.cmake -- $<TARGET_FILE:granular> campaign
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/campaign_tiny.toml --dry-run)
 set_tests_properties("granular campaign: PMI_SIZE without PMI_RANK is refused, not taken for rank 0 of 2" PROPERTIES LABELS bad_input)
+add_test(NAME "granular analyze: the forces and residual reported are the positions', not the file's stored ones"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_analyze_recomputes.py $<TARGET_FILE:granular>
+                 ${FIXTURE_DIR}/pack_N64_s4.cfg ${CMAKE_CURRENT_BINARY_DIR}/analyze_recomputes)
+set_tests_properties("granular analyze: the forces and residual reported are the positions', not the file's stored ones" PROPERTIES
+  FIXTURES_REQUIRED granular_packs LABELS bad_input)

@@ -23,6 +23,9 @@ int run_analyze(const AnalyzeArgs& a) {
   a.material.refuse_for(c, a.file, {"--gdot"});
   if (!c.has_material) c.control.shear_rate = a.gdot;  // ours continue with their own rates
   const auto e = continue_engine(c, 0, 1, engine_backend());
+  // forces and residuals from the positions, not as the file stores them (an edited or foreign file's
+  // stored forces need not belong to its positions; for our own they are the same bits)
+  e->refresh_forces();
   const auto cs = e->contacts();
   const PackingStats st = analyze(*e, cs);
   const BondOrder bo = a.bond ? bond_order(*e) : BondOrder{};
