@@ -163,8 +163,7 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   return out;
 }
 
-ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed, std::vector<Sample> samples,
-                        long start_step, const std::function<void(const ShearProgress&)>& progress, double wall_before) {
+void check_shear_options(const ShearOptions& o) {
   // the paper's range is I = 1e-5 ... 0.56; beyond 1 the grains no longer form a dense flow
   if (!(o.I > 0) || !(o.I <= 1)) throw std::invalid_argument("--I must be in (0, 1] (the paper: 1e-5 ... 0.56)");
   if (!(o.strain > 0) || !std::isfinite(o.strain)) throw std::invalid_argument("--strain must be > 0");
@@ -176,6 +175,16 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
     throw std::invalid_argument("--checkpoint-every must be >= 0");
   if (o.profile_slices < 0 || o.profile_slices > 100000) throw std::invalid_argument("--profiles must be in [0, 1e5]");
   if (o.force_bins < 0 || o.force_bins > 100000) throw std::invalid_argument("--force-distribution must be in [0, 1e5]");
+  // averages with error bars need a steady state of many samples (the exact count, with dt, below)
+  const double ss = o.sample_strain > 0 ? o.sample_strain : 1e-3;
+  if (o.strain / ss < 20)
+    throw std::invalid_argument("--strain " + std::to_string(o.strain) + " gives fewer than 20 samples at --sample-strain " +
+                                std::to_string(ss) + ": at least 20 are needed (raise --strain or lower --sample-strain)");
+}
+
+ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed, std::vector<Sample> samples,
+                        long start_step, const std::function<void(const ShearProgress&)>& progress, double wall_before) {
+  check_shear_options(o);
   auto t0 = std::chrono::steady_clock::now();
   // the run's cost over every invocation: earlier ones (from the checkpoint) plus this one; NaN:
   // a checkpoint that did not keep it (the result then says wall_s_whole_run = false)

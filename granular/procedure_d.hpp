@@ -92,6 +92,10 @@ struct ShearResult {
 
 // e: engine built from the configuration (control is set here). start_samples: samples of an
 // interrupted run (resume). progress: called about every 2 s.
+// The checks that need only the options (ranges, enough samples): procedure_d runs them first, and a
+// command line (or a campaign's --dry-run) runs them as it is parsed, before any pack is made.
+// Throws std::invalid_argument naming the flag.
+void check_shear_options(const ShearOptions& o);
 ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed,
                         std::vector<Sample> start_samples = {}, long start_step = -1,
                         const std::function<void(const ShearProgress&)>& progress = {}, double wall_before = 0);

@@ -259,6 +259,7 @@ int run_campaign(const CampaignArgs& a) {
   const CostTable cost = a.cost_tables.empty() ? choose_cost_table(default_cost_tables(), this_cpu(), cost_path)
                                                : choose_cost_table(a.cost_tables, this_cpu(), cost_path, "--cost-table");
   const auto [rank, size] = mpi_rank_size();
+  const bool made_out = !fs::exists(c.out);
   fs::create_directories(c.out);
   const std::string summary = c.out + "/summary.csv";
   if (a.summary_only) {
@@ -271,6 +272,11 @@ int run_campaign(const CampaignArgs& a) {
   std::vector<Task> tasks;
   std::set<std::string> packs;
   std::map<std::string, int> pack_tasks;  // pack -> the index of the task that prepares it
+  // a plan refused while its tasks are checked leaves no folder behind (an empty one it made is removed)
+  struct RemoveIfRefused {
+    const std::string& dir; bool armed;
+    ~RemoveIfRefused() { if (armed) { std::error_code ec; fs::remove(dir, ec); } }
+  } cleanup{c.out, made_out};
   for (std::size_t i : runs_of_rank(c, rank, size)) {
     const CampaignRun& r = c.runs[i];
     const std::string pcfg = c.out + "/" + r.pack() + ".cfg", pjson = c.out + "/" + r.pack() + ".json";
@@ -322,6 +328,7 @@ int run_campaign(const CampaignArgs& a) {
     }
     tasks.push_back(t);
   }
+  cleanup.armed = false;
   double total = 0;
   bool unknown = false;
   for (const auto& t : tasks) {

@@ -184,6 +184,7 @@ Subcommand shear_command() {
             check_when_parsed(app, [a, &app] {
               a->so.cell_law = parse_cell_law(a->cell_law);
               refuse_unused_cell_flags(app, a->so, a->so.fixed_volume);
+              check_shear_options(a->so);
             });
             return [a] { return run_shear(*a); };
           }};
