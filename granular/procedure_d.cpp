@@ -163,6 +163,20 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   return out;
 }
 
+CellControl shear_control(CellControl c, const ShearOptions& o) {
+  for (int a = 0; a < 3; ++a) { c.stress_axis[a] = false; c.rate_axis[a] = 0; c.target_axis[a] = 1.0; }
+  c.stress_axis[1] = !o.fixed_volume;  // sigma_22 = P through L2
+  c.stress_shear = false;
+  c.shear_rate = o.I;                  // gdot = I sqrt(aP/m)
+  c.relax_time = o.relax_time;
+  c.law = o.cell_law;
+  c.mass = o.cell_mass;
+  c.damping = o.cell_damping;
+  // the cell must be able to dilate as fast as the shear demands (transient dilatancy ~ gdot)
+  c.max_rate = std::max(o.max_rate, o.I);
+  return c;
+}
+
 void check_shear_options(const ShearOptions& o) {
   // the paper's range is I = 1e-5 ... 0.56; beyond 1 the grains no longer form a dense flow
   if (!(o.I > 0) || !(o.I <= 1)) throw std::invalid_argument("--I must be in (0, 1] (the paper: 1e-5 ... 0.56)");
@@ -191,18 +205,7 @@ ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long see
   const bool wall_known = wall_before >= 0 && std::isfinite(wall_before);
   if (!wall_known) wall_before = 0;
   auto wall_so_far = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  CellControl c = e.control();
-  for (int a = 0; a < 3; ++a) { c.stress_axis[a] = false; c.rate_axis[a] = 0; c.target_axis[a] = 1.0; }
-  c.stress_axis[1] = !o.fixed_volume;  // sigma_22 = P through L2
-  c.stress_shear = false;
-  c.shear_rate = o.I;                  // gdot = I sqrt(aP/m)
-  c.relax_time = o.relax_time;
-  c.law = o.cell_law;
-  c.mass = o.cell_mass;
-  c.damping = o.cell_damping;
-  // the cell must be able to dilate as fast as the shear demands (transient dilatancy ~ gdot)
-  c.max_rate = std::max(o.max_rate, o.I);
-  e.set_control(c);
+  e.set_control(shear_control(e.control(), o));
   const double dt = e.options().dt;
   const long step0 = start_step >= 0 ? start_step : e.steps();
   if (step0 > e.steps()) throw std::runtime_error("checkpoint: the shear's start_step lies after the configuration's step count");

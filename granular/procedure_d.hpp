@@ -96,6 +96,9 @@ struct ShearResult {
 // command line (or a campaign's --dry-run) runs them as it is parsed, before any pack is made.
 // Throws std::invalid_argument naming the flag.
 void check_shear_options(const ShearOptions& o);
+// The cell control procedure D shears with: `base` (the pack's own, for what D leaves alone) with the
+// options' sigma_22 law, its parameters and the shear rate. A resume compares a checkpoint's with it.
+CellControl shear_control(CellControl base, const ShearOptions& o);
 ShearResult procedure_d(Engine& e, const ShearOptions& o, unsigned long long seed,
                         std::vector<Sample> start_samples = {}, long start_step = -1,
                         const std::function<void(const ShearProgress&)>& progress = {}, double wall_before = 0);

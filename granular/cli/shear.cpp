@@ -29,23 +29,24 @@ struct ShearArgs {
 
 // A resumed run continues the checkpoint's protocol: a cell law or parameter other than the one the
 // run was started with would mix two protocols under one label, so it is refused, naming both values.
-void refuse_other_control(const CellControl& k, const ShearOptions& o) {
+void refuse_other_control(const CellControl& k, const ShearOptions& opt) {
+  const CellControl o = shear_control(k, opt);  // what this run's options make of the checkpoint's control
   auto refuse = [](const std::string& flag, const std::string& mine, const std::string& theirs) {
     throw std::invalid_argument(flag + " " + mine + " differs from the checkpoint's " + theirs +
                                 " (resume with the run's own value; a new protocol starts --from a pack)");
   };
   auto num = [](double x) { char b[32]; std::snprintf(b, sizeof b, "%.6g", x); return std::string(b); };
-  if (k.stress_axis[1] == o.fixed_volume)
-    refuse("--fixed-volume", o.fixed_volume ? "(given)" : "(not given)", k.stress_axis[1] ? "sigma_22 control" : "fixed volume");
-  if (k.law != o.cell_law) refuse("--cell-law", to_string(o.cell_law), to_string(k.law));
-  if (o.fixed_volume) return;  // no sigma_22 law: its parameters do not act
+  if (k.stress_axis[1] != o.stress_axis[1])
+    refuse("--fixed-volume", opt.fixed_volume ? "(given)" : "(not given)", k.stress_axis[1] ? "sigma_22 control" : "fixed volume");
+  if (k.law != o.law) refuse("--cell-law", to_string(o.law), to_string(k.law));
+  if (opt.fixed_volume) return;  // no sigma_22 law: its parameters do not act
   if (k.law == CellLaw::Inertial) {
-    if (k.mass != o.cell_mass) refuse("--cell-mass", num(o.cell_mass), num(k.mass));
-    if (k.damping != o.cell_damping) refuse("--cell-damping", num(o.cell_damping), num(k.damping));
+    if (k.mass != o.mass) refuse("--cell-mass", num(o.mass), num(k.mass));
+    if (k.damping != o.damping) refuse("--cell-damping", num(o.damping), num(k.damping));
   } else if (k.relax_time != o.relax_time) {
     refuse("--relax-time", num(o.relax_time), num(k.relax_time));
   }
-  if (k.max_rate != std::max(o.max_rate, o.I)) refuse("--max-rate", num(std::max(o.max_rate, o.I)), num(k.max_rate));
+  if (k.max_rate != o.max_rate) refuse("--max-rate", num(o.max_rate), num(k.max_rate));
 }
 
 int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the options were parsed
