@@ -38,6 +38,23 @@ struct Backend {
   TeamSchedule::Policy team = TeamSchedule::Policy::Auto;
 };
 
+// The variables a program reads the settings from (granular's main and the test programs): one list.
+struct BackendVariable { const char* parameter; const char* variable; std::string BackendSettings::*field; };
+inline const BackendVariable kBackendVariables[] = {
+    {"simd", "FRICTIONLESS_SIMD", &BackendSettings::simd},
+    {"kernel", "FRICTIONLESS_KERNEL", &BackendSettings::kernel},
+    {"roots", "FRICTIONLESS_ROOTS", &BackendSettings::roots},
+    {"team", "FRICTIONLESS_TEAM", &BackendSettings::team},
+};
+// The settings from a program's lookup of those variables (std::getenv: the library calls none itself).
+template <class Lookup>
+BackendSettings backend_settings(Lookup lookup) {
+  BackendSettings s;
+  for (const auto& v : kBackendVariables)
+    if (const char* e = lookup(v.variable)) s.*v.field = e;
+  return s;
+}
+
 // The backend the settings name on this CPU and build; throws ParameterError naming the setting
 // (an unknown name, or an instruction set the CPU or the build lacks).
 Backend resolve_backend(const BackendSettings& s);

@@ -22,14 +22,7 @@ namespace fl::granular::testing {
 // reads them (the library reads no environment), so that `FRICTIONLESS_SIMD=avx2 ctest` runs every
 // engine of the tests on that instruction set. A bad value fails the test that first asks.
 inline const Backend& backend() {
-  static const Backend b = [] {
-    BackendSettings s;
-    if (const char* e = std::getenv("FRICTIONLESS_SIMD")) s.simd = e;
-    if (const char* e = std::getenv("FRICTIONLESS_KERNEL")) s.kernel = e;
-    if (const char* e = std::getenv("FRICTIONLESS_ROOTS")) s.roots = e;
-    if (const char* e = std::getenv("FRICTIONLESS_TEAM")) s.team = e;
-    return resolve_backend(s);
-  }();
+  static const Backend b = resolve_backend(backend_settings([](const char* k) { return std::getenv(k); }));
   return b;
 }
 inline EngineOptions options() {

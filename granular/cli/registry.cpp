@@ -88,19 +88,10 @@ Backend& program_backend() {
 }  // namespace
 
 Backend backend_from_environment() {
-  static const struct { const char* parameter; const char* variable; std::string BackendSettings::*field; } vars[] = {
-      {"simd", "FRICTIONLESS_SIMD", &BackendSettings::simd},
-      {"kernel", "FRICTIONLESS_KERNEL", &BackendSettings::kernel},
-      {"roots", "FRICTIONLESS_ROOTS", &BackendSettings::roots},
-      {"team", "FRICTIONLESS_TEAM", &BackendSettings::team},
-  };
-  BackendSettings s;
-  for (const auto& v : vars)
-    if (const char* e = std::getenv(v.variable)) s.*v.field = e;
   try {
-    return resolve_backend(s);
+    return resolve_backend(backend_settings([](const char* k) { return std::getenv(k); }));
   } catch (const ParameterError& e) {
-    for (const auto& v : vars)
+    for (const auto& v : kBackendVariables)
       if (e.parameter == v.parameter) throw std::invalid_argument(std::string(v.variable) + ": " + e.what());
     throw;
   }
