@@ -1,7 +1,7 @@
 # OpenMP is optional: without it the engine runs one thread and refuses --threads > 1.
 find_package(OpenMP COMPONENTS CXX)
 find_package(toml11 REQUIRED)
-add_library(granular_engine STATIC backend.cpp hertz_contact.cpp neighbor_list.cpp simd_target.cpp pair_forces.cpp grain_kernels.cpp engine.cpp analysis.cpp configuration.cpp
+add_library(granular_engine STATIC backend.cpp contact_memory.cpp hertz_contact.cpp neighbor_list.cpp simd_target.cpp pair_forces.cpp grain_kernels.cpp engine.cpp analysis.cpp configuration.cpp
   procedure_o.cpp procedure_d.cpp procedure_s.cpp scene.cpp ensemble.cpp campaign.cpp lammps_deck.cpp)
 target_include_directories(granular_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/frictionless>)
 set_target_properties(granular_engine PROPERTIES EXPORT_NAME granular)

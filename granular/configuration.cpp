@@ -35,6 +35,21 @@ long long parse_whole(const std::string& tok, const std::string& path, int line,
                              std::to_string(hi) + "], got '" + tok + "'");
   return v;
 }
+// The format's version from the first line, "# frictionless granular configuration vK": 1 (no ids: the
+// grains are in id order) or 2 (an id per grain, optional per-contact memory); any other refused.
+constexpr int kConfigurationVersion = 2;
+int configuration_version(const std::string& text, const std::string& path) {
+  const std::string tag = "# frictionless granular configuration v";
+  if (text.rfind(tag, 0) != 0) throw std::runtime_error(path + ": not a frictionless configuration file (bad first line)");
+  const char* p = text.c_str() + tag.size();
+  char* end = nullptr;
+  const long v = std::strtol(p, &end, 10);
+  if (end == p) throw std::runtime_error(path + ": not a frictionless configuration file (no version on the first line)");
+  if (v < 1 || v > kConfigurationVersion)
+    throw std::runtime_error(path + ": configuration format v" + std::to_string(v) + "; this build reads v1 to v" +
+                             std::to_string(kConfigurationVersion) + (v > kConfigurationVersion ? " (written by a later version)" : ""));
+  return static_cast<int>(v);
+}
 constexpr long long kMaxGrains = 100000000;  // 1e8: ~80 GB of state; a header above is a corrupt file
 constexpr long long kMaxLong = std::numeric_limits<long>::max();
 }  // namespace
@@ -42,6 +57,7 @@ constexpr long long kMaxLong = std::numeric_limits<long>::max();
 Configuration snapshot(const Engine& e, unsigned long long seed) {
   Configuration c;
   static_cast<State&>(c) = e.state();
+  c.memory = nonzero_pairs(c.memory);  // a zero pair is a new one: a restart needs only the others
   c.contact = e.contact();
   c.seed = seed;
   return c;
@@ -101,6 +117,8 @@ Configuration load_configuration(const std::string& path, const HertzContact& la
           }
     c.s = s2;
     c.u = u2;
+    c.id.clear();  // copy r of grain i: id r N + i (by order)
+    c.memory = ContactMemory{c.memory.width, {}, {}, {}};
     c.cell.L1 *= R; c.cell.L2 *= R; c.cell.L3 *= R; c.cell.tilt *= R;
     c.f.clear(); c.a.clear();
     c.has_dynamics = false;
@@ -110,7 +128,7 @@ Configuration load_configuration(const std::string& path, const HertzContact& la
 
 void write_configuration(const std::string& path, const Configuration& c) {
   std::ostringstream o;
-  o << "# frictionless granular configuration v1 (numbers are C99 hex floats: exact restart)\n";
+  o << "# frictionless granular configuration v2 (numbers are C99 hex floats: exact restart)\n";
   o << "N " << c.s.size() << "\n";
   o << "kappa " << hex(c.contact.kappa) << "\nzeta " << hex(c.contact.zeta) << "\n";
   o << "damping_convention " << to_string(c.contact.convention) << "\nclamp " << (c.contact.clamp ? 1 : 0) << "\n";
@@ -131,13 +149,22 @@ void write_configuration(const std::string& path, const Configuration& c) {
   o << "cell_accelerations";
   for (double x : c.cell_acc) o << " " << hex(x);
   o << "\n";
-  o << "grains  # s1 s2 s3 (scaled positions) u1 u2 u3 (peculiar velocities) f1 f2 f3 (forces) a1 a2 a3 (accelerations), last step\n";
+  if (!c.id.empty()) check_ids(c.id, c.s.size());
+  o << "grains  # id, s1 s2 s3 (scaled positions) u1 u2 u3 (peculiar velocities) f1 f2 f3 (forces) a1 a2 a3 (accelerations), last step\n";
   for (std::size_t i = 0; i < c.s.size(); ++i) {
     const Vec3 f = i < c.f.size() ? c.f[i] : Vec3{0, 0, 0};
     const Vec3 a = i < c.a.size() ? c.a[i] : f;
-    o << hex(c.s[i].x) << " " << hex(c.s[i].y) << " " << hex(c.s[i].z) << " " << hex(c.u[i].x) << " " << hex(c.u[i].y)
+    o << (c.id.empty() ? GrainId(i) : c.id[i]) << " " << hex(c.s[i].x) << " " << hex(c.s[i].y) << " " << hex(c.s[i].z) << " " << hex(c.u[i].x) << " " << hex(c.u[i].y)
       << " " << hex(c.u[i].z) << " " << hex(f.x) << " " << hex(f.y) << " " << hex(f.z) << " " << hex(a.x) << " "
       << hex(a.y) << " " << hex(a.z) << "\n";
+  }
+  if (c.memory.width > 0) {
+    o << "contacts " << c.memory.width << " " << c.memory.pairs() << "  # per pair: id_lo id_hi, then its values (from lo to hi)\n";
+    for (std::size_t k = 0; k < c.memory.pairs(); ++k) {
+      o << c.memory.lo[k] << " " << c.memory.hi[k];
+      for (int q = 0; q < c.memory.width; ++q) o << " " << hex(c.memory.at(k)[q]);
+      o << "\n";
+    }
   }
   o << "end\n";
   write_file_atomic(path, o.str());
@@ -150,17 +177,16 @@ Configuration read_configuration(const std::string& path) {
   all << fin.rdbuf();
   std::string text = all.str();
   std::erase(text, '\r');  // a file that went through Windows (CRLF) reads the same
-  if (text.size() < 4 || text.compare(text.size() - 4, 4, "end\n") != 0) {
-    if (text.rfind("# frictionless granular configuration v1", 0) != 0)
-      throw std::runtime_error(path + ": not a frictionless configuration file (bad first line)");
+  const int version = configuration_version(text, path);
+  if (text.size() < 4 || text.compare(text.size() - 4, 4, "end\n") != 0)
     throw std::runtime_error(path + ": truncated (the file does not end with the 'end' line)");
-  }
   std::istringstream f(text);
   Configuration c;
   std::string line;
   int ln = 0;
   long N = -1;
-  bool in_grains = false, ended = false;
+  bool in_grains = false, in_contacts = false, ended = false;
+  long long contacts_declared = -1;
   std::map<std::string, bool> seen;
   auto toks = [](const std::string& l) {
     std::istringstream is(l);
@@ -171,20 +197,40 @@ Configuration read_configuration(const std::string& path) {
   };
   while (std::getline(f, line)) {
     ++ln;
-    if (ln == 1) {
-      if (line.rfind("# frictionless granular configuration v1", 0) != 0)
-        throw std::runtime_error(path + ": not a frictionless configuration file (bad first line)");
-      continue;
-    }
+    if (ln == 1) continue;  // the version line, read above
     auto t = toks(line);
     if (t.empty()) continue;
+    if (in_contacts) {
+      if (t[0] == "end") { ended = true; break; }
+      if (t.size() != std::size_t(2 + c.memory.width))
+        throw std::runtime_error(path + ":" + std::to_string(ln) + ": a contact line needs id_lo id_hi and " +
+                                 std::to_string(c.memory.width) + " values");
+      const GrainId lo = parse_whole(t[0], path, ln, 0, kMaxLong), hi = parse_whole(t[1], path, ln, 0, kMaxLong);
+      if (!(lo < hi)) throw std::runtime_error(path + ":" + std::to_string(ln) + ": a contact's ids must be lo < hi");
+      c.memory.lo.push_back(lo);
+      c.memory.hi.push_back(hi);
+      for (int q = 0; q < c.memory.width; ++q) c.memory.values.push_back(parse_num(t[2 + q], path, ln));
+      continue;
+    }
+    if (in_grains && t[0] == "contacts") {  // v2: the per-contact memory follows the grains
+      if (t.size() != 3) throw std::runtime_error(path + ":" + std::to_string(ln) + ": 'contacts' expects a width and a count");
+      c.memory.width = static_cast<int>(parse_whole(t[1], path, ln, 1, 64));
+      contacts_declared = parse_whole(t[2], path, ln, 0, kMaxLong);
+      in_grains = false;
+      in_contacts = true;
+      continue;
+    }
     if (in_grains) {
       if (t[0] == "end") { ended = true; break; }
-      if (t.size() != 12) throw std::runtime_error(path + ":" + std::to_string(ln) + ": expected 12 numbers per grain");
-      c.s.push_back({parse_num(t[0], path, ln), parse_num(t[1], path, ln), parse_num(t[2], path, ln)});
-      c.u.push_back({parse_num(t[3], path, ln), parse_num(t[4], path, ln), parse_num(t[5], path, ln)});
-      c.f.push_back({parse_num(t[6], path, ln), parse_num(t[7], path, ln), parse_num(t[8], path, ln)});
-      c.a.push_back({parse_num(t[9], path, ln), parse_num(t[10], path, ln), parse_num(t[11], path, ln)});
+      const std::size_t cols = version == 1 ? 12 : 13, o = cols - 12;  // v2: the grain's id first
+      if (t.size() != cols)
+        throw std::runtime_error(path + ":" + std::to_string(ln) + ": expected " + std::to_string(cols) +
+                                 (version == 1 ? " numbers per grain" : " numbers per grain (id, then 12)"));
+      if (version >= 2) c.id.push_back(parse_whole(t[0], path, ln, 0, kMaxLong));
+      c.s.push_back({parse_num(t[o], path, ln), parse_num(t[o + 1], path, ln), parse_num(t[o + 2], path, ln)});
+      c.u.push_back({parse_num(t[o + 3], path, ln), parse_num(t[o + 4], path, ln), parse_num(t[o + 5], path, ln)});
+      c.f.push_back({parse_num(t[o + 6], path, ln), parse_num(t[o + 7], path, ln), parse_num(t[o + 8], path, ln)});
+      c.a.push_back({parse_num(t[o + 9], path, ln), parse_num(t[o + 10], path, ln), parse_num(t[o + 11], path, ln)});
       continue;
     }
     const std::string& k = t[0];
@@ -246,11 +292,26 @@ Configuration read_configuration(const std::string& path) {
   if (N < 2 || static_cast<long>(c.s.size()) != N)
     throw std::runtime_error(path + ": header says N = " + std::to_string(N) + " but " + std::to_string(c.s.size()) + " grains follow");
   if (!(c.cell.L1 > 0 && c.cell.L2 > 0 && c.cell.L3 > 0)) throw std::runtime_error(path + ": non-positive cell length");
+  if (in_contacts && static_cast<long long>(c.memory.pairs()) != contacts_declared)
+    throw std::runtime_error(path + ": 'contacts' says " + std::to_string(contacts_declared) + " pairs but " +
+                             std::to_string(c.memory.pairs()) + " follow");
+  if (!c.id.empty()) {
+    try {
+      check_ids(c.id, c.s.size());
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(path + ": " + e.what());
+    }
+  }
   c.has_material = true;
   c.has_dynamics = seen["strain_rates"];
   if (!c.has_dynamics) { c.f.clear(); c.a.clear(); }
   return c;
 }
+
+namespace {
+// LAMMPS counts atoms from 1: the atom id is the grain id + 1 (and is read back as id - 1)
+GrainId lammps_id(const Configuration& c, std::size_t i) { return (c.id.empty() ? GrainId(i) : c.id[i]) + 1; }
+}  // namespace
 
 void write_lammps_data(const std::string& path, const Configuration& c) {
   std::ostringstream o;
@@ -263,7 +324,7 @@ void write_lammps_data(const std::string& path, const Configuration& c) {
   for (std::size_t i = 0; i < c.s.size(); ++i) {
     const Vec3 s{wrap01(c.s[i].x), wrap01(c.s[i].y), wrap01(c.s[i].z)};
     const Vec3 r = c.cell.to_real(s);
-    o << i + 1 << " 1 1 " << density << " " << r.x << " " << r.y << " " << r.z << " 0 0 0\n";
+    o << lammps_id(c, i) << " 1 1 " << density << " " << r.x << " " << r.y << " " << r.z << " 0 0 0\n";
   }
   o << "\nVelocities\n\n";
   for (std::size_t i = 0; i < c.s.size(); ++i) {
@@ -271,7 +332,7 @@ void write_lammps_data(const std::string& path, const Configuration& c) {
     const Vec3 s{wrap01(c.s[i].x), wrap01(c.s[i].y), wrap01(c.s[i].z)};
     const Vec3 r = c.cell.to_real(s);
     const Vec3 v{c.u[i].x + c.erate[0] * r.x + c.gdot * r.y, c.u[i].y + c.erate[1] * r.y, c.u[i].z + c.erate[2] * r.z};
-    o << i + 1 << " " << v.x << " " << v.y << " " << v.z << " 0 0 0\n";
+    o << lammps_id(c, i) << " " << v.x << " " << v.y << " " << v.z << " 0 0 0\n";
   }
   write_file_atomic(path, o.str());
 }
@@ -349,6 +410,7 @@ Configuration read_lammps_data(const std::string& path) {
   c.cell.tilt = xy - nflip * c.cell.L1;
   c.cell.flips = static_cast<long>(nflip);
   for (auto& [id, p] : pos) {
+    c.id.push_back(id - 1);  // the grain keeps its atom's identity (written back as the same atom id)
     const Vec3 r{p.x - lo[0], p.y - lo[1], p.z - lo[2]};
     Vec3 s = c.cell.to_scaled(r);
     c.s.push_back({wrap01(s.x), wrap01(s.y), wrap01(s.z)});
@@ -374,12 +436,12 @@ void append_xyz_frame(const std::string& path, const Engine& e, bool truncate) {
   const auto& c = e.cell();
   o << e.size() << "\n";
   o << "Lattice=\"" << c.L1 << " 0 0 " << c.tilt << " " << c.L2 << " 0 0 0 " << c.L3
-    << "\" Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3 Time=" << e.time() << " pbc=\"T T T\"\n";
+    << "\" Properties=id:I:1:species:S:1:pos:R:3:radius:R:1:velo:R:3 Time=" << e.time() << " pbc=\"T T T\"\n";
   for (std::size_t i = 0; i < e.size(); ++i) {
     const Vec3& s0 = e.scaled()[i];
     const Vec3 r = c.to_real({wrap01(s0.x), wrap01(s0.y), wrap01(s0.z)});
     const Vec3& u = e.velocities()[i];
-    o << "B " << r.x << " " << r.y << " " << r.z << " 0.5 " << u.x << " " << u.y << " " << u.z << "\n";
+    o << e.ids()[i] + 1 << " B " << r.x << " " << r.y << " " << r.z << " 0.5 " << u.x << " " << u.y << " " << u.z << "\n";
   }
 }
 

@@ -6,6 +6,8 @@
 // - LAMMPS data files (atom_style sphere, triclinic box with xy tilt, Velocities section), read
 //   and written, so LAMMPS and OVITO can open our states and we can open theirs.
 // - Extended XYZ trajectories (OVITO), one frame per call.
+// Every format carries the grain ids (contact_memory.hpp): .cfg v2 an id column, LAMMPS and XYZ the
+// atom id = grain id + 1.
 #include <memory>
 #include <optional>
 #include <string>

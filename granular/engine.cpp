@@ -72,6 +72,9 @@ Engine::Engine(const Model& model, State state) : model_(model), st_(std::move(s
                                        to_string(opt.backend.simd));
   ws_.nl.use(opt.backend.simd);
   check_control(st_.control);
+  if (st_.id.empty()) st_.id = sequential_ids(st_.s.size());
+  check_ids(st_.id, st_.s.size());
+  if (st_.memory.width < 0) throw std::invalid_argument("the per-contact memory width must be >= 0");
   k_ = c.coeffs();
   const std::size_t n = st_.s.size();
   ws_.upred = st_.u;
@@ -184,6 +187,35 @@ void Engine::finish_rebuild() {
   ws_.nl.assemble();
   std::fill(ws_.disp.begin(), ws_.disp.end(), Vec3{0, 0, 0});
   list_built();
+  memory_follows_list();
+}
+
+void Engine::memory_follows_list() {
+  if (st_.memory.width == 0) return;
+  st_.memory = remap(st_.memory, ws_.nl.owners(), ws_.nl.neighbors(), st_.id);
+}
+
+void Engine::keep_contact_memory(int width) {
+  if (width < 0) throw std::invalid_argument("the per-contact memory width must be >= 0");
+  if (width == st_.memory.width) return;
+  if (st_.memory.width != 0 && width != 0)
+    throw std::invalid_argument("this state keeps " + std::to_string(st_.memory.width) + " values per contact; " +
+                                std::to_string(width) + " asked for (another contact law)");
+  st_.memory = ContactMemory{};
+  st_.memory.width = width;
+  memory_follows_list();
+}
+
+double* Engine::contact_memory(int i, int j) {
+  if (st_.memory.width == 0) return nullptr;
+  if (i > j) std::swap(i, j);  // the half list holds the pair in the row of the lower index
+  const auto& start = ws_.nl.start();
+  const auto& nb = ws_.nl.neighbors();
+  for (std::size_t k = start[std::size_t(i)]; k < start[std::size_t(i) + 1]; ++k)
+    if (nb[k] == j) return st_.memory.at(k);
+  for (std::size_t k = start[std::size_t(j)]; k < start[std::size_t(j) + 1]; ++k)
+    if (nb[k] == i) return st_.memory.at(k);
+  return nullptr;
 }
 
 // What a list build resets besides the displacements (a team resets those part by part)
@@ -340,6 +372,9 @@ void Engine::reorder() {
     v.swap(w);
   };
   permute(st_.s); permute(st_.u); permute(st_.f); permute(st_.a); permute(ws_.upred);
+  std::vector<GrainId> id(n);  // the ids go with their grains (the memory is keyed by them: remapped at the next build)
+  for (std::size_t k = 0; k < n; ++k) id[k] = st_.id[std::size_t(key[k].second)];
+  st_.id.swap(id);
   wrap_positions();
 }
 
@@ -603,6 +638,10 @@ void Engine::run_team(long nsteps) {
       barrier.wait();  // the list's offsets and the partition
       list_part(t);
       barrier.wait();  // the new list
+      if (st_.memory.width > 0) {
+        if (t == 0) memory_follows_list();
+        barrier.wait();  // the memory on the new list
+      }
     }
     pair_part(t);
     barrier.wait();  // every worker's foreign forces listed
@@ -618,6 +657,7 @@ void Engine::run_team(long nsteps) {
       for (int v = 0; v < nt; ++v) ws_.nl.rows(v);
       list_offsets();
       for (int v = 0; v < nt; ++v) list_part(v);
+      memory_follows_list();
     }
     for (int v = 0; v < nt; ++v) pair_part(v);
     for (int v = 0; v < nt; ++v) kick_part(v);

@@ -64,6 +64,7 @@ public:
   const std::vector<Vec3>& velocities() const { return st_.u; }   // peculiar velocities
   const std::vector<Vec3>& forces() const { return st_.f; }
   const std::vector<Vec3>& accelerations() const { return st_.a; }
+  const std::vector<GrainId>& ids() const { return st_.id; }  // grain k's identity (contact_memory.hpp)
   const LeesEdwardsCell& cell() const { return st_.cell; }
   const HertzContact& contact() const { return model_.contact; }
   const EngineOptions& options() const { return model_.options; }
@@ -97,6 +98,15 @@ public:
   // compute_stress from contacts() already at hand (saves walking the neighbour list again).
   Mat3 compute_stress(const std::vector<ContactRecord>& contacts, Mat3* contact_part = nullptr) const;
   Vec3 momentum() const;  // total (peculiar)
+
+  // ---- per-contact memory (contact_memory.hpp): width doubles per listed pair, keyed by the grain ids
+  // Keep `width` doubles per pair from now on (a law with history asks for it; 0 = none). A restart
+  // state that carries memory keeps it; asking again for its width changes nothing.
+  void keep_contact_memory(int width);
+  int contact_memory_width() const { return st_.memory.width; }
+  // The values of the listed pair of grains i and j (indices now), oriented from the lower id to the
+  // higher; nullptr when the pair is not listed (farther than a + skin at the last build).
+  double* contact_memory(int i, int j);
   // Recompute the forces, accelerations and stress of the positions now (no integration step).
   void refresh_forces();
 
@@ -160,6 +170,7 @@ private:
   void begin_rebuild(int parts);     // bin the grains for a list built in parts (one per thread)
   void finish_rebuild();             // assemble the list; reset displacements, buffers, partition
   void list_built();                 // the build's cell, the partition (threads > 1), the sort's list no longer stale
+  void memory_follows_list();        // per-contact memory onto the new list's entries (width > 0 only)
   void wrap_positions();
   void spatial_sort();
   void reorder();

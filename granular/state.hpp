@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "contact_memory.hpp"
 #include "hertz_contact.hpp"
 #include "lees_edwards_cell.hpp"
 #include "backend.hpp"
@@ -82,6 +83,8 @@ struct State {
   CellControl control;
   std::vector<Vec3> s, u;  // scaled positions, peculiar velocities
   std::vector<Vec3> f, a;  // forces and accelerations of the last step (empty: not known, recomputed)
+  std::vector<GrainId> id; // each grain's identity, through sorts and files (empty: 0 .. N-1 in order)
+  ContactMemory memory;    // per-contact values of a law with history (contact_memory.hpp); width 0: none
   double erate[3] = {0, 0, 0};  // cell strain rates d ln L_a / dt (at the end of the last step)
   double gdot = 0;              // shear rate
   double cell_acc[4] = {0, 0, 0, 0};  // inertial law: d2 ln L_a/dt2 (a = 0..2), d2 gamma/dt2 (3), of the last step

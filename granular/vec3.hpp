@@ -5,7 +5,10 @@
 
 namespace fl::granular {
 
-struct Vec3 { double x, y, z; };
+struct Vec3 {
+  double x, y, z;
+  bool operator==(const Vec3&) const = default;  // exact equality (restart tests)
+};
 
 inline Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }

@@ -64,6 +64,12 @@ target_include_directories(test_pair_forces PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_
 catch_discover_tests(test_pair_forces TEST_PREFIX "test_pair_forces: " PROPERTIES FIXTURES_REQUIRED granular_packs)
 granular_test_properties(test_pair_forces)
 
+add_executable(test_grain_ids test_grain_ids.cpp $<TARGET_OBJECTS:catch_main>)
+target_link_libraries(test_grain_ids PRIVATE frictionless_common Catch2::Catch2 granular_engine)
+target_include_directories(test_grain_ids PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+catch_discover_tests(test_grain_ids TEST_PREFIX "test_grain_ids: " PROPERTIES FIXTURES_REQUIRED granular_packs)
+granular_test_properties(test_grain_ids)
+
 # the correctly rounded roots on the FMA ports against the hardware's (granular/exact_roots.hpp)
 frictionless_test(test_exact_roots test_exact_roots.cpp)
 

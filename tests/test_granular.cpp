@@ -307,9 +307,12 @@ TEST_CASE("LAMMPS data files round-trip") {
   CHECK_FALSE(r.has_material);
   CHECK(r.cell.tilt == Approx(0.7));
   double worst = 0;
-  for (std::size_t i = 0; i < r.s.size(); ++i) {
+  std::map<GrainId, std::size_t> at;  // the file lists the grains by atom id (test_grain_ids.cpp checks the ids)
+  for (std::size_t i = 0; i < c0.s.size(); ++i) at[c0.id[i]] = i;
+  for (std::size_t k = 0; k < r.s.size(); ++k) {
+    const std::size_t i = at.at(r.id[k]);
     const Vec3 a = c0.cell.to_real({wrap01(c0.s[i].x), wrap01(c0.s[i].y), wrap01(c0.s[i].z)});
-    const Vec3 b = r.cell.to_real(r.s[i]);
+    const Vec3 b = r.cell.to_real(r.s[k]);
     worst = std::max(worst, std::abs(a.x - b.x) + std::abs(a.y - b.y) + std::abs(a.z - b.z));
   }
   CHECK(worst < 1e-12);

@@ -34,25 +34,25 @@ int run_analyze(const AnalyzeArgs& a) {
     return e->cell().to_real({wrap01(s.x), wrap01(s.y), wrap01(s.z)});
   };
   if (!a.contacts.empty()) {
-    CsvWriter w(a.contacts, {{"i", "1"}, {"j", "1"}, {"x1_i", "a"}, {"x2_i", "a"}, {"x3_i", "a"}, {"x1_j", "a"},
+    CsvWriter w(a.contacts, {{"id_i", "1"}, {"id_j", "1"}, {"x1_i", "a"}, {"x2_i", "a"}, {"x3_i", "a"}, {"x1_j", "a"},
                              {"x2_j", "a"}, {"x3_j", "a"}, {"force", "P a^2"}, {"overlap", "a"}});
     for (const auto& k : cs) {
       const Vec3 ri = wrapped(k.i);
       // the partner as seen from i (minimum image), so that the segment has the contact's length
       const Vec3 rj = ri + (1 - k.overlap) * k.n;
-      w.row({double(k.i), double(k.j), ri.x, ri.y, ri.z, rj.x, rj.y, rj.z, k.force, k.overlap});
+      w.row({double(e->ids()[k.i]), double(e->ids()[k.j]), ri.x, ri.y, ri.z, rj.x, rj.y, rj.z, k.force, k.overlap});
     }
   }
   if (!a.grains.empty()) {
     std::vector<int> deg(e->size(), 0);
     for (const auto& k : cs)
       if (k.force > 0) { ++deg[k.i]; ++deg[k.j]; }
-    std::vector<Column> cols{{"x1", "a"}, {"x2", "a"}, {"x3", "a"}, {"contacts", "1"}, {"rattler", "0/1"}};
+    std::vector<Column> cols{{"id", "1"}, {"x1", "a"}, {"x2", "a"}, {"x3", "a"}, {"contacts", "1"}, {"rattler", "0/1"}};
     if (a.bond) { cols.push_back({"Q4", "1"}); cols.push_back({"Q6", "1"}); }
     CsvWriter w(a.grains, cols);
     for (std::size_t i = 0; i < e->size(); ++i) {
       const Vec3 r = wrapped(i);
-      std::vector<double> row{r.x, r.y, r.z, double(deg[i]), double(st.is_rattler[i])};
+      std::vector<double> row{double(e->ids()[i]), r.x, r.y, r.z, double(deg[i]), double(st.is_rattler[i])};
       if (a.bond) { row.push_back(bo.Q4[i]); row.push_back(bo.Q6[i]); }
       w.row(row);
     }
@@ -81,9 +81,9 @@ Subcommand analyze_command() {
             app.add_flag("--json", a->json_out, "print JSON");
             app.add_flag("--bond-order", a->bond,
                          "local Q4, Q6 and fcc/hcp-like fractions (Appendix); 'ordered' if they exceed 30 %");
-            app.add_option("--contacts", a->contacts, "write the contact list (CSV: i, j, positions, force) to this file");
+            app.add_option("--contacts", a->contacts, "write the contact list (CSV: the two grain ids, positions, force, overlap) to this file");
             app.add_option("--grains", a->grains,
-                           "write the grains (CSV: x1, x2, x3, contacts, rattler; Q4, Q6 with --bond-order) to this file");
+                           "write the grains (CSV: id, x1, x2, x3, contacts, rattler; Q4, Q6 with --bond-order) to this file");
             return [a] { return run_analyze(*a); };
           }};
 }
