@@ -122,13 +122,16 @@ TEST_CASE("a grain keeps its id through the spatial sorts: a sort permutes the i
   CHECK_NOTHROW(check_ids(e.ids(), e.size()));
 }
 
-TEST_CASE("per-contact memory survives list rebuilds and sorts: a counter kept by the engine equals the test's count by ids") {
-  Engine e(Model{HertzContact{}, sorting_often()}, sheared_pack());
+TEST_CASE("per-contact memory survives list rebuilds and sorts: a counter kept by the engine equals the test's count by ids, on one thread and in a team") {
+  EngineOptions eo = sorting_often();
+  eo.threads = GENERATE(1, 2);  // 2: run() lists in parts and remaps on thread 0
+  INFO("threads " << eo.threads);
+  Engine e(Model{HertzContact{}, eo}, sheared_pack());
   e.keep_contact_memory(1);
   ContactCounter count;
   const long builds0 = e.neighbor_builds();
   for (int k = 0; k < 1000; ++k) {
-    e.step();
+    e.run(1);
     count.after_step(e);
     if (k % 10 == 9) count.check(e);
   }
