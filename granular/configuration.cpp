@@ -154,15 +154,15 @@ void write_configuration(const std::string& path, const Configuration& c) {
   for (std::size_t i = 0; i < c.s.size(); ++i) {
     const Vec3 f = i < c.f.size() ? c.f[i] : Vec3{0, 0, 0};
     const Vec3 a = i < c.a.size() ? c.a[i] : f;
-    o << (c.id.empty() ? GrainId(i) : c.id[i]) << " " << hex(c.s[i].x) << " " << hex(c.s[i].y) << " " << hex(c.s[i].z) << " " << hex(c.u[i].x) << " " << hex(c.u[i].y)
-      << " " << hex(c.u[i].z) << " " << hex(f.x) << " " << hex(f.y) << " " << hex(f.z) << " " << hex(a.x) << " "
+    o << (c.id.empty() ? GrainId(i) : c.id[i]) << " " << hex(c.s[i].x) << " " << hex(c.s[i].y) << " " << hex(c.s[i].z) << " "
+      << hex(c.u[i].x) << " " << hex(c.u[i].y) << " " << hex(c.u[i].z) << " " << hex(f.x) << " " << hex(f.y) << " " << hex(f.z) << " " << hex(a.x) << " "
       << hex(a.y) << " " << hex(a.z) << "\n";
   }
   if (c.memory.width > 0) {
     o << "contacts " << c.memory.width << " " << c.memory.pairs() << "  # per pair: id_lo id_hi, then its values (from lo to hi)\n";
-    for (std::size_t k = 0; k < c.memory.pairs(); ++k) {
-      o << c.memory.lo[k] << " " << c.memory.hi[k];
-      for (int q = 0; q < c.memory.width; ++q) o << " " << hex(c.memory.at(k)[q]);
+    for (std::size_t p = 0; p < c.memory.pairs(); ++p) {
+      o << c.memory.lo[p] << " " << c.memory.hi[p];
+      for (int q = 0; q < c.memory.width; ++q) o << " " << hex(c.memory.at(p)[q]);
       o << "\n";
     }
   }

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "contact_kernel.hpp"
+#include "contact_law.hpp"
 #include "neighbor_list.hpp"
 #include "team_schedule.hpp"
 #include "grain_kernels.hpp"

@@ -21,62 +21,50 @@
 // tests/test_exact_roots.cpp checks both against the hardware on inputs built to lie next to the
 // rounding midpoints, with the estimates perturbed anywhere within their specified error.
 // Inputs: finite, x >= 0 and d > 0 normal (sqrt(0) = 0 is kept; subnormals are not handled).
-#include "simd_target.hpp"
+#include "lanes.hpp"
 
 #if defined(FL_MULTI_TARGET)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#pragma GCC diagnostic pop
-
 namespace fl::granular::exact {
 
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d next_up(__m512d y) {  // y > 0: the next double
-  return _mm512_castsi512_pd(_mm512_add_epi64(_mm512_castpd_si512(y), _mm512_set1_epi64(1)));
-}
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d next_down(__m512d y) {  // y > 0: the previous double
-  return _mm512_castsi512_pd(_mm512_sub_epi64(_mm512_castpd_si512(y), _mm512_set1_epi64(1)));
-}
+using lanes::F64x8;
+#define FL_ROOT FL_TARGET_AVX512 inline
 
 // y within one ulp of sqrt(x) -> the correctly rounded sqrt(x)
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d round_sqrt(__m512d x, __m512d y) {
-  const __m512d res = _mm512_fnmadd_pd(y, y, x);  // x - y^2
-  const __m512d up = next_up(y), dn = next_down(y);
-  const __mmask8 go_up = _mm512_cmp_pd_mask(res, _mm512_mul_pd(y, _mm512_sub_pd(up, y)), _CMP_GT_OQ);
-  const __mmask8 go_dn = _mm512_cmp_pd_mask(res, _mm512_mul_pd(y, _mm512_sub_pd(dn, y)), _CMP_LE_OQ);
-  return _mm512_mask_blend_pd(go_dn, _mm512_mask_blend_pd(go_up, y, up), dn);
+FL_ROOT F64x8 round_sqrt(F64x8 x, F64x8 y) {
+  const F64x8 res = lanes::neg_mul_add(y, y, x);  // x - y^2, one rounding
+  const F64x8 up = lanes::next_up(y), dn = lanes::next_down(y);
+  const F64x8 r = lanes::select(res > y * (up - y), up, y);
+  return lanes::select(res <= y * (dn - y), dn, r);
 }
 
 // sqrt(x) within one ulp (< 0.75), from r0 ~ 1/sqrt(x) with |rel. error| <= 2^-14
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d faithful_sqrt(__m512d x, __m512d r0) {
-  const __m512d half = _mm512_set1_pd(0.5);
-  const __m512d r = _mm512_mul_pd(r0, _mm512_fnmadd_pd(_mm512_mul_pd(half, x), _mm512_mul_pd(r0, r0), _mm512_set1_pd(1.5)));
-  const __m512d y = _mm512_mul_pd(x, r);
-  return _mm512_fmadd_pd(_mm512_fnmadd_pd(y, y, x), _mm512_mul_pd(half, r), y);
+FL_ROOT F64x8 faithful_sqrt(F64x8 x, F64x8 r0) {
+  const F64x8 half = 0.5;
+  const F64x8 r = r0 * lanes::neg_mul_add(half * x, r0 * r0, 1.5);
+  const F64x8 y = x * r;
+  return lanes::mul_add(lanes::neg_mul_add(y, y, x), half * r, y);
 }
 // sqrt(x) rounded to nearest, as vsqrtpd
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d sqrt(__m512d x, __m512d r0) {
-  const __m512d y = round_sqrt(x, faithful_sqrt(x, r0));
-  return _mm512_maskz_mov_pd(_mm512_cmp_pd_mask(x, _mm512_setzero_pd(), _CMP_NEQ_UQ), y);  // sqrt(0): the estimate is inf
+FL_ROOT F64x8 sqrt(F64x8 x, F64x8 r0) {
+  return lanes::zero_unless(x != 0.0, round_sqrt(x, faithful_sqrt(x, r0)));  // sqrt(0): the estimate is inf
 }
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d sqrt(__m512d x) { return sqrt(x, _mm512_rsqrt14_pd(x)); }
+FL_ROOT F64x8 sqrt(F64x8 x) { return sqrt(x, lanes::rsqrt_estimate(x)); }
 
 // 1/d within one ulp (< 0.6), from q0 ~ 1/d with |rel. error| <= 2^-14: two Newton steps
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d faithful_reciprocal(__m512d d, __m512d q0) {
-  const __m512d one = _mm512_set1_pd(1.0);
-  const __m512d q = _mm512_fmadd_pd(q0, _mm512_fnmadd_pd(q0, d, one), q0);
-  return _mm512_fmadd_pd(q, _mm512_fnmadd_pd(q, d, one), q);
+FL_ROOT F64x8 faithful_reciprocal(F64x8 d, F64x8 q0) {
+  const F64x8 q = lanes::mul_add(q0, lanes::neg_mul_add(q0, d, 1.0), q0);
+  return lanes::mul_add(q, lanes::neg_mul_add(q, d, 1.0), q);
 }
 // 1/d rounded to nearest, as vdivpd
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d reciprocal(__m512d d, __m512d q0) {
-  const __m512d q = faithful_reciprocal(d, q0);
-  const __m512d e = _mm512_fnmadd_pd(q, d, _mm512_set1_pd(1.0));  // 1 - q d
-  const __m512d hd = _mm512_mul_pd(_mm512_set1_pd(0.5), d), up = next_up(q), dn = next_down(q);
-  const __mmask8 go_up = _mm512_cmp_pd_mask(e, _mm512_mul_pd(hd, _mm512_sub_pd(up, q)), _CMP_GT_OQ);
-  const __mmask8 go_dn = _mm512_cmp_pd_mask(e, _mm512_mul_pd(hd, _mm512_sub_pd(dn, q)), _CMP_LT_OQ);
-  return _mm512_mask_blend_pd(go_dn, _mm512_mask_blend_pd(go_up, q, up), dn);
+FL_ROOT F64x8 reciprocal(F64x8 d, F64x8 q0) {
+  const F64x8 q = faithful_reciprocal(d, q0);
+  const F64x8 e = lanes::neg_mul_add(q, d, 1.0);  // 1 - q d
+  const F64x8 hd = F64x8(0.5) * d, up = lanes::next_up(q), dn = lanes::next_down(q);
+  const F64x8 r = lanes::select(e > hd * (up - q), up, q);
+  return lanes::select(e < hd * (dn - q), dn, r);
 }
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d reciprocal(__m512d d) { return reciprocal(d, _mm512_rcp14_pd(d)); }
+FL_ROOT F64x8 reciprocal(F64x8 d) { return reciprocal(d, lanes::reciprocal_estimate(d)); }
 
+#undef FL_ROOT
 }  // namespace fl::granular::exact
 #endif

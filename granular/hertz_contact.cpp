@@ -25,7 +25,7 @@ struct PairCollision final : OdeSystem {
   explicit PairCollision(const HertzContact& cc) : c(cc), k(cc.coeffs()) {}
   std::size_t size() const override { return 2; }
   void rhs(double, const double* y, double* f) override {
-    const double F = k.force(std::max(y[0], 0.0), y[1], c.clamp);  // the engine's kernel
+    const double F = normal_force(k, std::max(y[0], 0.0), y[1], c.clamp);  // the engine's law (contact_law.hpp)
     f[0] = y[1];
     f[1] = -2.0 * F;  // reduced mass m/2 = 1/2
   }

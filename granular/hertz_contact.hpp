@@ -10,7 +10,7 @@
 #include <cmath>
 #include <string>
 
-#include "contact_kernel.hpp"
+#include "contact_law.hpp"
 
 namespace fl::granular {
 
@@ -28,8 +28,8 @@ struct HertzContact {
     const double f = convention == DampingConvention::Tangent ? 1.0 : std::sqrt(2.0 / 3.0);
     return zeta * f * std::sqrt(E());
   }
-  ContactCoeffs coeffs() const { return {elastic_coeff(), viscous_coeff()}; }  // the kernel's form
-  double elastic_force(double h) const { return elastic_coeff() * h * std::sqrt(h); }
+  ContactCoeffs coeffs() const { return {elastic_coeff(), viscous_coeff()}; }  // the law's form (contact_law.hpp)
+  double elastic_force(double h) const { return normal_force(coeffs(), h, 0.0, false); }  // the law at rest (contact_law.hpp)
   double elastic_energy(double h) const { return 0.4 * elastic_coeff() * h * h * std::sqrt(h); }
   double tangent_stiffness(double h) const { return 1.5 * elastic_coeff() * std::sqrt(h); }
   // Overlap at which F_e = f (for the time-step choice).

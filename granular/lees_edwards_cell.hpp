@@ -7,6 +7,7 @@
 // s in [0,1)^3, x = h s with h = [[L1, tilt, 0], [0, L2, 0], [0, 0, L3]].
 #include <cmath>
 
+#include "contact_law.hpp"
 #include "vec3.hpp"
 
 namespace fl::granular {
@@ -23,12 +24,11 @@ struct LeesEdwardsCell {
     const double sy = r.y / L2;
     return {(r.x - tilt * sy) / L1, sy, r.z / L3};
   }
-  // Minimum-image separation (real units) of scaled difference ds.
+  // Minimum-image separation (real units) of any scaled difference ds: the force loop's pair geometry
+  // (contact_law.hpp) after the whole cells are taken off (exact: |ds - trunc(ds)| < 1)
   Vec3 min_image(Vec3 ds) const {
-    ds.x -= std::nearbyint(ds.x);
-    ds.y -= std::nearbyint(ds.y);
-    ds.z -= std::nearbyint(ds.z);
-    return to_real(ds);
+    const Separation<double> r = separation(ds.x - std::trunc(ds.x), ds.y - std::trunc(ds.y), ds.z - std::trunc(ds.z), *this);
+    return {r.rx, r.ry, r.rz};
   }
   // Shortest distance between opposite faces (for cutoff checks).
   double min_width() const {

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "avx512_image.hpp"
+#include "contact_law.hpp"
+#include "lanes.hpp"
 #include "simd_target.hpp"
 
 namespace fl::granular {
@@ -14,26 +15,18 @@ namespace {
 // A row's candidates q0 .. q1 eight at a time, the kept ones compressed into cand[kept ..] (one store
 // of eight, so cand has 8 slots of room): the scalar scan's arithmetic, without fused multiply-adds,
 // so the same list. Returns the new count.
-FL_TARGET_AVX512 std::size_t scan_avx512(const double* X, const double* Y, const double* Z, const int* items, int q0,
-                                         int q1, int i, const Vec3& si, const LeesEdwardsCell& c, double rc2,
-                                         int* cand, std::size_t kept) {
-  const __m512d sx = _mm512_set1_pd(si.x), sy = _mm512_set1_pd(si.y), sz = _mm512_set1_pd(si.z);
-  const __m512d L1 = _mm512_set1_pd(c.L1), L2 = _mm512_set1_pd(c.L2), L3 = _mm512_set1_pd(c.L3);
-  const __m512d tilt = _mm512_set1_pd(c.tilt), r2 = _mm512_set1_pd(rc2);
-  const __m256i iv = _mm256_set1_epi32(i);
+FL_LANES_AVX512 std::size_t scan_avx512(const double* X, const double* Y, const double* Z, const int* items, int q0,
+                                        int q1, int i, const Vec3& si, const LeesEdwardsCell& c, double rc2, int* cand,
+                                        std::size_t kept) {
+  using lanes::F64x8;
+  const F64x8 sx = si.x, sy = si.y, sz = si.z;
   for (int q = q0; q < q1; q += 8) {
-    const __mmask8 live = q1 - q >= 8 ? __mmask8(0xFF) : __mmask8((1u << (q1 - q)) - 1);
-    const __m512d dx = min_image(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, X + q), sx));
-    const __m512d dy = min_image(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, Y + q), sy));
-    const __m512d dz = min_image(_mm512_sub_pd(_mm512_maskz_loadu_pd(live, Z + q), sz));
-    const __m512d rx = _mm512_add_pd(_mm512_mul_pd(L1, dx), _mm512_mul_pd(tilt, dy));
-    const __m512d ry = _mm512_mul_pd(L2, dy), rz = _mm512_mul_pd(L3, dz);
-    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(rx, rx), _mm512_mul_pd(ry, ry)), _mm512_mul_pd(rz, rz));
-    const __mmask8 near = _mm512_mask_cmp_pd_mask(live, d2, r2, _CMP_LT_OQ);
-    const __m256i j = _mm256_maskz_loadu_epi32(live, items + q);
-    const __mmask8 keep = _mm256_mask_cmpgt_epi32_mask(near, j, iv);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(cand + kept), _mm256_maskz_compress_epi32(keep, j));
-    kept += static_cast<std::size_t>(__builtin_popcount(keep));
+    const lanes::M8 live = lanes::first(q1 - q);
+    const Separation<F64x8> r = separation(lanes::load(live, X + q) - sx, lanes::load(live, Y + q) - sy,
+                                           lanes::load(live, Z + q) - sz, c);
+    const lanes::M8 keep = lanes::greater_than(live & (r.d2 < rc2), items + q, i);  // near, and j > i
+    lanes::compress_store(keep, items + q, cand + kept);
+    kept += static_cast<std::size_t>(lanes::count(keep));
   }
   return kept;
 }
@@ -49,7 +42,7 @@ void NeighborList::build_brute(const std::vector<Vec3>& s, const LeesEdwardsCell
     start_[i] = j_.size();
     for (int j = i + 1; j < n; ++j) {
       const Vec3 r = cell.min_image({s[j].x - s[i].x, s[j].y - s[i].y, s[j].z - s[i].z});
-      if (r.x * r.x + r.y * r.y + r.z * r.z < rc2) j_.push_back(j);
+      if (squared_length(r.x, r.y, r.z) < rc2) j_.push_back(j);
     }
   }
   start_[n] = j_.size();
@@ -116,7 +109,6 @@ void NeighborList::rows(int part) {
   jl.reserve(static_cast<std::size_t>(i1 - i0) * 8);
   const int* nb = nb_;
   const double rc2 = rc_ * rc_;
-  const double L1 = cell_.L1, L2 = cell_.L2, L3 = cell_.L3, tilt = cell_.tilt;
   // a row's candidates are written without branching (the keep test is ~50 % j <= i and ~75 % out
   // of range among the rest: unpredictable) and kept by advancing the count; each row is sorted, so
   // the list does not depend on the order the bins are visited in
@@ -142,15 +134,10 @@ void NeighborList::rows(int part) {
 #endif
     for (int q = q0; q < q1; ++q) {
       const int j = bin_items_[q];
-      // minimum image without a rounding call, as the force loop: |ds| < 1.5 (positions
-      // wrapped every 500 steps)
-      double dx = bin_x_[q] - si.x, dy = bin_y_[q] - si.y, dz = bin_z_[q] - si.z;
-      dx -= double(dx > 0.5) - double(dx < -0.5);
-      dy -= double(dy > 0.5) - double(dy < -0.5);
-      dz -= double(dz > 0.5) - double(dz < -0.5);
-      const double rx = L1 * dx + tilt * dy, ry = L2 * dy, rz = L3 * dz;
+      // the force loop's pair geometry (contact_law.hpp): |ds| < 1.5, positions wrapped every 500 steps
+      const Separation<double> r = separation(bin_x_[q] - si.x, bin_y_[q] - si.y, bin_z_[q] - si.z, cell_);
       cand[kept] = j;
-      kept += std::size_t((j > i) & (rx * rx + ry * ry + rz * rz < rc2));
+      kept += std::size_t((j > i) & (r.d2 < rc2));
     }
   };
   for (int i = i0; i < i1; ++i) {

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
-#include "avx512_image.hpp"
-#include "exact_roots.hpp"
+#include "contact_law.hpp"
+#include "lanes.hpp"
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
@@ -102,19 +102,9 @@ void scalar_loop(const PairLoop& L, double* S) {
 //      the stress sums as lane reductions;
 //   3. scatter, grain by grain (f_i -= F n, f_j += F n).
 // Compiled for AVX-512, AVX2+FMA and the baseline, picked at run time (simd_target.hpp).
-typedef double v4d __attribute__((vector_size(32)));
-
-[[gnu::always_inline]] inline v4d load4(const double* p) { v4d v; __builtin_memcpy(&v, p, sizeof v); return v; }
-[[gnu::always_inline]] inline void store4(double* p, v4d v) { __builtin_memcpy(p, &v, sizeof v); }
-
-// rows a[0..3] = (x, y, z, -): x, y, z of the four into X, Y, Z
-[[gnu::always_inline]] inline void transpose3(const v4d* a, double* X, double* Y, double* Z) {
-  const v4d t0 = __builtin_shufflevector(a[0], a[1], 0, 4, 2, 6), t1 = __builtin_shufflevector(a[0], a[1], 1, 5, 3, 7);
-  const v4d t2 = __builtin_shufflevector(a[2], a[3], 0, 4, 2, 6), t3 = __builtin_shufflevector(a[2], a[3], 1, 5, 3, 7);
-  store4(X, __builtin_shufflevector(t0, t2, 0, 1, 4, 5));
-  store4(Y, __builtin_shufflevector(t1, t3, 0, 1, 4, 5));
-  store4(Z, __builtin_shufflevector(t0, t2, 2, 3, 6, 7));
-}
+using lanes::load4;
+using lanes::transpose3;
+using lanes::v4d;
 
 // The buffers of one chunk of entries (ChunkBuffers::at(e) for the chunk's e-th entry).
 struct ChunkBuffers {
@@ -122,125 +112,35 @@ struct ChunkBuffers {
 };
 
 #if defined(FL_MULTI_TARGET)
-// The force stage of one block with the three square roots and the division replaced by the AVX-512
-// reciprocal square root (vrsqrt14pd, 14 bits) and Newton steps r <- r (3/2 - x r^2 / 2) (two: ~2^-56):
-// 1/d = r(d^2), d = d^2 r with one residual correction d += r (d^2 - d d) / 2 (an FMA residual: d as
-// accurate as a rounded square root, so h = 1 - d loses no more than with sqrt), sqrt(h) = h r(h),
-// h^{1/4} = sqrt(h) r(sqrt(h)). On CPUs whose 512-bit divide/square-root unit is slow (docs/performance.md).
-// vrsqrt14pd is specified only to 2^-14: its bits, and so the run's, may differ between CPU makers.
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d rsqrt(__m512d x) {  // 1/sqrt(x), x > 0
-  const __m512d hx = _mm512_mul_pd(_mm512_set1_pd(0.5), x), three_halves = _mm512_set1_pd(1.5);
-  __m512d r = _mm512_rsqrt14_pd(x);
-  for (int it = 0; it < 2; ++it) r = _mm512_mul_pd(r, _mm512_fnmadd_pd(hx, _mm512_mul_pd(r, r), three_halves));
-  return r;
-}
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d norm2(__m512d rx, __m512d ry, __m512d rz) {
-  return _mm512_fmadd_pd(rx, rx, _mm512_fmadd_pd(ry, ry, _mm512_mul_pd(rz, rz)));
-}
-// |r|^2 as each loop's twin over every entry computes it, so that a contact is selected and evaluated
-// with the full loop's bits: force_block_rsqrt's norm2, or simd_loop's sum with the fused
-// multiply-adds GCC 12 chose there, written out
-template <bool Rsqrt>
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d contact_d2(__m512d rx, __m512d ry, __m512d rz) {
-  if constexpr (Rsqrt) return norm2(rx, ry, rz);
-  return _mm512_fmadd_pd(rz, rz, _mm512_fmadd_pd(rx, rx, _mm512_mul_pd(ry, ry)));
-}
-// r = h ds of eight scaled differences ds (their minimum image through the cell), and |r|^2
-struct Separation8 { __m512d rx, ry, rz, d2; };
-FL_TARGET_AVX512 [[gnu::always_inline]] inline Separation8 separation(__m512d dx, __m512d dy, __m512d dz, const CellFrame& P) {
-  dx = min_image(dx); dy = min_image(dy); dz = min_image(dz);
-  const __m512d rx = _mm512_fmadd_pd(_mm512_set1_pd(P.L1), dx, _mm512_mul_pd(_mm512_set1_pd(P.tilt), dy));
-  const __m512d ry = _mm512_mul_pd(_mm512_set1_pd(P.L2), dy), rz = _mm512_mul_pd(_mm512_set1_pd(P.L3), dz);
-  return {rx, ry, rz, norm2(rx, ry, rz)};
-}
-// The force F and normal n of eight pairs from r, x = |r|^2 (or a harmless 0.25 in a lane that is no
-// pair) and, with Damping, the peculiar velocity difference w0 = u_j - u_i: the equations above.
-struct Force8 { __m512d F, nx, ny, nz; };
-template <bool Damping, bool Clamp>
-FL_TARGET_AVX512 [[gnu::always_inline]] inline Force8 rsqrt_force(__m512d rx, __m512d ry, __m512d rz, __m512d x, __m512d w0x,
-                                                                  __m512d w0y, __m512d w0z, const CellFrame& P, double ke,
-                                                                  double cv) {
-  const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
-  const __m512d inv = rsqrt(x);
-  __m512d d = _mm512_mul_pd(x, inv);
-  d = _mm512_fmadd_pd(_mm512_fnmadd_pd(d, d, x), _mm512_mul_pd(half, inv), d);
-  // d is an estimate, not a correctly rounded sqrt: should it round to 1 or above where d^2 < 1, h is
-  // held at >= 0 and the estimates' arguments above 0 (rsqrt(0) = inf, and 0 * inf = NaN)
-  const __m512d tiny = _mm512_set1_pd(std::numeric_limits<double>::min()), zero = _mm512_setzero_pd();
-  const __m512d h = _mm512_max_pd(_mm512_sub_pd(one, d), zero), sh = _mm512_mul_pd(h, rsqrt(_mm512_max_pd(h, tiny)));
-  const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
-  __m512d F = _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(ke), h), sh);
-  if constexpr (Damping) {
-    const __m512d q = _mm512_mul_pd(sh, rsqrt(_mm512_max_pd(sh, tiny)));  // h^{1/4}
-    const __m512d wx = _mm512_add_pd(_mm512_add_pd(w0x, _mm512_mul_pd(_mm512_set1_pd(P.e1), rx)), _mm512_mul_pd(_mm512_set1_pd(P.gd), ry));
-    const __m512d wy = _mm512_add_pd(w0y, _mm512_mul_pd(_mm512_set1_pd(P.e2), ry));
-    const __m512d wz = _mm512_add_pd(w0z, _mm512_mul_pd(_mm512_set1_pd(P.e3), rz));
-    const __m512d wn = _mm512_fmadd_pd(wx, nx, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wz, nz)));
-    F = _mm512_fnmadd_pd(_mm512_mul_pd(_mm512_set1_pd(cv), q), wn, F);
-  }
-  if constexpr (Clamp) F = _mm512_max_pd(F, zero);
-  return {F, nx, ny, nz};
-}
-// The same from x = |r|^2 (contact_d2<false>) with simd_loop's arithmetic, operation for operation
-// (the fused multiply-adds GCC 12 chose there written out, so that the bits are its); with mixed, 1/d
-// and sqrt(sqrt h) on the FMA ports (exact_roots.hpp: the same bits). Measured on the Intel VM, any
-// one or two of the four roots there gave the same gain (docs/performance.md); all four were slower.
-template <bool Damping, bool Clamp>
-FL_TARGET_AVX512 [[gnu::always_inline]] inline Force8 exact_force(__m512d rx, __m512d ry, __m512d rz, __m512d x, __m512d w0x,
-                                                                  __m512d w0y, __m512d w0z, const CellFrame& P, double ke,
-                                                                  double cv, bool mixed) {
-  const __m512d one = _mm512_set1_pd(1.0);
-  const __m512d d = _mm512_sqrt_pd(x);
-  const __m512d inv = mixed ? exact::reciprocal(d) : _mm512_div_pd(one, d);
-  const __m512d h = _mm512_sub_pd(one, d);
-  const __m512d sh = _mm512_sqrt_pd(h);
-  const __m512d nx = _mm512_mul_pd(rx, inv), ny = _mm512_mul_pd(ry, inv), nz = _mm512_mul_pd(rz, inv);
-  const __m512d keh = _mm512_mul_pd(_mm512_set1_pd(ke), h);
-  __m512d F = _mm512_mul_pd(keh, sh);
-  if constexpr (Damping) {
-    const __m512d wx = _mm512_fmadd_pd(_mm512_set1_pd(P.gd), ry, _mm512_fmadd_pd(_mm512_set1_pd(P.e1), rx, w0x));
-    const __m512d wy = _mm512_fmadd_pd(_mm512_set1_pd(P.e2), ry, w0y);
-    const __m512d wz = _mm512_fmadd_pd(_mm512_set1_pd(P.e3), rz, w0z);
-    const __m512d cq = _mm512_mul_pd(_mm512_set1_pd(cv), mixed ? exact::sqrt(sh) : _mm512_sqrt_pd(sh));
-    // w.n: GCC 12 contracted the two loops' sums differently (wy ny first with the clamp)
-    if constexpr (Clamp) {
-      const __m512d wn = _mm512_fmadd_pd(wz, nz, _mm512_fmadd_pd(wx, nx, _mm512_mul_pd(wy, ny)));
-      F = _mm512_fmsub_pd(keh, sh, _mm512_mul_pd(wn, cq));
-    } else {
-      F = _mm512_fnmadd_pd(cq, _mm512_fmadd_pd(wz, nz, _mm512_fmadd_pd(wy, ny, _mm512_mul_pd(wx, nx))), F);
-    }
-  }
-  if constexpr (Clamp) F = _mm512_max_pd(F, _mm512_setzero_pd());  // F > 0 ? F : 0 (a NaN or -0 gives +0)
-  return {F, nx, ny, nz};
-}
-template <bool Damping, bool Clamp>
-FL_TARGET_AVX512 void force_block_rsqrt(const double* DX, const double* DY, const double* DZ, const double* WX,
-                                        const double* WY, const double* WZ, int m, const CellFrame& P, double ke,
-                                        double cv, double* fx, double* fy, double* fz, double* ox, double* oy,
-                                        double* oz, double& nc) {
-  const __m512d one = _mm512_set1_pd(1.0), quarter = _mm512_set1_pd(0.25);
-  __m512d cnt = _mm512_setzero_pd();
+using lanes::F64x8;
+using lanes::M8;
+// The force stage of one block of m entries on F64x8 lanes: the law (contact_law.hpp) with the
+// roots Roots, a lane out of contact evaluated at a harmless distance and its force masked to 0.
+template <bool Damping, bool Clamp, class Roots>
+FL_LANES_AVX512 void force_block(const double* DX, const double* DY, const double* DZ, const double* WX,
+                                 const double* WY, const double* WZ, int m, const CellFrame& P, const ContactCoeffs& K,
+                                 double* fx, double* fy, double* fz, double* ox, double* oy, double* oz, double& nc) {
+  F64x8 cnt = 0.0;
   for (int l = 0; l < m; l += 8) {
-    const __mmask8 live = m - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l)) - 1);
-    const Separation8 r = separation(_mm512_maskz_load_pd(live, DX + l), _mm512_maskz_load_pd(live, DY + l),
-                                     _mm512_maskz_load_pd(live, DZ + l), P);
-    const __mmask8 in = _mm512_mask_cmp_pd_mask(live, r.d2, one, _CMP_LT_OQ);
-    const __m512d x = _mm512_mask_blend_pd(in, quarter, r.d2);  // a lane out of contact: a harmless distance
-    __m512d w0x = _mm512_setzero_pd(), w0y = w0x, w0z = w0x;
+    const M8 live = lanes::first(m - l);
+    Separation<F64x8> r = separation(lanes::load(live, DX + l), lanes::load(live, DY + l), lanes::load(live, DZ + l), P);
+    const M8 in = live & (r.d2 < 1.0);
+    r.d2 = lanes::select(in, r.d2, 0.25);
+    F64x8 w0x = 0.0, w0y = 0.0, w0z = 0.0;
     if constexpr (Damping) {
-      w0x = _mm512_maskz_load_pd(live, WX + l); w0y = _mm512_maskz_load_pd(live, WY + l); w0z = _mm512_maskz_load_pd(live, WZ + l);
+      w0x = lanes::load(live, WX + l); w0y = lanes::load(live, WY + l); w0z = lanes::load(live, WZ + l);
     }
-    const Force8 c = rsqrt_force<Damping, Clamp>(r.rx, r.ry, r.rz, x, w0x, w0y, w0z, P, ke, cv);
-    const __m512d F = _mm512_maskz_mov_pd(in, c.F);
-    _mm512_mask_storeu_pd(fx + l, live, _mm512_mul_pd(F, c.nx));
-    _mm512_mask_storeu_pd(fy + l, live, _mm512_mul_pd(F, c.ny));
-    _mm512_mask_storeu_pd(fz + l, live, _mm512_mul_pd(F, c.nz));
-    _mm512_mask_storeu_pd(ox + l, live, r.rx);
-    _mm512_mask_storeu_pd(oy + l, live, r.ry);
-    _mm512_mask_storeu_pd(oz + l, live, r.rz);
-    cnt = _mm512_mask_add_pd(cnt, in, cnt, one);
+    const ContactForce<F64x8> c = normal_force<Damping, Clamp, Roots>(r, w0x, w0y, w0z, P, K);
+    const F64x8 F = lanes::zero_unless(in, c.F);
+    lanes::store(live, fx + l, F * c.nx);
+    lanes::store(live, fy + l, F * c.ny);
+    lanes::store(live, fz + l, F * c.nz);
+    lanes::store(live, ox + l, r.rx);
+    lanes::store(live, oy + l, r.ry);
+    lanes::store(live, oz + l, r.rz);
+    cnt = lanes::add_where(in, cnt, 1.0);
   }
-  nc += _mm512_reduce_add_pd(cnt);  // an integer count: exact in any lane order
+  nc += lanes::reduce_add(cnt);  // an integer count: exact in any lane order
 }
 #endif
 
@@ -268,76 +168,45 @@ struct CompactBuffers {
   int* j;                               // and its neighbour j
 };
 
-FL_TARGET_AVX512 [[gnu::always_inline]] inline void compress8(__mmask8 m, __m512d v, double* to) {
-  _mm512_storeu_pd(to, _mm512_maskz_compress_pd(m, v));
-}
-
-// Eight entries' row differences rows[J] - rows[I] (off 0: the positions, 4: the velocities) as
-// x, y, z vectors, in registers: two entries per 512-bit register, then an 8 x 4 transpose (four
-// unpacks, three two-source permutes). The same subtractions as simd_loop's.
-struct Diff8 { __m512d x, y, z; };
-FL_TARGET_AVX512 [[gnu::always_inline]] inline __m512d two_rows(const double* rows, int a, int b, int off) {  // (row a | row b)
-  return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_load_pd(rows + 8 * std::size_t(a) + off)),
-                            _mm256_load_pd(rows + 8 * std::size_t(b) + off), 1);
-}
-FL_TARGET_AVX512 [[gnu::always_inline]] inline Diff8 row_differences(const double* rows, const int* I, const int* J, int off) {
-  const __m512d t0 = _mm512_sub_pd(two_rows(rows, J[0], J[4], off), two_rows(rows, I[0], I[4], off));  // (e0 | e4)
-  const __m512d t1 = _mm512_sub_pd(two_rows(rows, J[1], J[5], off), two_rows(rows, I[1], I[5], off));
-  const __m512d t2 = _mm512_sub_pd(two_rows(rows, J[2], J[6], off), two_rows(rows, I[2], I[6], off));
-  const __m512d t3 = _mm512_sub_pd(two_rows(rows, J[3], J[7], off), two_rows(rows, I[3], I[7], off));
-  const __m512d u0 = _mm512_unpacklo_pd(t0, t1), u1 = _mm512_unpackhi_pd(t0, t1);  // x z pairs, y w pairs
-  const __m512d u2 = _mm512_unpacklo_pd(t2, t3), u3 = _mm512_unpackhi_pd(t2, t3);
-  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  return {_mm512_permutex2var_pd(u0, lo, u2), _mm512_permutex2var_pd(u1, lo, u3), _mm512_permutex2var_pd(u0, hi, u2)};
-}
-
 // Eight entries (I, J; live lanes) to the contacts among them, appended at n: their separations r,
-// the lanes with d^2 < 1 (contact_d2: the force stage recomputes it from r) compressed. Returns the
-// new count.
-template <bool Rsqrt>
-FL_TARGET_AVX512 [[gnu::always_inline]] inline int select8(const double* rows, const int* I, const int* J, __mmask8 live,
-                                                            const CellFrame& P, const CompactBuffers& c, int n) {
-  const Diff8 ds = row_differences(rows, I, J, 0);
-  const Separation8 r = separation(ds.x, ds.y, ds.z, P);
-  const __mmask8 in = _mm512_mask_cmp_pd_mask(live, contact_d2<Rsqrt>(r.rx, r.ry, r.rz), _mm512_set1_pd(1.0), _CMP_LT_OQ);
-  compress8(in, r.rx, c.rx + n);
-  compress8(in, r.ry, c.ry + n);
-  compress8(in, r.rz, c.rz + n);
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.i + n), _mm256_maskz_compress_epi32(in, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(I))));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(c.j + n), _mm256_maskz_compress_epi32(in, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(J))));
-  return n + __builtin_popcount(in);
+// the lanes with d^2 < 1 compressed. Returns the new count.
+FL_TARGET_AVX512 inline int select8(const double* rows, const int* I, const int* J, M8 live, const CellFrame& P,
+                                    const CompactBuffers& c, int n) {
+  const lanes::Rows8 ds = lanes::row_differences(rows, I, J, 0);
+  const Separation<F64x8> r = separation(ds.x, ds.y, ds.z, P);
+  const M8 in = live & (r.d2 < 1.0);
+  lanes::compress_store(in, r.rx, c.rx + n);
+  lanes::compress_store(in, r.ry, c.ry + n);
+  lanes::compress_store(in, r.rz, c.rz + n);
+  lanes::compress_store(in, I, c.i + n);
+  lanes::compress_store(in, J, c.j + n);
+  return n + lanes::count(in);
 }
 
 // The force F n of contacts 0 .. n (every one with d^2 < 1) into c.wx, c.wy, c.wz, with the
 // velocity rows of the contacts' grains (the indices past n: a valid grain).
-template <bool Damping, bool Clamp, bool Rsqrt>
-FL_TARGET_AVX512 [[gnu::always_inline]] inline void contact_forces(const CompactBuffers& c, int n, const double* rows,
-                                                                   const CellFrame& P, double ke, double cv, RootPlacement roots) {
-  const double* __restrict cx = c.rx; const double* __restrict cy = c.ry; const double* __restrict cz = c.rz;
-  double* __restrict wxs = c.wx; double* __restrict wys = c.wy; double* __restrict wzs = c.wz;
-  const bool mixed = roots == RootPlacement::Mixed;
+template <bool Damping, bool Clamp, class Roots>
+FL_TARGET_AVX512 inline void contact_forces(const CompactBuffers& c, int n, const double* rows, const CellFrame& P,
+                                            const ContactCoeffs& K) {
   for (int l = 0; l < n; l += 8) {  // the lanes past n compute junk into the buffers' padding
-    const __m512d rx = _mm512_loadu_pd(cx + l), ry = _mm512_loadu_pd(cy + l), rz = _mm512_loadu_pd(cz + l);
-    const __mmask8 live = n - l >= 8 ? __mmask8(0xFF) : __mmask8((1u << (n - l)) - 1);
-    const __m512d x = _mm512_mask_blend_pd(live, _mm512_set1_pd(0.25), contact_d2<Rsqrt>(rx, ry, rz));  // past n: no root of 0
-    __m512d w0x = _mm512_setzero_pd(), w0y = w0x, w0z = w0x;
+    Separation<F64x8> r{lanes::load(c.rx + l), lanes::load(c.ry + l), lanes::load(c.rz + l), 0.0};
+    r.d2 = lanes::select(lanes::first(n - l), squared_length(r.rx, r.ry, r.rz), 0.25);  // past n: no root of 0
+    F64x8 w0x = 0.0, w0y = 0.0, w0z = 0.0;
     if constexpr (Damping) {
-      const Diff8 w = row_differences(rows, c.i + l, c.j + l, 4);  // u_j - u_i
+      const lanes::Rows8 w = lanes::row_differences(rows, c.i + l, c.j + l, 4);  // u_j - u_i
       w0x = w.x; w0y = w.y; w0z = w.z;
     }
-    Force8 f;
-    if constexpr (Rsqrt) f = rsqrt_force<Damping, Clamp>(rx, ry, rz, x, w0x, w0y, w0z, P, ke, cv);
-    else f = exact_force<Damping, Clamp>(rx, ry, rz, x, w0x, w0y, w0z, P, ke, cv, mixed);
-    _mm512_storeu_pd(wxs + l, _mm512_mul_pd(f.F, f.nx));
-    _mm512_storeu_pd(wys + l, _mm512_mul_pd(f.F, f.ny));
-    _mm512_storeu_pd(wzs + l, _mm512_mul_pd(f.F, f.nz));
+    const ContactForce<F64x8> f = normal_force<Damping, Clamp, Roots>(r, w0x, w0y, w0z, P, K);
+    lanes::store(c.wx + l, f.F * f.nx);
+    lanes::store(c.wy + l, f.F * f.ny);
+    lanes::store(c.wz + l, f.F * f.nz);
   }
 }
 
-// Grains [ia, ib): their list entries' contacts into c (positions gathered as in simd_loop for every
-// entry, velocities only for the contacts); returns their count.
-template <bool Damping, bool Clamp, bool Rsqrt>
-FL_TARGET_AVX512 int compact_chunk(const PairLoop& L, int ia, int ib, const CompactBuffers& c) {
+// Grains [ia, ib): their list entries' contacts into c (positions gathered for every entry,
+// velocities only for the contacts); returns their count.
+template <bool Damping, bool Clamp, class Roots>
+FL_LANES_AVX512 int compact_chunk(const PairLoop& L, int ia, int ib, const CompactBuffers& c) {
   const CellFrame P = L.frame;
   const double* __restrict rows = L.rows;
   const int* __restrict nb = L.nb;
@@ -345,47 +214,30 @@ FL_TARGET_AVX512 int compact_chunk(const PairLoop& L, int ia, int ib, const Comp
   const std::size_t k0 = L.start[ia], k1 = L.start[ib];
   int n = 0;
   std::size_t k = k0;
-  for (; k + 8 <= k1; k += 8) n = select8<Rsqrt>(rows, pi + k, nb + k, 0xFF, P, c, n);
+  for (; k + 8 <= k1; k += 8) n = select8(rows, pi + k, nb + k, lanes::first(8), P, c, n);
   if (k < k1) {  // the last few entries, with grain 0 in the dead lanes (a valid row, masked out)
     alignas(32) int I[8] = {0, 0, 0, 0, 0, 0, 0, 0}, J[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     for (std::size_t q = k; q < k1; ++q) { I[q - k] = pi[q]; J[q - k] = nb[q]; }
-    n = select8<Rsqrt>(rows, I, J, static_cast<__mmask8>((1u << (k1 - k)) - 1), P, c, n);
+    n = select8(rows, I, J, lanes::first(int(k1 - k)), P, c, n);
   }
   for (int q = n; q < n + 8; ++q) c.i[q] = c.j[q] = 0;  // the lanes past n read grain 0's row (a valid one)
-  contact_forces<Damping, Clamp, Rsqrt>(c, n, rows, P, L.coeffs.ke, L.coeffs.cv, L.roots);
+  contact_forces<Damping, Clamp, Roots>(c, n, rows, P, L.coeffs);
   return n;
 }
-template <bool Rsqrt>
-FL_TARGET_AVX512 int compact_chunk_any(const PairLoop& L, int ia, int ib, const CompactBuffers& c) {
-  if (L.damping) return L.clamp ? compact_chunk<true, true, Rsqrt>(L, ia, ib, c) : compact_chunk<true, false, Rsqrt>(L, ia, ib, c);
-  return L.clamp ? compact_chunk<false, true, Rsqrt>(L, ia, ib, c) : compact_chunk<false, false, Rsqrt>(L, ia, ib, c);
+template <class Roots>
+int compact_chunk_any(const PairLoop& L, int ia, int ib, const CompactBuffers& c) {
+  if (L.damping) return L.clamp ? compact_chunk<true, true, Roots>(L, ia, ib, c) : compact_chunk<true, false, Roots>(L, ia, ib, c);
+  return L.clamp ? compact_chunk<false, true, Roots>(L, ia, ib, c) : compact_chunk<false, false, Roots>(L, ia, ib, c);
 }
-
-// The row masks of contacts 0 .. n (is = c.i, is[n] the sentinel, readable to n + 16): all ones
-// where a grain's row starts (fresh) and where it goes on past the contact (cont), 16 contacts per
-// vector compare instead of a compare-and-set chain per mask and contact in the scatter.
-FL_TARGET_AVX512 void row_masks(const int* is, int n, std::uint64_t* fresh, std::uint64_t* cont) {
-  __m512i before = _mm512_set1_epi32(-1);  // no grain: contact 0 starts a row
-  for (int e = 0; e < n; e += 16) {
-    const __m512i cur = _mm512_loadu_si512(is + e), next = _mm512_loadu_si512(is + e + 1);
-    const __mmask16 f = _mm512_cmpneq_epi32_mask(cur, _mm512_alignr_epi32(cur, before, 15));
-    const __mmask16 c = _mm512_cmpeq_epi32_mask(cur, next);
-    _mm512_storeu_si512(fresh + e, _mm512_movm_epi64(static_cast<__mmask8>(f)));
-    _mm512_storeu_si512(fresh + e + 8, _mm512_movm_epi64(static_cast<__mmask8>(f >> 8)));
-    _mm512_storeu_si512(cont + e, _mm512_movm_epi64(static_cast<__mmask8>(c)));
-    _mm512_storeu_si512(cont + e + 8, _mm512_movm_epi64(static_cast<__mmask8>(c >> 8)));
-    before = cur;
-  }
-}
-
-// Branch-free: a on an all-zeros mask, +0 on all ones, in SSE registers (a branch on a row's start
-// mispredicts; a select through the integer registers puts two transfers on the sums' chains).
-[[gnu::always_inline]] inline double keep(__m128d m, double a) { return _mm_cvtsd_f64(_mm_andnot_pd(m, _mm_set_sd(a))); }
 
 // Scatter and stress sums, contact by contact in list order and per grain as in simd_kernel; compiled
 // for the baseline like it (no fused multiply-adds: the same bits).
 template <bool Full>
-void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
+[[gnu::noinline]] void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
+  using ChunkFn = int (*)(const PairLoop&, int, int, const CompactBuffers&);
+  const ChunkFn chunk = rsqrt ? compact_chunk_any<EstimatedRoots>
+                        : L.roots == RootPlacement::Mixed ? compact_chunk_any<MixedRoots>
+                                                          : compact_chunk_any<RoundedRoots>;
   const std::size_t* __restrict start = L.start;
   Vec3* __restrict f = L.f;
   const int jsplit = L.jsplit;
@@ -401,7 +253,7 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
     if (masks.size() < 2 * stride) masks.resize(2 * std::max(stride, kCompactChunk + 16));
     double* b = buf.data();
     const CompactBuffers c{b, b + stride, b + 2 * stride, b + 3 * stride, b + 4 * stride, b + 5 * stride, ij.data(), ij.data() + stride};
-    const int n = rsqrt ? compact_chunk_any<true>(L, ia, ib, c) : compact_chunk_any<false>(L, ia, ib, c);
+    const int n = chunk(L, ia, ib, c);
     ncont += n;
     const double* __restrict fxs = c.wx;
     const double* __restrict fys = c.wy;
@@ -419,27 +271,27 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
     c.i[n] = -1;  // sentinel: the last contact ends its row
     const std::uint64_t* __restrict fm = masks.data();
     const std::uint64_t* __restrict cm = masks.data() + stride;
-    row_masks(c.i, n, masks.data(), masks.data() + stride);
+    lanes::row_masks(c.i, n, masks.data(), masks.data() + stride);
     Vec3 scratch;
     double fix = 0, fiy = 0, fiz = 0, txx = 0, tyy = 0, tzz = 0, txy = 0, txz = 0, tyz = 0;
     for (int e = 0; e < n; ++e) {
       const int i = is[e], j = js[e];
-      const __m128d fresh = _mm_castsi128_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(fm + e)));  // ones where the row starts
-      const __m128d cont = _mm_castsi128_pd(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(cm + e)));   // ones unless it ends here
+      const lanes::RowMask fresh = lanes::row_mask(fm + e);  // ones where the row starts
+      const lanes::RowMask cont = lanes::row_mask(cm + e);    // ones unless it ends here
       const bool continues = i == is[e + 1];
       const double cx = fxs[e], cy = fys[e], cz = fzs[e];
-      fix = keep(fresh, fix) - cx; fiy = keep(fresh, fiy) - cy; fiz = keep(fresh, fiz) - cz;
+      fix = lanes::keep_unless(fresh, fix) - cx; fiy = lanes::keep_unless(fresh, fiy) - cy; fiz = lanes::keep_unless(fresh, fiz) - cz;
       const Vec3 fi = f[i];
       Vec3* to = continues ? &scratch : &f[i];
       *to = {fi.x + fix, fi.y + fiy, fi.z + fiz};
-      tyy = keep(fresh, tyy) + cy * rys[e];
-      syy += keep(cont, tyy);  // + 0 before the row's end: no change
+      tyy = lanes::keep_unless(fresh, tyy) + cy * rys[e];
+      syy += lanes::keep_unless(cont, tyy);  // + 0 before the row's end: no change
       if constexpr (Full) {
-        txx = keep(fresh, txx) + cx * rxs[e]; tzz = keep(fresh, tzz) + cz * rzs[e];
-        txy = keep(fresh, txy) + cx * rys[e]; txz = keep(fresh, txz) + cx * rzs[e];
-        tyz = keep(fresh, tyz) + cy * rzs[e];
-        sxx += keep(cont, txx); szz += keep(cont, tzz); sxy += keep(cont, txy);
-        sxz += keep(cont, txz); syz += keep(cont, tyz);
+        txx = lanes::keep_unless(fresh, txx) + cx * rxs[e]; tzz = lanes::keep_unless(fresh, tzz) + cz * rzs[e];
+        txy = lanes::keep_unless(fresh, txy) + cx * rys[e]; txz = lanes::keep_unless(fresh, txz) + cx * rzs[e];
+        tyz = lanes::keep_unless(fresh, tyz) + cy * rzs[e];
+        sxx += lanes::keep_unless(cont, txx); szz += lanes::keep_unless(cont, tzz); sxy += lanes::keep_unless(cont, txy);
+        sxz += lanes::keep_unless(cont, txz); syz += lanes::keep_unless(cont, tyz);
       }
       if (j < jsplit) {
         f[j].x += cx; f[j].y += cy; f[j].z += cz;
@@ -453,12 +305,14 @@ void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
 }
 #endif
 
-template <bool Damping, bool Clamp, bool Rsqrt = false>
+// Lanes8: the force stage on F64x8 (force_block, with the roots Roots); else on doubles in an
+// auto-vectorised loop (omp simd on contiguous arrays), compiled for the caller's target.
+template <bool Damping, bool Clamp, bool Lanes8 = false, class Roots = RoundedRoots>
 [[gnu::always_inline]] inline void simd_loop(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& ncont) {
   constexpr int B = 64;
   alignas(64) double DX[B], DY[B], DZ[B], WX[B], WY[B], WZ[B];
   const CellFrame P = L.frame;
-  const double ke = L.coeffs.ke, cv = L.coeffs.cv;
+  const ContactCoeffs K = L.coeffs;
   const double* __restrict rows = L.rows;
   const int* __restrict nb = L.nb;
   const int* __restrict pi = L.pi;
@@ -491,34 +345,21 @@ template <bool Damping, bool Clamp, bool Rsqrt = false>
       WX[q] = rj[4] - ri[4]; WY[q] = rj[5] - ri[5]; WZ[q] = rj[6] - ri[6];
     }
 #if defined(FL_MULTI_TARGET)
-    if constexpr (Rsqrt) {
-      force_block_rsqrt<Damping, Clamp>(DX, DY, DZ, WX, WY, WZ, m, P, ke, cv, fbx + kb, fby + kb, fbz + kb,
-                                        brx + kb, bry + kb, brz + kb, nc);
+    if constexpr (Lanes8) {
+      force_block<Damping, Clamp, Roots>(DX, DY, DZ, WX, WY, WZ, m, P, K, fbx + kb, fby + kb, fbz + kb, brx + kb, bry + kb,
+                                         brz + kb, nc);
       continue;
     }
 #endif
 #pragma omp simd reduction(+ : nc)
     for (int l = 0; l < m; ++l) {
-      double dx = DX[l], dy = DY[l], dz = DZ[l];
-      // minimum image: |ds| < 1.5 (positions wrapped)
-      dx -= (dx > 0.5 ? 1.0 : 0.0) - (dx < -0.5 ? 1.0 : 0.0);
-      dy -= (dy > 0.5 ? 1.0 : 0.0) - (dy < -0.5 ? 1.0 : 0.0);
-      dz -= (dz > 0.5 ? 1.0 : 0.0) - (dz < -0.5 ? 1.0 : 0.0);
-      const double rx = P.L1 * dx + P.tilt * dy, ry = P.L2 * dy, rz = P.L3 * dz;
-      const double d2 = rx * rx + ry * ry + rz * rz;
-      const bool in = d2 < 1.0;
-      const double d = std::sqrt(in ? d2 : 0.25), inv = 1.0 / d;  // 0.25: a lane out of contact
-      const double h = 1.0 - d, sh = std::sqrt(h);
-      const double nx = rx * inv, ny = ry * inv, nz = rz * inv;
-      double F = ke * h * sh;
-      if constexpr (Damping) {
-        const double wx = WX[l] + P.e1 * rx + P.gd * ry, wy = WY[l] + P.e2 * ry, wz = WZ[l] + P.e3 * rz;
-        F -= cv * std::sqrt(sh) * (wx * nx + wy * ny + wz * nz);
-      }
-      if constexpr (Clamp) F = F > 0 ? F : 0.0;
-      F = in ? F : 0.0;
-      fbx[kb + l] = F * nx; fby[kb + l] = F * ny; fbz[kb + l] = F * nz;
-      brx[kb + l] = rx; bry[kb + l] = ry; brz[kb + l] = rz;
+      Separation<double> r = separation(DX[l], DY[l], DZ[l], P);
+      const bool in = r.d2 < 1.0;
+      r.d2 = in ? r.d2 : 0.25;  // a lane out of contact: a harmless distance
+      const ContactForce<double> c = normal_force<Damping, Clamp>(r, WX[l], WY[l], WZ[l], P, K);
+      const double F = in ? c.F : 0.0;
+      fbx[kb + l] = F * c.nx; fby[kb + l] = F * c.ny; fbz[kb + l] = F * c.nz;
+      brx[kb + l] = r.rx; bry[kb + l] = r.ry; brz[kb + l] = r.rz;
       nc += in ? 1.0 : 0.0;  // an integer count: exact in any lane order
     }
   }
@@ -526,9 +367,9 @@ template <bool Damping, bool Clamp, bool Rsqrt = false>
 }
 
 
-template <bool Damping, bool Rsqrt = false>
+template <bool Damping, bool Lanes8 = false, class Roots = RoundedRoots>
 [[gnu::always_inline]] inline void simd_pass(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
-  if (L.clamp) simd_loop<Damping, true, Rsqrt>(L, ia, ib, cb, n); else simd_loop<Damping, false, Rsqrt>(L, ia, ib, cb, n);
+  if (L.clamp) simd_loop<Damping, true, Lanes8, Roots>(L, ia, ib, cb, n); else simd_loop<Damping, false, Lanes8, Roots>(L, ia, ib, cb, n);
 }
 void simd_pass_baseline(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
   if (L.damping) simd_pass<true>(L, ia, ib, cb, n); else simd_pass<false>(L, ia, ib, cb, n);
@@ -537,11 +378,9 @@ void simd_pass_baseline(const PairLoop& L, int ia, int ib, const ChunkBuffers& c
 FL_TARGET_AVX2 void simd_pass_avx2(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
   if (L.damping) simd_pass<true>(L, ia, ib, cb, n); else simd_pass<false>(L, ia, ib, cb, n);
 }
+template <class Roots>
 FL_TARGET_AVX512 void simd_pass_avx512(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
-  if (L.damping) simd_pass<true>(L, ia, ib, cb, n); else simd_pass<false>(L, ia, ib, cb, n);
-}
-FL_TARGET_AVX512 void simd_pass_avx512_rsqrt(const PairLoop& L, int ia, int ib, const ChunkBuffers& cb, double& n) {
-  if (L.damping) simd_pass<true, true>(L, ia, ib, cb, n); else simd_pass<false, true>(L, ia, ib, cb, n);
+  if (L.damping) simd_pass<true, true, Roots>(L, ia, ib, cb, n); else simd_pass<false, true, Roots>(L, ia, ib, cb, n);
 }
 #endif
 
@@ -563,9 +402,12 @@ void simd_kernel(const PairLoop& L, double* S, SimdTarget target, bool rsqrt) {
 #if defined(FL_MULTI_TARGET)
   if (rsqrt) {
     if (target != SimdTarget::Avx512) throw std::invalid_argument("the simd-rsqrt force loop needs AVX-512");
-    pass = simd_pass_avx512_rsqrt;
-  } else if (target == SimdTarget::Avx512) pass = simd_pass_avx512;
-  else if (target == SimdTarget::Avx2) pass = simd_pass_avx2;
+    pass = simd_pass_avx512<EstimatedRoots>;
+  } else if (target == SimdTarget::Avx512) {
+    pass = L.roots == RootPlacement::Mixed ? simd_pass_avx512<MixedRoots> : simd_pass_avx512<RoundedRoots>;
+  } else if (target == SimdTarget::Avx2) {
+    pass = simd_pass_avx2;
+  }
 #else
   (void)target;
   if (rsqrt) throw std::invalid_argument("the simd-rsqrt force loop is not in this build (GCC on x86-64 only)");

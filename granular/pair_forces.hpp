@@ -1,22 +1,22 @@
 #pragma once
-// The force loop over the half neighbour list (paper Eqs. 1-2, contact_kernel.hpp):
+// The force loop over the half neighbour list (paper Eqs. 1-2, contact_law.hpp):
 //   f_i -= F n,  f_j += F n,  S += F d n (x) n   for every pair (i < j) with d = |r_ij| < a,
-// for grains [i0, i1). Two implementations of the same sums:
-//   Scalar - the reference: pair by pair, skipping pairs out of contact (contact_kernel.hpp);
-//   Simd   - branch-free over the flattened list (row gathers, masked force, lane
-//            reductions), compiled for AVX-512, AVX2+FMA and the baseline and picked at run
-//            time (simd_target.hpp); the forces then scattered grain by grain, a chunk of
-//            grains (<= 512 entries) at a time so that the per-entry buffers stay in L1. On
-//            AVX-512 the entries in contact (about half) are first compressed out of each block,
-//            and only they go through the square roots and a branch-free scatter: the same bits.
-// They differ only in the order of the floating-point sums and in fused multiply-adds (the test
-// bounds the difference at 1e-12 of the largest contact force); a run is bit-reproducible for a
-// given kernel and instruction set (simd_target.hpp).
+// for grains [i0, i1). The law and the geometry are contact_law.hpp's templates in every loop:
+//   Scalar - the reference: pair by pair, skipping pairs out of contact (W = double);
+//   Simd   - branch-free over the flattened list (row gathers, masked force, lane reductions):
+//            on AVX-512 with W = F64x8 (lanes.hpp), the entries in contact (about half) first
+//            compressed out of each block so that only they pay the roots and a branch-free scatter;
+//            on AVX2 and the baseline an auto-vectorised loop with W = double; picked at run time
+//            (simd_target.hpp); the forces scattered a chunk of grains (<= 512 entries) at a time so
+//            that the per-entry buffers stay in L1.
+// They differ in the order of the floating-point sums and in fused multiply-adds (F64x8's mul_add;
+// the test bounds the difference at 1e-12 of the largest contact force); a run is bit-reproducible
+// for a given kernel and instruction set (simd_target.hpp).
 #include <cstddef>
 #include <string>
 #include <vector>
 
-#include "contact_kernel.hpp"
+#include "contact_law.hpp"
 #include "simd_target.hpp"
 
 namespace fl::granular {

@@ -65,7 +65,7 @@ if(NOT r6 EQUAL 0)
   message(FATAL_ERROR "shear of a LAMMPS data file failed (${r6}): ${e6}")
 endif()
 require_json_keys("${o6}" "shear --from X.data --json" N mu phi)
-execute_process(COMMAND ${GRANULAR} static --from ${d}/p.data --kappa 8.4e3 --tau-step 0.05 --budget 100000 --json
+execute_process(COMMAND ${GRANULAR} static --from ${d}/p.data --kappa 8.4e3 --tau-step 0.05 --budget 400000 --json
                 OUTPUT_VARIABLE o7 RESULT_VARIABLE r7 ERROR_VARIABLE e7)
 if(NOT r7 EQUAL 0)
   message(FATAL_ERROR "static of a LAMMPS data file failed (${r7}): ${e7}")

@@ -113,10 +113,10 @@ FL_TARGET_AVX512 Mismatch compare(const std::vector<double>& x, int spread, std:
     }
     alignas(64) double a[8], b[8];
     if constexpr (Sqrt) {
-      _mm512_store_pd(a, faithful ? exact::faithful_sqrt(v, est) : exact::sqrt(v, est));
+      _mm512_store_pd(a, (faithful ? exact::faithful_sqrt(v, est) : exact::sqrt(v, est)).v);
       _mm512_store_pd(b, _mm512_sqrt_pd(v));
     } else {
-      _mm512_store_pd(a, faithful ? exact::faithful_reciprocal(v, est) : exact::reciprocal(v, est));
+      _mm512_store_pd(a, (faithful ? exact::faithful_reciprocal(v, est) : exact::reciprocal(v, est)).v);
       _mm512_store_pd(b, _mm512_div_pd(_mm512_set1_pd(1.0), v));
     }
     for (int l = 0; l < 8; ++l)

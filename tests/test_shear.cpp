@@ -127,7 +127,7 @@ constexpr double kSingleRunErrorFactor = 2.0;
 TEST_CASE("fixed-volume and sigma_22-controlled shear agree at the same Phi: mu* and sigma_22 = P within 3 errors") {
   ShearOptions o;
   o.I = 0.1;
-  o.strain = 5;
+  o.strain = 8;  // enough samples that 3 errors stay below 10 % of mu* (strain 5 gave 11 % on one engine)
   auto a = engine_of(pack(500));
   ShearResult A = procedure_d(*a, o, 5);
   // the fixed-volume run starts from the controlled run's end, with the mean steady Phi imposed
