@@ -46,7 +46,7 @@ add_subdirectory(granular)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS slider granular RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS frictionless_common slider_model granular_engine EXPORT FrictionlessTargets
+install(TARGETS frictionless_common slider_model granular_engine ${GRANULAR_LAYER_TARGETS} EXPORT FrictionlessTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY common slider granular DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/frictionless
         FILES_MATCHING PATTERN "*.hpp")

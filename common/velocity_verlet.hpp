@@ -1,7 +1,7 @@
 #pragma once
 // The velocity-Verlet scheme, written once for every mechanical system of the suite: the slider's
 // soft contact (through the OdeSystem adapter of fixed_step.cpp), the two models' tests, and the 3D
-// bead pack (granular/engine.cpp, grains and cell together). With a velocity predictor for
+// bead pack (granular/engine/engine.cpp, grains and cell together). With a velocity predictor for
 // dissipative forces (dashpots depend on velocities):
 //   v_half = v + h/2 a(q, v)                 } kick_drift: one pass over the degrees of freedom
 //   q'     = q + h v_half                    }

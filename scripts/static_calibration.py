@@ -120,7 +120,7 @@ def d_top1(here):
 
 
 def mean_error(row):
-    """The error of a size's mean mu_stat as Eq. 14 weighs it (granular/ensemble.cpp fit_eq14):
+    """The error of a size's mean mu_stat as Eq. 14 weighs it (granular/observe/ensemble.cpp fit_eq14):
     max(sem, delta tau / sqrt(12 n)) — samples that all fell on one staircase step still have the
     staircase's resolution; None for a single sample."""
     sem, n = row["mu_stat_sem"], row["samples"]

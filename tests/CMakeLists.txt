@@ -70,7 +70,7 @@ target_include_directories(test_grain_ids PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_CU
 catch_discover_tests(test_grain_ids TEST_PREFIX "test_grain_ids: " PROPERTIES FIXTURES_REQUIRED granular_packs)
 granular_test_properties(test_grain_ids)
 
-# the correctly rounded roots on the FMA ports against the hardware's (granular/exact_roots.hpp)
+# the correctly rounded roots on the FMA ports against the hardware's (granular/simd/exact_roots.hpp)
 frictionless_test(test_exact_roots test_exact_roots.cpp)
 
 frictionless_test(test_ensemble test_ensemble.cpp)
@@ -315,6 +315,11 @@ endif()
 add_test(NAME "docs: no file refers outside the repository, and docs/data stays within its size budget"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/repo_checks.py)
 set_tests_properties("docs: no file refers outside the repository, and docs/data stays within its size budget" PROPERTIES LABELS docs)
+
+# the engine's layers point one way: no file of granular/<layer>/ includes a header of a layer above it
+add_test(NAME "docs: the engine's layers point one way (simd < model < kernels < engine < observe < io < protocols < workflow < cli)"
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/layer_check.py)
+set_tests_properties("docs: the engine's layers point one way (simd < model < kernels < engine < observe < io < protocols < workflow < cli)" PROPERTIES LABELS docs)
 
 # one numbering of the paper: every Eq./Fig./Table cited in README, docs and tutorials is the paper's (its LaTeX text)
 add_test(NAME "docs: every equation, table and figure of the paper cited in README, docs and tutorials is one of the paper's, about what the text says"

@@ -9,8 +9,8 @@
 #include <string>
 #include <utility>
 
-#include "granular/configuration.hpp"
-#include "granular/procedure_o.hpp"
+#include "granular/io/configuration.hpp"
+#include "granular/protocols/procedure_o.hpp"
 
 #ifndef FRICTIONLESS_FIXTURE_DIR
 #define FRICTIONLESS_FIXTURE_DIR "fixtures"

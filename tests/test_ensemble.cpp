@@ -1,11 +1,11 @@
-// Ensembles of runs (granular/ensemble.hpp): the per-size table of procedure S with Eq. 14, and
+// Ensembles of runs (granular/observe/ensemble.hpp): the per-size table of procedure S with Eq. 14, and
 // the fits of a procedure-D sweep (Eqs. 6 and 11), on data with known answers.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 #include <vector>
 
-#include "granular/ensemble.hpp"
+#include "granular/observe/ensemble.hpp"
 
 using namespace fl::granular;
 

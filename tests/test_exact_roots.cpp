@@ -1,4 +1,4 @@
-// The FMA-port square root and reciprocal (granular/exact_roots.hpp) against the hardware's
+// The FMA-port square root and reciprocal (granular/simd/exact_roots.hpp) against the hardware's
 // correctly rounded vsqrtpd and vdivpd, bit for bit. Random inputs almost never fall near a rounding
 // midpoint, where a wrong decision would show; so most inputs here are built, in exact integer
 // arithmetic, to have their root within 2^-20 ulp or less of a midpoint between two doubles, and the
@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "granular/exact_roots.hpp"
+#include "granular/simd/exact_roots.hpp"
 
 #if defined(FL_MULTI_TARGET)
 using namespace fl::granular;

@@ -1,4 +1,4 @@
-// Grain identity and per-contact memory (granular/contact_memory.hpp): what a law with history
+// Grain identity and per-contact memory (granular/model/contact_memory.hpp): what a law with history
 // (tangential friction) stands on. The memory is exercised with a dummy law: a counter of the
 // consecutive steps a pair has been in contact, kept by the engine and checked against a count the
 // test keeps itself by grain ids.
@@ -13,7 +13,7 @@
 #include <utility>
 
 #include "fixture_packs.hpp"
-#include "granular/configuration.hpp"
+#include "granular/io/configuration.hpp"
 
 using namespace fl::granular;
 

@@ -9,13 +9,13 @@
 #include <fstream>
 #include <random>
 
-#include "granular/analysis.hpp"
-#include "granular/configuration.hpp"
-#include "granular/procedure_o.hpp"
-#include "granular/scene.hpp"
+#include "granular/observe/analysis.hpp"
+#include "granular/io/configuration.hpp"
+#include "granular/protocols/procedure_o.hpp"
+#include "granular/io/scene.hpp"
 #include "fixture_packs.hpp"
-#include "granular/cell_law.hpp"
-#include "granular/team_schedule.hpp"
+#include "granular/model/cell_law.hpp"
+#include "granular/engine/team_schedule.hpp"
 
 using namespace fl::granular;
 

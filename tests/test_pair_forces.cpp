@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "fixture_packs.hpp"
-#include "granular/engine.hpp"
-#include "granular/neighbor_list.hpp"
-#include "granular/pair_forces.hpp"
+#include "granular/engine/engine.hpp"
+#include "granular/kernels/neighbor_list.hpp"
+#include "granular/kernels/pair_forces.hpp"
 
 using namespace fl::granular;
 

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/statistics.hpp"
-#include "granular/configuration.hpp"
-#include "granular/procedure_d.hpp"
-#include "granular/procedure_o.hpp"
+#include "granular/io/configuration.hpp"
+#include "granular/protocols/procedure_d.hpp"
+#include "granular/protocols/procedure_o.hpp"
 #include "fixture_packs.hpp"
 
 using namespace fl::granular;

@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "common/statistics.hpp"
-#include "granular/analysis.hpp"
-#include "granular/configuration.hpp"
-#include "granular/procedure_o.hpp"
-#include "granular/procedure_s.hpp"
+#include "granular/observe/analysis.hpp"
+#include "granular/io/configuration.hpp"
+#include "granular/protocols/procedure_o.hpp"
+#include "granular/protocols/procedure_s.hpp"
 #include "fixture_packs.hpp"
 
 using namespace fl::granular;

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <memory>
 
-#include "granular/analysis.hpp"
+#include "granular/observe/analysis.hpp"
 #include "report.hpp"
 #include "subcommand.hpp"
 

@@ -10,7 +10,7 @@
 #include "common/io.hpp"
 #include "common/provenance.hpp"
 #include "common/statistics.hpp"
-#include "granular/simd_target.hpp"
+#include "granular/simd/simd_target.hpp"
 #include "subcommand.hpp"
 
 namespace fl::granular::cli {

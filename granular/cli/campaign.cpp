@@ -1,4 +1,4 @@
-// granular campaign: the runs of a TOML plan (granular/campaign.hpp, docs/campaign.md), each an
+// granular campaign: the runs of a TOML plan (granular/workflow/campaign.hpp, docs/campaign.md), each an
 // ordinary `granular prepare | shear | static` child process with its checkpoint, --jobs at a
 // time; started again, it skips finished runs and resumes the others from their checkpoints. Under
 // `mpirun -np K` (Open MPI's OMPI_COMM_WORLD_RANK / _SIZE, or PMI_RANK / PMI_SIZE) each rank takes
@@ -30,8 +30,8 @@
 
 #include "common/interrupt.hpp"
 #include "common/io.hpp"
-#include "granular/campaign.hpp"
-#include "granular/procedure_d.hpp"
+#include "granular/workflow/campaign.hpp"
+#include "granular/protocols/procedure_d.hpp"
 #include "subcommand.hpp"
 
 extern char** environ;

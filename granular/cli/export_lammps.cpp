@@ -1,11 +1,12 @@
 // granular export-lammps: a configuration as a LAMMPS data file and an input deck with the same
-// contact law and time step (granular/lammps_deck.hpp), to run the state in LAMMPS side by side.
+// contact law and time step (granular/io/lammps_deck.hpp), to run the state in LAMMPS side by side.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 
 #include "common/io.hpp"
-#include "granular/lammps_deck.hpp"
+#include "common/option_scope.hpp"
+#include "granular/io/lammps_deck.hpp"
 #include "subcommand.hpp"
 
 namespace fl::granular::cli {

@@ -17,8 +17,8 @@
 #include <set>
 
 #include "common/number_list.hpp"
-#include "granular/ensemble.hpp"
-#include "granular/procedure_d.hpp"
+#include "granular/observe/ensemble.hpp"
+#include "granular/protocols/procedure_d.hpp"
 #include "report.hpp"
 #include "subcommand.hpp"
 

@@ -5,7 +5,7 @@
 #include <iostream>
 #include <random>
 
-#include "granular/configuration.hpp"
+#include "granular/io/configuration.hpp"
 #include "report.hpp"
 #include "subcommand.hpp"
 

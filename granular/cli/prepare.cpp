@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "common/option_scope.hpp"
-#include "granular/analysis.hpp"
-#include "granular/procedure_o.hpp"
-#include "granular/scene.hpp"
+#include "granular/observe/analysis.hpp"
+#include "granular/protocols/procedure_o.hpp"
+#include "granular/io/scene.hpp"
 #include "report.hpp"
 #include "subcommand.hpp"
 

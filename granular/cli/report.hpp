@@ -3,10 +3,10 @@
 #include <string>
 
 #include "common/io.hpp"
-#include "granular/ensemble.hpp"
-#include "granular/procedure_d.hpp"
-#include "granular/procedure_s.hpp"
-#include "granular/state.hpp"
+#include "granular/observe/ensemble.hpp"
+#include "granular/protocols/procedure_d.hpp"
+#include "granular/protocols/procedure_s.hpp"
+#include "granular/engine/state.hpp"
 
 namespace fl::granular::cli {
 

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "common/option_scope.hpp"
-#include "granular/procedure_d.hpp"
+#include "granular/protocols/procedure_d.hpp"
 #include "report.hpp"
 #include "subcommand.hpp"
 

@@ -8,8 +8,8 @@
 
 #include "common/option_scope.hpp"
 #include "common/parallel_jobs.hpp"
-#include "granular/ensemble.hpp"
-#include "granular/procedure_s.hpp"
+#include "granular/observe/ensemble.hpp"
+#include "granular/protocols/procedure_s.hpp"
 #include "report.hpp"
 #include "subcommand.hpp"
 

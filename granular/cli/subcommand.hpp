@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "granular/backend.hpp"
-#include "granular/configuration.hpp"
+#include "granular/engine/backend.hpp"
+#include "granular/io/configuration.hpp"
 
 namespace fl::granular::cli {
 
@@ -34,7 +34,7 @@ Subcommand nve_command();
 Subcommand fit_command();
 
 // The program's edge: the FRICTIONLESS_* environment (docs/granular.md), read once by main into the
-// engine's backend (granular/backend.hpp), which every subcommand hands to its engines.
+// engine's backend (granular/engine/backend.hpp), which every subcommand hands to its engines.
 Backend backend_from_environment();  // throws std::invalid_argument naming the variable
 const Backend& engine_backend();
 void set_engine_backend(const Backend& b);

@@ -6,10 +6,11 @@
 #include <memory>
 #include <sstream>
 
+#include "common/interrupt.hpp"
 #include "common/number_list.hpp"
 #include "common/parallel_jobs.hpp"
-#include "granular/ensemble.hpp"
-#include "granular/procedure_d.hpp"
+#include "granular/observe/ensemble.hpp"
+#include "granular/protocols/procedure_d.hpp"
 #include "report.hpp"
 #include "subcommand.hpp"
 

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "fuzz_input.hpp"
-#include "granular/hertz_contact.hpp"
-#include "granular/procedure_d.hpp"
-#include "granular/procedure_s.hpp"
+#include "granular/model/hertz_contact.hpp"
+#include "granular/protocols/procedure_d.hpp"
+#include "granular/protocols/procedure_s.hpp"
 
 using namespace fl::granular;
 

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "fuzz_input.hpp"
-#include "granular/configuration.hpp"
+#include "granular/io/configuration.hpp"
 
 namespace fl::fuzz {
 

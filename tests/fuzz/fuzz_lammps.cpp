@@ -7,7 +7,7 @@
 
 #include "fuzz_engine.hpp"
 #include "fuzz_input.hpp"
-#include "granular/configuration.hpp"
+#include "granular/io/configuration.hpp"
 
 using namespace fl::granular;
 

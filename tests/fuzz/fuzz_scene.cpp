@@ -2,7 +2,7 @@
 // Property of an accepted scene: its full resolved form (`scene_toml`, what --print-scene shows)
 // reads back to the same scene — the TOML file, the flags and the printout cannot disagree.
 #include "fuzz_input.hpp"
-#include "granular/scene.hpp"
+#include "granular/io/scene.hpp"
 
 using namespace fl::granular;
 

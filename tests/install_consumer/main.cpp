@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "common/provenance.hpp"
-#include "granular/hertz_contact.hpp"
+#include "granular/model/hertz_contact.hpp"
 #include "slider/slider_run.hpp"
 
 int main() {
