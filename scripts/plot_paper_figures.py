@@ -153,7 +153,8 @@ def checkpoint_series(path):
     order of its `fields` line; files written before that line existed have the first six of them
     in this order: strain t s11 s22 s33 s12)."""
     fields = ["strain", "t", "s11", "s22", "s33", "s12"]
-    c = {k: [] for k in ("strain", "s22", "s12")}
+    c = {k: [] for k in ("strain", "sigma22", "sigma12")}
+    v1 = {"s22": "sigma22", "s12": "sigma12"}  # format v1's names
     with open(path) as f:
         for line in f:
             if line.startswith("fields "):
@@ -161,10 +162,10 @@ def checkpoint_series(path):
                 continue
             if not line.strip() or line.startswith("#") or line[0].isalpha():  # header and key lines (start_step, ...)
                 continue
-            v = dict(zip(fields, line.split()))
+            v = dict(zip((v1.get(k, k) for k in fields), line.split()))
             for k in c:
                 c[k].append(float.fromhex(v[k]))
-    return {"strain": c["strain"], "sigma22": c["s22"], "sigma12": c["s12"]}
+    return {"strain": c["strain"], "sigma22": c["sigma22"], "sigma12": c["sigma12"]}
 
 
 def transient_series(out_dir):

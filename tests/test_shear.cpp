@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "common/statistics.hpp"
@@ -101,6 +102,30 @@ TEST_CASE("a sheared run resumed from a checkpoint equals the uninterrupted one"
   CHECK(A.mu.mean == B.mu.mean);
   CHECK(A.phi.mean == B.phi.mean);
   CHECK(A.samples.back().s12 == B.samples.back().s12);
+  // the same samples in format v1 (the field names before the field table: s11 ..., rattlers) read alike,
+  // so that a checkpoint written by an older version resumes
+  std::ifstream in(ck + ".samples");
+  std::string text((std::istreambuf_iterator<char>(in)), {}), v1;
+  in.close();
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("# frictionless shear samples v2", 0) == 0) line = "# frictionless shear samples v1";
+    if (line.rfind("fields ", 0) == 0) {
+      line = "fields";
+      for (const auto& f : kSampleFields) line += std::string(" ") + f.v1;
+    }
+    v1 += line + "\n";
+  }
+  CHECK(v1.find("fields strain t s11 s22") != std::string::npos);
+  std::ofstream(ck + ".samples") << v1;
+  long start1 = -1;
+  const auto old = read_samples(ck, start1);
+  CHECK(start1 == start);
+  REQUIRE(old.size() == prev.size());
+  bool same = true;
+  for (std::size_t k = 0; k < old.size(); ++k)
+    for (const auto& f : kSampleFields) same = same && old[k].*f.member == prev[k].*f.member;
+  CHECK(same);
   std::filesystem::remove(ck);
   std::filesystem::remove(ck + ".samples");
 }

@@ -118,13 +118,16 @@ json to_json(const ShearResult& r) {
 }
 
 void write_shear_series(const std::string& path, const ShearResult& r) {
-  CsvWriter w(path, {{"strain", "1"}, {"t", "sqrt(m/(aP))"}, {"sigma11", "P"}, {"sigma22", "P"}, {"sigma33", "P"},
-                     {"sigma12", "P"}, {"sigma13", "P"}, {"sigma23", "P"}, {"mu", "1"}, {"phi", "1"}, {"z", "1"},
-                     {"delta_e_c", "P a^3"}, {"F12", "1"}, {"F11_F22", "1"}, {"F33", "1"}, {"p0", "1"},
-                     {"rattler_fraction_recursive", "1"}});
-  for (const auto& q : r.samples)
-    w.row({q.strain, q.t, q.s11, q.s22, q.s33, q.s12, q.s13, q.s23, std::abs(q.s12) / q.s22, q.phi, q.z, q.de, q.F12,
-           q.F11_F22, q.F33, q.p0, q.rattlers});
+  std::vector<Column> cols;
+  for (const auto& f : kSampleFields) cols.push_back({f.name, f.unit});
+  cols.push_back({"mu", "1"});  // |sigma12| / sigma22, the one derived column
+  CsvWriter w(path, cols);
+  for (const auto& q : r.samples) {
+    std::vector<double> row;
+    for (const auto& f : kSampleFields) row.push_back(q.*f.member);
+    row.push_back(std::abs(q.s12) / q.s22);
+    w.row(row);
+  }
 }
 
 void write_profile_series(const std::string& path, const ShearResult& r) {

@@ -17,25 +17,16 @@ namespace fl::granular {
 
 namespace {
 
-// The fields of a Sample in checkpoint order (named, not the struct read as an array); the names
-// go into the file's `fields` line, so a reader (ours, scripts/plot_paper_figures.py) takes the
-// order from the file and a file of another order is refused, not misread.
-struct SampleField { const char* name; double Sample::*member; };
-constexpr SampleField kSampleFields[] = {
-    {"strain", &Sample::strain}, {"t", &Sample::t},     {"s11", &Sample::s11},         {"s22", &Sample::s22},
-    {"s33", &Sample::s33},       {"s12", &Sample::s12}, {"s13", &Sample::s13},         {"s23", &Sample::s23},
-    {"phi", &Sample::phi},       {"z", &Sample::z},     {"de", &Sample::de},           {"F12", &Sample::F12},
-    {"F11_F22", &Sample::F11_F22}, {"F33", &Sample::F33}, {"F13", &Sample::F13},       {"F23", &Sample::F23},
-    {"rattlers", &Sample::rattlers}, {"p0", &Sample::p0}};
-// the `fields` line's names, "strain t s11 ..."
-std::string sample_names() {
+// the `fields` line's names of a format version: "strain t sigma11 ..." (v2) or "strain t s11 ..." (v1)
+std::string sample_names(int version) {
   std::string n;
   for (const auto& f : kSampleFields) {
     if (!n.empty()) n += ' ';
-    n += f.name;
+    n += version == 1 ? f.v1 : f.name;
   }
   return n;
 }
+constexpr int kSamplesVersion = 2;
 
 Sample take_sample(const Engine& e, double strain, int profile_slices, std::vector<double>* profile, int force_bins,
                    std::vector<double>* hist) {
@@ -107,10 +98,10 @@ void write_checkpoint(const std::string& path, const Engine& e, unsigned long lo
   std::ostringstream o;
   char b[40];
   std::snprintf(b, sizeof b, "%a", I);
-  o << "# frictionless shear samples v1\nstart_step " << start_step << "\ninertial_number " << b << "\n";
+  o << "# frictionless shear samples v" << kSamplesVersion << "\nstart_step " << start_step << "\ninertial_number " << b << "\n";
   std::snprintf(b, sizeof b, "%a", wall_s);
   o << "wall_seconds " << b << "\n";
-  o << "fields " << sample_names() << "\n";
+  o << "fields " << sample_names(kSamplesVersion) << "\n";
   for (const auto& s : samples) {
     for (const auto& field : kSampleFields) {
       std::snprintf(b, sizeof b, "%a", s.*field.member);
@@ -126,13 +117,19 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
   if (!f) throw std::runtime_error("cannot read '" + path + ".samples' (the checkpoint's samples)");
   std::string line, key;
   std::getline(f, line);
-  if (line.rfind("# frictionless shear samples v1", 0) != 0) throw std::runtime_error(path + ".samples: bad header");
+  // the format's version: v1 (the older field names) or v2; another is refused naming both
+  const std::string tag = "# frictionless shear samples v";
+  if (line.rfind(tag, 0) != 0) throw std::runtime_error(path + ".samples: bad header");
+  const int version = std::atoi(line.c_str() + tag.size());
+  if (version < 1 || version > kSamplesVersion)
+    throw std::runtime_error(path + ".samples: samples format v" + std::to_string(version) + "; this build reads v1 to v" +
+                             std::to_string(kSamplesVersion));
   f >> key >> start_step;
   if (!f || key != "start_step" || start_step < 0) throw std::runtime_error(path + ".samples: missing or bad start_step");
   std::vector<Sample> out;
   if (I) *I = NAN;
   if (wall_s) *wall_s = NAN;
-  const std::string names = sample_names();
+  const std::string names = sample_names(version);
   // a keyed line (each absent in older files): the I the run was sheared at, its wall time so far
   auto keyed = [&](const std::string& name, double* value, bool zero_allowed) {
     if (line.rfind(name + " ", 0) != 0) return false;
@@ -145,7 +142,8 @@ std::vector<Sample> read_samples(const std::string& path, long& start_step, doub
     if (line.empty() || keyed("inertial_number", I, false) || keyed("wall_seconds", wall_s, true)) continue;
     if (line.rfind("fields ", 0) == 0) {  // absent in older files, which have this order
       if (line.substr(7) != names)
-        throw std::runtime_error(path + ".samples: its fields '" + line.substr(7) + "' are not this version's '" + names + "'");
+        throw std::runtime_error(path + ".samples: its fields '" + line.substr(7) + "' are not format v" +
+                                 std::to_string(version) + "'s '" + names + "'");
       continue;
     }
     std::istringstream is(line);

@@ -43,6 +43,37 @@ struct Sample {
   double strain, t, s11, s22, s33, s12, s13, s23, phi, z, de, F12, F11_F22, F33, F13, F23, rattlers, p0;
 };
 
+// The one table of a sample's fields: the checkpoint's `fields` line, its column order, and the
+// series CSV (`--series`) take their names, units and order from here. `v1` is the name in samples
+// files of format v1 (read, so that older checkpoints resume).
+struct SampleField {
+  const char* name;
+  const char* unit;
+  double Sample::*member;
+  const char* v1;
+  const char* what;
+};
+inline constexpr SampleField kSampleFields[] = {
+    {"strain", "1", &Sample::strain, "strain", "shear strain gamma since the shear began"},
+    {"t", "sqrt(m/(aP))", &Sample::t, "t", "time"},
+    {"sigma11", "P", &Sample::s11, "s11", "stress (compressive positive)"},
+    {"sigma22", "P", &Sample::s22, "s22", ""},
+    {"sigma33", "P", &Sample::s33, "s33", ""},
+    {"sigma12", "P", &Sample::s12, "s12", ""},
+    {"sigma13", "P", &Sample::s13, "s13", ""},
+    {"sigma23", "P", &Sample::s23, "s23", ""},
+    {"phi", "1", &Sample::phi, "phi", "solid fraction"},
+    {"z", "1", &Sample::z, "z", "coordination number"},
+    {"delta_e_c", "P a^3", &Sample::de, "de", "kinetic energy of the velocity fluctuations per grain (Eq. 3)"},
+    {"F12", "1", &Sample::F12, "F12", "fabric (Eq. 20)"},
+    {"F11_F22", "1", &Sample::F11_F22, "F11_F22", ""},
+    {"F33", "1", &Sample::F33, "F33", "F33 - 1/3"},
+    {"F13", "1", &Sample::F13, "F13", ""},
+    {"F23", "1", &Sample::F23, "F23", ""},
+    {"rattler_fraction_recursive", "1", &Sample::rattlers, "rattlers", "grains with fewer than 4 force-carrying contacts, recursively"},
+    {"p0", "1", &Sample::p0, "p0", "grains without contact"},
+};
+
 // Steady-state statistics of one series (NaN where undefined: fewer than 2 samples).
 struct SeriesStats {
   double mean = NAN, err = NAN;   // blocking error of the mean
