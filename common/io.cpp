@@ -85,47 +85,86 @@ std::string temporary_name(const std::string& path) {
 CsvWriter::CsvWriter(const std::string& path, std::vector<Column> columns)
     : path_(path), tmp_(temporary_name(path)), ncol_(columns.size()), unwinding_(std::uncaught_exceptions()) {
   check_writable(path_, "output file");
-  out_.open(tmp_);
-  if (!out_) throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
   for (std::size_t i = 0; i < columns.size(); ++i)
-    out_ << (i ? "," : "") << columns[i].name << " [" << columns[i].unit << "]";
-  out_ << '\n' << std::setprecision(12);
+    buf_ += (i ? "," : "") + columns[i].name + " [" + columns[i].unit + "]";
+  buf_ += '\n';
 }
 
 CsvWriter::~CsvWriter() {
-  if (out_.is_open() && std::uncaught_exceptions() > unwinding_) {  // the run failed: no partial table
-    out_.close();
+  if (fd_ >= 0 && std::uncaught_exceptions() > unwinding_) {  // the run failed: no partial table
+    ::close(fd_);
+    fd_ = -1;
     std::remove(tmp_.c_str());
     return;
   }
-  try { close(); } catch (...) {}
+  try {
+    close();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());  // never silent; the callers close() first to exit non-zero
+  }
 }
 CsvWriter::CsvWriter(CsvWriter&& o) noexcept
-    : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), ncol_(o.ncol_), out_(std::move(o.out_)), unwinding_(o.unwinding_) {}
+    : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), ncol_(o.ncol_), fd_(o.fd_), buf_(std::move(o.buf_)),
+      error_(o.error_), unwinding_(o.unwinding_) {
+  o.fd_ = -1;
+}
 CsvWriter& CsvWriter::operator=(CsvWriter&& o) noexcept {
   if (this != &o) {
     try { close(); } catch (...) {}
-    path_ = std::move(o.path_); tmp_ = std::move(o.tmp_); ncol_ = o.ncol_; out_ = std::move(o.out_);
-    unwinding_ = o.unwinding_;
+    path_ = std::move(o.path_); tmp_ = std::move(o.tmp_); ncol_ = o.ncol_; fd_ = o.fd_; buf_ = std::move(o.buf_);
+    error_ = o.error_; unwinding_ = o.unwinding_;
+    o.fd_ = -1;
   }
   return *this;
 }
 
+void CsvWriter::drain() {
+  const char* p = buf_.data();
+  std::size_t left = buf_.size();
+  while (left > 0 && error_ == 0) {
+    const ssize_t n = ::write(fd_, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) { error_ = n < 0 ? errno : EIO; break; }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  buf_.clear();
+}
+
 void CsvWriter::row(const std::vector<double>& v) {
   if (v.size() != ncol_) throw std::logic_error("CsvWriter: row has the wrong number of columns");
-  for (std::size_t i = 0; i < v.size(); ++i) out_ << (i ? "," : "") << v[i];
-  out_ << '\n';
+  char b[32];
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    std::snprintf(b, sizeof b, "%.12g", v[i]);  // 12 significant digits, as an ostream at precision 12
+    if (i) buf_ += ',';
+    buf_ += b;
+  }
+  buf_ += '\n';
+  if (buf_.size() >= (1u << 16)) drain();
 }
 void CsvWriter::row(std::initializer_list<double> v) { row(std::vector<double>(v)); }
 
 void CsvWriter::close() {
-  if (!out_.is_open()) return;
-  out_.close();
-  if (!out_) {
+  if (fd_ < 0) return;
+  drain();
+  if (error_ == 0 && ::close(fd_) != 0) error_ = errno;
+  else if (error_ != 0) ::close(fd_);
+  fd_ = -1;
+  if (error_ != 0) {
     std::remove(tmp_.c_str());
-    throw std::runtime_error("error writing '" + path_ + "' (disk full?)");
+    throw std::runtime_error("error writing '" + path_ + "': " + std::strerror(error_));
   }
   commit_temporary(tmp_, path_);
+}
+
+void OutputWrites::raise() const {
+  if (failed_.empty()) return;
+  std::string m = failed_.size() == 1 ? failed_[0] : std::to_string(failed_.size()) + " outputs failed: ";
+  if (failed_.size() > 1)
+    for (std::size_t k = 0; k < failed_.size(); ++k) m += (k ? "; " : "") + failed_[k];
+  throw std::runtime_error(m);
 }
 
 void write_file_atomic(const std::string& path, const std::string& text) {
@@ -133,14 +172,24 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   if (std::filesystem::is_directory(path, ec)) throw std::runtime_error("cannot write '" + path + "': it is a directory");
   const std::string tmp = temporary_name(path);
   {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-    f << text;
-    f.flush();
-    if (!f) {
-      f.close();
+    // POSIX I/O: fsync and errno need the descriptor
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+    const char* p = text.data();
+    std::size_t left = text.size();
+    int err = 0;
+    while (left > 0 && err == 0) {
+      const ssize_t n = ::write(fd, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) { err = n < 0 ? errno : EIO; break; }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    if (err == 0 && ::fsync(fd) != 0) err = errno;
+    if (::close(fd) != 0 && err == 0) err = errno;
+    if (err != 0) {
       std::remove(tmp.c_str());
-      throw std::runtime_error("error writing '" + path + "' (disk full?)");
+      throw std::runtime_error("error writing '" + path + "': " + std::strerror(err));
     }
   }
   commit_temporary(tmp, path);

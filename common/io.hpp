@@ -29,15 +29,20 @@ public:
   CsvWriter& operator=(const CsvWriter&) = delete;
   CsvWriter(CsvWriter&&) noexcept;
   CsvWriter& operator=(CsvWriter&&) noexcept;
-  bool is_open() const { return out_.is_open(); }
+  bool is_open() const { return fd_ >= 0; }
+  // Call close() when the table is complete: it throws when the data did not reach the disk (a full
+  // disk shows only there); the destructor can only report such an error on stderr.
   void row(std::initializer_list<double> values);
   void row(const std::vector<double>& values);
   void close();
 
 private:
+  void drain();  // the buffer to the file (POSIX write: its errno names a failure)
   std::string path_, tmp_;
   std::size_t ncol_ = 0;
-  std::ofstream out_;
+  int fd_ = -1;
+  std::string buf_;
+  int error_ = 0;      // the first write's errno (0: none)
   int unwinding_ = 0;  // std::uncaught_exceptions() at construction
 };
 
@@ -64,9 +69,31 @@ std::string temporary_name(const std::string& path);
 
 // A double as a C99 hex float ("%a"): exact, for restart files.
 std::string hex_float(double x);
-// Write text atomically: a temporary_name, then rename (throws std::runtime_error with the path and
-// the system's reason on failure; the temporary is removed).
+// Write text atomically: a temporary_name, flushed to the disk (fsync: a checkpoint survives a crash
+// of the machine), then renamed onto path. Throws std::runtime_error with the path and the system's
+// reason (ENOSPC: "No space left on device") on failure; the temporary is removed.
 void write_file_atomic(const std::string& path, const std::string& text);
+
+// The outputs of a finished run, each written where it can be: attempt() runs one write and keeps
+// its error instead of stopping at it, so that one full disk or vanished directory does not lose the
+// others (nor the JSON on stdout, printed after them); raise() then throws one std::runtime_error
+// naming every output that failed, for a non-zero exit.
+class OutputWrites {
+public:
+  template <class Write>
+  void attempt(Write&& write) {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      failed_.push_back(e.what());
+    }
+  }
+  bool ok() const { return failed_.empty(); }
+  void raise() const;
+
+private:
+  std::vector<std::string> failed_;
+};
 // Pretty JSON with a trailing newline; NaN/inf become null. An object gets a "provenance" entry
 // (provenance.hpp: version, command line, start time) unless it has one.
 std::string json_text(const json& j);

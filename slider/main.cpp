@@ -62,6 +62,10 @@ int main(int argc, char** argv) {
     const RunSummary s = run_experiment(a.c);
     if (a.json_out) std::cout << json_text(to_json(s));
     else print_human(s);
+    if (!s.output_error.empty()) {
+      std::fprintf(stderr, "slider: error: %s\n", s.output_error.c_str());
+      return 1;
+    }
   } catch (const fl::Interrupted& e) {
     std::fprintf(stderr, "slider: interrupted by %s: %s\n", fl::signal_name(e.signal).c_str(), e.what());
     return e.exit_status();

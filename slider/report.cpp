@@ -113,8 +113,10 @@ int report_sweep(const std::vector<SweepPoint>& points, bool json_out, const std
                 s.wall_s});
     arr.push_back(to_json(s));
   }
-  if (csv) csv->close();
+  OutputWrites writes;  // the table where it can be, the JSON in any case, then the failure
+  if (csv) writes.attempt([&] { csv->close(); });
   if (json_out) std::cout << json_text(json{{"sweep", arr}});
+  writes.raise();
   return failed;
 }
 

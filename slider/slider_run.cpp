@@ -77,6 +77,7 @@ RunSummary static_drive(const RunConfig& c, const Profile& prof, RunSummary s) {
       const double FW = c.params.mu0 > 0 ? std::tan(std::atan(hp) + phi0) : hp;
       w.row({FW, x, prof.h(x), hp});
     }
+    w.close();
   }
   s.mu_D = s.mu_D_stderr = s.height_drift = s.mean_height = s.delta_e = s.delta_e_norm = NaN;
   s.energy_residual = s.impact_loss_fraction = s.mean_velocity = s.x_final = NaN;
@@ -311,7 +312,15 @@ RunSummary run_experiment(RunConfig c) {
     s.takeoffs_per_period = NaN;
   }
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  if (ts) ts->close();  // only now: a run that failed a check above leaves no file under the final name
+  // only now: a run that failed a check above leaves no file under the final name; a failed write
+  // is kept for the caller, which reports the run first
+  if (ts) {
+    try {
+      ts->close();
+    } catch (const std::exception& e) {
+      s.output_error = e.what();
+    }
+  }
   return s;
 }
 

@@ -30,6 +30,7 @@ struct RunConfig {
 struct ModeFractions { double pushed = 0, surface = 0, flight = 0, rest = 0; };
 
 struct RunSummary {
+  std::string output_error;  // an output that could not be written (the result is still reported; exit non-zero)
   // echo of the configuration
   std::string profile, drive, method, integrator;
   double H = 0, lambda = 0, V = 0, I_s = 0, damping = 0, friction = 0, restitution = 0, M = 0, W = 0, F = 0;

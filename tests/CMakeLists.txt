@@ -316,6 +316,13 @@ add_test(NAME "docs: no file refers outside the repository, and docs/data stays 
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/repo_checks.py)
 set_tests_properties("docs: no file refers outside the repository, and docs/data stays within its size budget" PROPERTIES LABELS docs)
 
+# a full disk (a 64 kB tmpfs) is an error naming the file for every output kind, the result still printed
+add_test(NAME "a full disk is an error naming the file and the cause for every kind of output, with no partial file and the result still printed"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_full_disk.sh $<TARGET_FILE:granular> $<TARGET_FILE:slider>
+                 ${CMAKE_CURRENT_BINARY_DIR}/full_disk)
+set_tests_properties("a full disk is an error naming the file and the cause for every kind of output, with no partial file and the result still printed"
+                     PROPERTIES SKIP_RETURN_CODE 77 LABELS bad_input)
+
 # the engine's layers point one way: no file of granular/<layer>/ includes a header of a layer above it
 add_test(NAME "docs: the engine's layers point one way (simd < model < kernels < engine < observe < io < protocols < workflow < cli)"
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/layer_check.py)

@@ -19,6 +19,8 @@ struct AnalyzeArgs {
 
 int run_analyze(const AnalyzeArgs& a) {
   if (!a.grains.empty()) check_writable(a.grains, "--grains");
+  if (!a.contacts.empty()) check_writable(a.contacts, "--contacts");
+  check_distinct_files({{a.grains, "--grains"}, {a.contacts, "--contacts"}}, {{a.file, "the configuration"}});
   Configuration c = load_configuration(a.file, a.material.contact(), a.gdot);
   a.material.refuse_for(c, a.file, {"--gdot"});
   if (!c.has_material) c.control.shear_rate = a.gdot;  // ours continue with their own rates
@@ -33,7 +35,8 @@ int run_analyze(const AnalyzeArgs& a) {
     const Vec3& s = e->scaled()[i];
     return e->cell().to_real({wrap01(s.x), wrap01(s.y), wrap01(s.z)});
   };
-  if (!a.contacts.empty()) {
+  OutputWrites writes;  // each output where it can be, the JSON below in any case, then the failures
+  if (!a.contacts.empty()) writes.attempt([&] {
     CsvWriter w(a.contacts, {{"id_i", "1"}, {"id_j", "1"}, {"x1_i", "a"}, {"x2_i", "a"}, {"x3_i", "a"}, {"x1_j", "a"},
                              {"x2_j", "a"}, {"x3_j", "a"}, {"force", "P a^2"}, {"overlap", "a"}});
     for (const auto& k : cs) {
@@ -42,8 +45,9 @@ int run_analyze(const AnalyzeArgs& a) {
       const Vec3 rj = ri + (1 - k.overlap) * k.n;
       w.row({double(e->ids()[k.i]), double(e->ids()[k.j]), ri.x, ri.y, ri.z, rj.x, rj.y, rj.z, k.force, k.overlap});
     }
-  }
-  if (!a.grains.empty()) {
+    w.close();
+  });
+  if (!a.grains.empty()) writes.attempt([&] {
     std::vector<int> deg(e->size(), 0);
     for (const auto& k : cs)
       if (k.force > 0) { ++deg[k.i]; ++deg[k.j]; }
@@ -56,7 +60,8 @@ int run_analyze(const AnalyzeArgs& a) {
       if (a.bond) { row.push_back(bo.Q4[i]); row.push_back(bo.Q6[i]); }
       w.row(row);
     }
-  }
+    w.close();
+  });
   json j{{"file", a.file}, {"format", c.has_material ? "frictionless" : "lammps"}, {"N", st.N},
          {"kappa", e->contact().kappa}, {"zeta", e->contact().zeta}, {"phi", st.phi}, {"contacts", st.contacts},
          {"z", st.z}, {"z_backbone", st.z_backbone}, {"rattler_fraction", st.rattler_fraction},
@@ -66,6 +71,7 @@ int run_analyze(const AnalyzeArgs& a) {
   if (a.bond) j.update(bond_order_summary(bo));
   if (a.json_out) std::cout << json_text(j);
   else std::cout << j.dump(2) << "\n";
+  writes.raise();  // an output that failed: named, exit non-zero (the result is on stdout)
   return 0;
 }
 }  // namespace

@@ -44,6 +44,7 @@ int run_export(ExportArgs& a) {
   if (a.out_dir.empty()) throw std::invalid_argument("--out-dir is empty: name the directory for state.data and in.granular");
   const std::string data = a.out_dir + "/state.data", deck = a.out_dir + "/in.granular";
   check_writable(data, "--out-dir");
+  check_distinct_files({{data, "--out-dir's state.data"}, {deck, "--out-dir's in.granular"}}, {{a.from, "--from"}});
   if (a.replicate < 1 || a.replicate > 16) throw std::invalid_argument("--replicate must be in [1, 16]");
   if (!std::isfinite(a.lammps_gdot)) throw std::invalid_argument("--gdot must be a finite number");
   Configuration c = load_configuration(a.from, a.material.contact(), a.lammps_gdot, static_cast<int>(a.replicate));

@@ -120,10 +120,11 @@ int do_prepare(Scene& s, bool json_out) {
   j["wall_s"] = r.wall_s;
   j["scene"] = scene_json(s);  // every parameter of the run, the cell law's included (as --print-scene)
   Configuration cfg = snapshot(e, static_cast<unsigned long long>(s.seed));
-  if (!s.out.empty()) write_configuration(s.out, cfg);
-  if (!s.lammps.empty()) write_lammps_data(s.lammps, cfg);
+  OutputWrites writes;  // each output where it can be, the JSON below in any case, then the failures
+  if (!s.out.empty()) writes.attempt([&] { write_configuration(s.out, cfg); });
+  if (!s.lammps.empty()) writes.attempt([&] { write_lammps_data(s.lammps, cfg); });
   if (!s.xyz.empty()) append_xyz_frame(s.xyz, e, true);
-  if (!s.summary.empty()) write_file_atomic(s.summary, json_text(j));
+  if (!s.summary.empty()) writes.attempt([&] { write_file_atomic(s.summary, json_text(j)); });
   if (json_out) std::cout << json_text(j);
   else {
     std::printf("procedure O: N = %ld, kappa = %g, zeta = %g (%s), seed = %ld\n", s.N, o.contact.kappa, o.contact.zeta,
@@ -136,6 +137,7 @@ int do_prepare(Scene& s, bool json_out) {
                 st.sigma(2, 2), st.max_force_residual, st.kinetic_energy_per_grain);
     if (!s.out.empty()) std::printf("  wrote %s\n", s.out.c_str());
   }
+  writes.raise();  // an output that failed: named, exit non-zero (the summary is on stdout)
   if (!r.eq.reached) {
     std::fprintf(stderr, "granular: error: equilibrium not reached within %ld steps (max|F| = %.2e, stress error %.2e, KE/N = %.2e)\n",
                  s.max_steps, r.eq.max_force, r.eq.max_stress_error, r.eq.kinetic_per_grain);

@@ -128,6 +128,7 @@ void write_shear_series(const std::string& path, const ShearResult& r) {
     row.push_back(std::abs(q.s12) / q.s22);
     w.row(row);
   }
+  w.close();
 }
 
 void write_profile_series(const std::string& path, const ShearResult& r) {
@@ -140,6 +141,7 @@ void write_profile_series(const std::string& path, const ShearResult& r) {
     row.insert(row.end(), p.v1.begin(), p.v1.end());
     w.row(row);
   }
+  w.close();
 }
 
 std::string progress_line(const ShearProgress& p) {

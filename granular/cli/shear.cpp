@@ -59,6 +59,16 @@ int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the opti
     if (a.so.profile_slices <= 0) throw std::invalid_argument("--profile-series needs --profiles N (the slices of each profile)");
     check_writable(a.profile_series, "--profile-series");
   }
+  // no output over another, nor over the input (a --resume rewrites its own checkpoint: allowed)
+  std::vector<std::pair<std::string, std::string>> outputs{{a.out, "--out"}, {a.series, "--series"},
+                                                           {a.profile_series, "--profile-series"}};
+  const bool own_checkpoint = !a.resume.empty() && (a.so.checkpoint.empty() || a.so.checkpoint == a.resume);
+  if (!a.so.checkpoint.empty() && !own_checkpoint) {
+    outputs.push_back({a.so.checkpoint, "--checkpoint"});
+    outputs.push_back({a.so.checkpoint + ".samples", "--checkpoint's .samples"});
+  }
+  check_distinct_files(outputs, {{a.from, "--from"}, {a.resume, "--resume"}, {a.resume.empty() ? "" : a.resume + ".samples",
+                                                                                "--resume's .samples"}});
   const std::string path = a.resume.empty() ? a.from : a.resume;
   Configuration c = a.resume.empty() ? load_configuration(path, a.material.contact(), a.lammps_gdot)
                                      : read_configuration(path);
@@ -89,9 +99,10 @@ int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the opti
   const auto print = progress_printer();
   const ShearResult r = procedure_d(*e, a.so, c.seed, prev, start_step,
                                     [&](const ShearProgress& p) { print(progress_line(p)); }, wall_before);
-  if (!a.out.empty()) write_configuration(a.out, snapshot(*e, c.seed));
-  if (!a.series.empty()) write_shear_series(a.series, r);
-  if (!a.profile_series.empty()) write_profile_series(a.profile_series, r);
+  OutputWrites writes;  // each output where it can be, the result below in any case, then the failures
+  if (!a.out.empty()) writes.attempt([&] { write_configuration(a.out, snapshot(*e, c.seed)); });
+  if (!a.series.empty()) writes.attempt([&] { write_shear_series(a.series, r); });
+  if (!a.profile_series.empty()) writes.attempt([&] { write_profile_series(a.profile_series, r); });
   if (a.json_out) std::cout << json_text(to_json(r));
   else {
     std::printf("procedure D: N = %zu, I = %g, strain %.3g (transient until %.3g)\n", r.N, r.I, r.strain_total,
@@ -103,6 +114,7 @@ int run_shear(ShearArgs& a) {  // a.so.cell_law: set from --cell-law as the opti
                 r.sigma22.rel_fluct, to_string(r.options.cell_law));
     std::printf("  %.1f s\n", r.wall_s);
   }
+  writes.raise();  // an output that failed: named, exit non-zero (the result is on stdout)
   if (!r.control_ok) {
     const double miss = std::abs(r.sigma22.mean - 1.0);
     char why[200];

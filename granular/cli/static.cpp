@@ -77,6 +77,23 @@ int run_static(StaticArgs& a) {
   a.so.step_budget = static_cast<long>(a.budget);
   check_static_options(a.so);  // its method and laws: set from their names as the options were parsed
   if (!a.so.checkpoint.empty()) check_writable(a.so.checkpoint, "--checkpoint");
+  {  // no output over another, nor over an input (a --resume rewrites its own checkpoint: allowed)
+    std::vector<std::pair<std::string, std::string>> outputs{{a.out, "--out"}, {a.table, "--table"}};
+    const bool own = !a.resume.empty() && a.so.checkpoint == a.resume;
+    if (!a.so.checkpoint.empty() && !own)
+      for (const char* ext : {"", ".static", ".at_max"})
+        outputs.push_back({a.so.checkpoint + ext, std::string("--checkpoint") + (*ext ? "'s " : "") + ext});
+    std::vector<std::pair<std::string, std::string>> inputs;
+    for (const auto& f : a.from) inputs.push_back({f, "--from"});
+    if (!own && !a.resume.empty()) inputs.push_back({a.resume, "--resume"});
+    if (!a.out_dir.empty())
+      for (const auto& f : a.from) {
+        std::string name = f.substr(f.find_last_of('/') + 1);
+        if (name.size() > 4 && name.substr(name.size() - 4) == ".cfg") name.resize(name.size() - 4);
+        outputs.push_back({a.out_dir + "/" + name + ".tau_max.cfg", "--out-dir's " + name + ".tau_max.cfg"});
+      }
+    check_distinct_files(outputs, inputs);
+  }
   std::vector<Configuration> cfgs;
   for (const auto& f : a.from) {
     cfgs.push_back(load_configuration(f, a.material.contact()));
@@ -95,19 +112,22 @@ int run_static(StaticArgs& a) {
                              ck ? &*ck : nullptr);
       },
       [&](std::size_t i) { return a.from[i]; });
-  if (!a.table.empty()) {
-    CsvWriter w(a.table, static_table_columns());
-    for (std::size_t i = 0; i < res.size(); ++i) {
-      for (const auto& r : res[i].records) w.row(static_table_row(cfgs[i].seed, cfgs[i].s.size(), r));
-      if (res[i].failed) w.row(static_table_row(cfgs[i].seed, cfgs[i].s.size(), res[i].failed_record));
-    }
-  }
-  if (!a.out.empty()) write_configuration(a.out, res[0].at_max);
+  OutputWrites writes;  // each output where it can be, the JSON below in any case, then the failures
+  if (!a.table.empty())
+    writes.attempt([&] {
+      CsvWriter w(a.table, static_table_columns());
+      for (std::size_t i = 0; i < res.size(); ++i) {
+        for (const auto& r : res[i].records) w.row(static_table_row(cfgs[i].seed, cfgs[i].s.size(), r));
+        if (res[i].failed) w.row(static_table_row(cfgs[i].seed, cfgs[i].s.size(), res[i].failed_record));
+      }
+      w.close();
+    });
+  if (!a.out.empty()) writes.attempt([&] { write_configuration(a.out, res[0].at_max); });
   if (!a.out_dir.empty())
     for (std::size_t i = 0; i < res.size(); ++i) {
       std::string name = a.from[i].substr(a.from[i].find_last_of('/') + 1);
       if (name.size() > 4 && name.substr(name.size() - 4) == ".cfg") name.resize(name.size() - 4);
-      write_configuration(a.out_dir + "/" + name + ".tau_max.cfg", res[i].at_max);
+      writes.attempt([&] { write_configuration(a.out_dir + "/" + name + ".tau_max.cfg", res[i].at_max); });
     }
   json out;
   if (res.size() == 1) out = to_json(res[0]);
@@ -142,6 +162,7 @@ int run_static(StaticArgs& a) {
     }
     if (out.contains("by_N")) std::cout << "by N: " << out["by_N"].dump() << "\nfit (Eq. 14): " << out["fit"].dump() << "\n";
   }
+  writes.raise();  // an output that failed: named, exit non-zero (the result is on stdout)
   return 0;
 }
 }  // namespace

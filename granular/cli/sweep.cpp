@@ -58,6 +58,7 @@ int run_sweep(const SweepArgs& a) {
       for (const auto& k : keys) row.push_back(num(res[i], k.c_str()));
       w.row(row);
     }
+    w.close();
   };
   try {
   parallel_jobs(
