@@ -1,5 +1,6 @@
 // Procedure S (paper Sec. II.B.3): stress-controlled quasistatic shear of small packs.
 #include <catch2/catch.hpp>
+#include <sstream>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -207,6 +208,37 @@ TEST_CASE("a staircase resumed from its checkpoint ends exactly as the uninterru
   CHECK_THROWS_WITH(read_static_checkpoint(path, other, steps_now, eb->options().dt), Catch::Contains("--tau-step"));
   // a configuration that does not belong to the records (an interrupted write) is refused
   CHECK_THROWS_WITH(read_static_checkpoint(path, second, steps_now + 1, eb->options().dt), Catch::Contains("at step"));
+  // the same checkpoint in format v1 (no fields line; a record's numbers in the older order: tau phi
+  // gamma z z_backbone rattlers F12 sigma11 sigma22 sigma33 sigma12 t strain max_strain) reads alike,
+  // so that a campaign's older checkpoint resumes
+  const StaticCheckpoint v2 = read_static_checkpoint(path, second, steps_now, eb->options().dt);
+  std::ifstream in(path + ".static");
+  std::string text((std::istreambuf_iterator<char>(in)), {}), v1;
+  in.close();
+  std::istringstream lines(text);
+  const std::vector<std::string> v1_order{"tau", "phi", "gamma", "z", "z_backbone", "rattler_fraction", "F12", "sigma11",
+                                          "sigma22", "sigma33", "sigma12", "t", "strain_at_tau", "max_strain_at_tau"};
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("# frictionless static checkpoint v2", 0) == 0) line = "# frictionless static checkpoint v1";
+    if (line.rfind("fields ", 0) == 0) continue;
+    if (line.rfind("record ", 0) == 0) {
+      std::istringstream is(line);
+      std::string key, steps;
+      is >> key >> steps;
+      std::map<std::string, std::string> by_name;
+      for (const auto& f : kTauFields) is >> by_name[f.name];
+      line = "record " + steps;
+      for (const auto& n : v1_order) line += " " + by_name.at(n);
+    }
+    v1 += line + "\n";
+  }
+  std::ofstream(path + ".static") << v1;
+  const StaticCheckpoint old = read_static_checkpoint(path, second, steps_now, eb->options().dt);
+  REQUIRE(old.records.size() == v2.records.size());
+  bool same = true;
+  for (std::size_t k = 0; k < old.records.size(); ++k)
+    for (const auto& f : kTauFields) same = same && old.records[k].*f.member == v2.records[k].*f.member;
+  CHECK(same);
   std::filesystem::remove(path);
   std::filesystem::remove(path + ".static");
 }

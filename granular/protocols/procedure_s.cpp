@@ -39,16 +39,27 @@ std::vector<std::pair<std::string, std::string>> fingerprint(const StaticOptions
           {"--dt", hex_float(dt)}};
 }
 
-constexpr double TauRecord::*kRecordFields[] = {
+// Format v1 of the .static file had no fields line: its record lines held the numbers in this order.
+constexpr double TauRecord::*kRecordFieldsV1[] = {
     &TauRecord::tau,     &TauRecord::phi,     &TauRecord::gamma,   &TauRecord::z,       &TauRecord::z_backbone,
     &TauRecord::rattlers, &TauRecord::F12,    &TauRecord::sigma11, &TauRecord::sigma22, &TauRecord::sigma33,
     &TauRecord::sigma12, &TauRecord::t,       &TauRecord::strain,  &TauRecord::max_strain};
+constexpr int kStaticVersion = 2;
+std::string tau_field_names() {
+  std::string n;
+  for (const auto& f : kTauFields) {
+    if (!n.empty()) n += ' ';
+    n += f.name;
+  }
+  return n;
+}
 
 void write_static_checkpoint(const std::string& path, const Engine& e, unsigned long long seed, const StaticOptions& o,
                              const StaticCheckpoint& ck) {
   write_configuration(path, snapshot(e, seed));
   std::ostringstream t;
-  t << "# frictionless static checkpoint v1\nconfig_steps " << e.steps() << "\n";
+  t << "# frictionless static checkpoint v" << kStaticVersion << "\nconfig_steps " << e.steps() << "\n";
+  t << "fields steps " << tau_field_names() << "\n";  // the record lines' order (kTauFields)
   for (const auto& [k, v] : fingerprint(o, e.options().dt)) t << "option " << k << " " << v << "\n";
   t << "next_k " << ck.next_k << "\nstep0 " << ck.step0 << "\ngamma0 " << hex_float(ck.gamma0) << "\nphi_iso "
     << hex_float(ck.phi_iso) << "\nwall_s " << hex_float(ck.wall_s) << "\n";
@@ -60,7 +71,7 @@ void write_static_checkpoint(const std::string& path, const Engine& e, unsigned 
       << hex_float(ck.bond_tau0.fcc_fraction) << " " << hex_float(ck.bond_tau0.hcp_fraction) << "\n";
   for (const auto& r : ck.records) {
     t << "record " << r.steps;
-    for (auto f : kRecordFields) t << " " << hex_float(r.*f);
+    for (const auto& f : kTauFields) t << " " << hex_float(r.*f.member);
     t << "\n";
   }
   t << "end\n";
@@ -90,7 +101,12 @@ StaticCheckpoint read_static_checkpoint(const std::string& path, const StaticOpt
   std::string line;
   std::getline(f, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "# frictionless static checkpoint v1") throw bad("bad header (not a static checkpoint)");
+  const std::string tag = "# frictionless static checkpoint v";
+  if (line.rfind(tag, 0) != 0) throw bad("bad header (not a static checkpoint)");
+  const int version = std::atoi(line.c_str() + tag.size());
+  if (version < 1 || version > kStaticVersion)
+    throw bad("static checkpoint format v" + std::to_string(version) + "; this build reads v1 to v" +
+              std::to_string(kStaticVersion));
   StaticCheckpoint ck;
   const auto want = fingerprint(o, dt);
   std::size_t options_seen = 0;
@@ -149,11 +165,16 @@ StaticCheckpoint read_static_checkpoint(const std::string& path, const StaticOpt
       ck.has_bond_order = true;
       ck.bond_tau0.mean_Q4 = num(t[1]); ck.bond_tau0.mean_Q6 = num(t[2]);
       ck.bond_tau0.fcc_fraction = num(t[3]); ck.bond_tau0.hcp_fraction = num(t[4]);
+    } else if (k == "fields") {
+      if (line.substr(line.find("fields") + 7) != "steps " + tau_field_names())
+        throw bad("its fields '" + line.substr(line.find("fields") + 7) + "' are not format v" + std::to_string(version) +
+                  "'s 'steps " + tau_field_names() + "'");
     } else if (k == "record") {
-      need(1 + std::size(kRecordFields));
+      need(1 + std::size(kTauFields));
       TauRecord r{};
       r.steps = whole(t[1]);
-      for (std::size_t i = 0; i < std::size(kRecordFields); ++i) r.*kRecordFields[i] = num(t[2 + i]);
+      for (std::size_t i = 0; i < std::size(kTauFields); ++i)
+        r.*(version == 1 ? kRecordFieldsV1[i] : kTauFields[i].member) = num(t[2 + i]);
       r.equilibrium = true;
       ck.records.push_back(r);
     } else throw bad("unknown key '" + k + "'");
@@ -369,15 +390,15 @@ double mu_stat_at_fail_strain(const StaticResult& r, double fail_strain) {
 }
 
 std::vector<Column> static_table_columns() {
-  return {{"sample", "seed"}, {"N", "1"}, {"tau", "P"}, {"equilibrium", "1"}, {"phi", "1"}, {"gamma", "1"},
-          {"strain_at_tau", "1"}, {"max_strain_at_tau", "1"}, {"z", "1"}, {"z_backbone", "1"},
-          {"rattler_fraction", "1"}, {"F12", "1"}, {"sigma11", "P"}, {"sigma22", "P"}, {"sigma33", "P"},
-          {"sigma12", "P"}, {"steps", "1"}, {"t", "sqrt(m/(aP))"}};
+  std::vector<Column> c{{"sample", "seed"}, {"N", "1"}, {"equilibrium", "1"}, {"steps", "1"}};
+  for (const auto& f : kTauFields) c.push_back({f.name, f.unit});
+  return c;
 }
 
 std::vector<double> static_table_row(unsigned long long seed, std::size_t N, const TauRecord& r) {
-  return {double(seed), double(N), r.tau, r.equilibrium ? 1.0 : 0.0, r.phi, r.gamma, r.strain, r.max_strain, r.z,
-          r.z_backbone, r.rattlers, r.F12, r.sigma11, r.sigma22, r.sigma33, r.sigma12, double(r.steps), r.t};
+  std::vector<double> v{double(seed), double(N), r.equilibrium ? 1.0 : 0.0, double(r.steps)};
+  for (const auto& f : kTauFields) v.push_back(r.*f.member);
+  return v;
 }
 
 }  // namespace fl::granular

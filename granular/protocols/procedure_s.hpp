@@ -70,6 +70,30 @@ struct TauRecord {
   bool equilibrium;   // false: the failed tau (the last record of failed_record)
 };
 
+// The one table of a tau record's numbers: the --table CSV's columns (after sample, N, tau's
+// equilibrium flag) and the checkpoint's record lines (after the steps), with their names and units.
+struct TauField {
+  const char* name;
+  const char* unit;
+  double TauRecord::*member;
+};
+inline constexpr TauField kTauFields[] = {
+    {"tau", "P", &TauRecord::tau},
+    {"phi", "1", &TauRecord::phi},
+    {"gamma", "1", &TauRecord::gamma},
+    {"strain_at_tau", "1", &TauRecord::strain},
+    {"max_strain_at_tau", "1", &TauRecord::max_strain},
+    {"z", "1", &TauRecord::z},
+    {"z_backbone", "1", &TauRecord::z_backbone},
+    {"rattler_fraction", "1", &TauRecord::rattlers},
+    {"F12", "1", &TauRecord::F12},
+    {"sigma11", "P", &TauRecord::sigma11},
+    {"sigma22", "P", &TauRecord::sigma22},
+    {"sigma33", "P", &TauRecord::sigma33},
+    {"sigma12", "P", &TauRecord::sigma12},
+    {"t", "sqrt(m/(aP))", &TauRecord::t},
+};
+
 struct StaticResult {
   std::size_t N = 0;
   HertzContact contact;
