@@ -73,3 +73,20 @@ no_leftovers
 "$G" campaign "$PLAN" --jobs 1 --cost-table "$COST" > /dev/null 2>&1 || fail "campaign restarted after SIGTERM"
 [ "$(grep -c ',done,' campaign_tiny/summary.csv)" -eq 4 ] || fail "campaign after SIGTERM: $(cat campaign_tiny/summary.csv)"
 echo "ok: campaign SIGTERM -> exit 143, restarted campaign finished all 4 runs"
+
+# 6. a large procedure O still placing its random gas (minutes at N = 2e6) stops at once on SIGTERM
+cd "$W" || exit 2
+"$G" prepare --N 2000000 --out big.cfg > out.txt 2> err.txt &
+pid=$!
+sleep 2
+kill -0 $pid 2>/dev/null || fail "prepare --N 2000000 ended within 2 s: $(tail -1 err.txt)"
+t0=$(date +%s.%N)
+kill -TERM $pid
+wait $pid; rc=$?
+t1=$(date +%s.%N)
+[ $rc -eq 143 ] || fail "prepare in set-up: SIGTERM gave exit $rc: $(tail -1 err.txt)"
+grep -q "interrupted by SIGTERM: procedure O stopped" err.txt || fail "prepare set-up message: $(tail -1 err.txt)"
+python3 -c "import sys; sys.exit(0 if float(sys.argv[2]) - float(sys.argv[1]) < 3 else 1)" "$t0" "$t1" || fail "prepare took more than 3 s to stop after SIGTERM"
+[ ! -e big.cfg ] || fail "prepare in set-up left a pack"
+no_leftovers
+echo "ok: prepare in set-up SIGTERM -> exit 143 within 3 s, no pack"

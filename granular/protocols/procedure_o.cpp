@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "common/interrupt.hpp"
 #include "common/step_driver.hpp"
 
 #include <chrono>
@@ -42,6 +43,10 @@ std::vector<Vec3> random_gas(std::size_t N, double phi0, std::mt19937_64& rng, d
   const long max_attempts = 1000 * static_cast<long>(N) + 100000;
   while (r.size() < N) {
     if (++attempts > max_attempts) throw std::runtime_error("could not place the random gas (phi0 too high)");
+    // a large gas takes minutes to place: a signal stops it here too (nothing to save yet)
+    if ((attempts & 4095) == 0 && interrupt_signal())
+      throw Interrupted(interrupt_signal(), "procedure O stopped while placing the random gas (" + std::to_string(r.size()) +
+                                                " of " + std::to_string(N) + " grains); no pack was written");
     const Vec3 p{U(rng) * L, U(rng) * L, U(rng) * L};
     const int cx = std::min(nc - 1, int(p.x / cs)), cy = std::min(nc - 1, int(p.y / cs)), cz = std::min(nc - 1, int(p.z / cs));
     bool ok = true;
@@ -101,6 +106,8 @@ PrepareResult procedure_o(const PrepareOptions& o, const std::function<void(cons
   eo.threads = o.threads;
   eo.backend = o.backend;
   PrepareResult res;
+  if (interrupt_signal())
+    throw Interrupted(interrupt_signal(), "procedure O stopped after placing the random gas; no pack was written");
   res.engine = std::make_unique<Engine>(o.contact, cell, std::move(s), std::move(u), ctl, eo);
   Engine& e = *res.engine;
   StepRules rules;
