@@ -25,6 +25,22 @@ import sys
 from generated_block import check_or_update, granular_path, pack_point, t_crit
 
 
+
+def chi2_quantile_95(dof):
+    """The 95 % quantile of chi^2 with dof degrees of freedom (Wilson-Hilferty: within 1 % for dof >= 2)."""
+    a = 2.0 / (9.0 * dof)
+    return dof * (1.0 - a + 1.6448536 * math.sqrt(a)) ** 3
+
+
+def fit_verdict(chi2, dof):
+    """Whether a weighted line describes its points within their errors: chi^2 against its 95 % quantile."""
+    if dof <= 0:
+        return "(no dof: the line passes through its points)"
+    q = chi2_quantile_95(dof)
+    if chi2 > q:
+        return f"(beyond its 95 % quantile {q:.1f}: the line does not describe the points within their errors)"
+    return f"(within its 95 % quantile {q:.1f}: the line describes the points)"
+
 def stats(xs):
     n = len(xs)
     if n == 0:
@@ -184,7 +200,8 @@ def size_law(d, by_variant, paper, g, here):
             out.append(f"  Eq. 14 on {f13['sizes']} sizes: mu_inf = {f13['mu_inf']:.4f} +- {f13['mu_inf_err']:.4f} vs "
                        f"{eq['mu_inf']} +- {eq['mu_inf_err']} (z = {z1:+.1f} {'agrees' if abs(z1) <= 2 else 'disagrees'}), "
                        f"d = {f13['d']:.2f} +- {f13['d_err']:.2f} vs {eq['d']} +- {eq['d_err']} (z = {z2:+.1f} "
-                       f"{'agrees' if abs(z2) <= 2 else 'disagrees'}), chi2/dof = {f13['chi2']:.2f}/{f13['dof']}")
+                       f"{'agrees' if abs(z2) <= 2 else 'disagrees'}), chi2/dof = {f13['chi2']:.2f}/{f13['dof']} "
+                       f"{fit_verdict(f13['chi2'], f13['dof'])}")
         else:
             out.append(f"  Eq. 14: {f13.get('note', 'not fitted')}")
         cmp = []

@@ -69,11 +69,11 @@ def eq14(b):
     k = len(re.findall(r"z = " + NUM + r" agrees", m.group(2)))  # the block's own verdicts
     mu = re.search(r"mu_inf = (" + NUM + r" \+- " + NUM + ")", m.group(2))
     d = re.search(r"d = (" + NUM + r" \+- " + NUM + ")", m.group(2))
-    # a line that does not describe the points (chi2 beyond its 95 % quantile, ~2.6 dof for dof >= 3) is
+    # a line that does not describe the points (the block's verdict: chi2 beyond its 95 % quantile) is
     # no reproduction, whatever its parameters' z
     c = re.search(r"chi2/dof = (" + NUM + ")/(\d+)", m.group(2))
     chi2, dof = (float(c.group(1)), int(c.group(2))) if c else (0.0, 0)
-    bad_fit = dof > 0 and chi2 > dof + 2.0 * math.sqrt(2.0 * dof)
+    bad_fit = "the line does not describe the points" in m.group(2)
     st = "partly" if bad_fit and status(k, len(z)) == "reproduced" else status(k, len(z))
     fit = f"; χ²/dof = {chi2:g}/{dof}" + (": the line does not describe the points" if bad_fit else "") if c else ""
     return (st, f"{k} of {len(z)} parameters agree on {m.group(1)} sizes (μ_∞ = {mu.group(1).replace('+-', '±')}, "
