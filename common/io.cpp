@@ -20,6 +20,18 @@ namespace fl {
 namespace {
 // The last step of every atomic write: the finished temporary replaces path, or is removed and the
 // failure names the path and the system's reason.
+// Writes all n bytes to fd (retrying short writes and EINTR); 0, or the errno of the failure.
+int write_all(int fd, const char* p, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return w < 0 ? errno : EIO;
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return 0;
+}
+
 void commit_temporary(const std::string& tmp, const std::string& path) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);
@@ -121,15 +133,7 @@ CsvWriter& CsvWriter::operator=(CsvWriter&& o) noexcept {
 }
 
 void CsvWriter::drain() {
-  const char* p = buf_.data();
-  std::size_t left = buf_.size();
-  while (left > 0 && error_ == 0) {
-    const ssize_t n = ::write(fd_, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) { error_ = n < 0 ? errno : EIO; break; }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
+  if (error_ == 0) error_ = write_all(fd_, buf_.data(), buf_.size());
   buf_.clear();
 }
 
@@ -149,8 +153,7 @@ void CsvWriter::row(std::initializer_list<double> v) { row(std::vector<double>(v
 void CsvWriter::close() {
   if (fd_ < 0) return;
   drain();
-  if (error_ == 0 && ::close(fd_) != 0) error_ = errno;
-  else if (error_ != 0) ::close(fd_);
+  if (::close(fd_) != 0 && error_ == 0) error_ = errno;
   fd_ = -1;
   if (error_ != 0) {
     std::remove(tmp_.c_str());
@@ -175,16 +178,7 @@ void write_file_atomic(const std::string& path, const std::string& text) {
     // POSIX I/O: fsync and errno need the descriptor
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
-    const char* p = text.data();
-    std::size_t left = text.size();
-    int err = 0;
-    while (left > 0 && err == 0) {
-      const ssize_t n = ::write(fd, p, left);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) { err = n < 0 ? errno : EIO; break; }
-      p += n;
-      left -= static_cast<std::size_t>(n);
-    }
+    int err = write_all(fd, text.data(), text.size());
     if (err == 0 && ::fsync(fd) != 0) err = errno;
     if (::close(fd) != 0 && err == 0) err = errno;
     if (err != 0) {

@@ -34,6 +34,7 @@ expect "analyze --grains" "$f/g.csv" yes "$g" analyze "$w/p.cfg" --grains "$f/g.
 expect "static --table" "$f/t.csv" yes "$g" static --from "$w/p.cfg" --tau-step 0.1 --tau-limit 0.2 --table "$f/t.csv" --json
 expect "prepare --out" "$f/p.cfg" yes "$g" prepare --N 64 --seed 4 --out "$f/p.cfg" --json
 expect "prepare --lammps" "$f/p.data" yes "$g" prepare --N 64 --seed 4 --lammps "$f/p.data" --json
+expect "prepare --xyz" "$f/p.xyz" yes "$g" prepare --N 64 --seed 4 --xyz "$f/p.xyz" --json
 expect "sweep --out" "$f/sw.csv" no "$g" sweep --from "$w/p.cfg" --I 0.1 --strain 0.2 --out "$f/sw.csv"
 expect "slider --sweep-out" "$f/sw.csv" yes "$sl" --profile sine --sweep-I log:1e-2:1e-1:2 --sweep-out "$f/sw.csv" --json
 expect "slider --timeseries" "$f/t.csv" yes "$sl" --profile sine --I 1e-2 --timeseries "$f/t.csv" --json

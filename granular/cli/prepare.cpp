@@ -123,7 +123,7 @@ int do_prepare(Scene& s, bool json_out) {
   OutputWrites writes;  // each output where it can be, the JSON below in any case, then the failures
   if (!s.out.empty()) writes.attempt([&] { write_configuration(s.out, cfg); });
   if (!s.lammps.empty()) writes.attempt([&] { write_lammps_data(s.lammps, cfg); });
-  if (!s.xyz.empty()) append_xyz_frame(s.xyz, e, true);
+  if (!s.xyz.empty()) writes.attempt([&] { append_xyz_frame(s.xyz, e, true); });
   if (!s.summary.empty()) writes.attempt([&] { write_file_atomic(s.summary, json_text(j)); });
   if (json_out) std::cout << json_text(j);
   else {

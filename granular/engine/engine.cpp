@@ -213,8 +213,6 @@ double* Engine::contact_memory(int i, int j) {
   const auto& nb = ws_.nl.neighbors();
   for (std::size_t k = start[std::size_t(i)]; k < start[std::size_t(i) + 1]; ++k)
     if (nb[k] == j) return st_.memory.at(k);
-  for (std::size_t k = start[std::size_t(j)]; k < start[std::size_t(j) + 1]; ++k)
-    if (nb[k] == i) return st_.memory.at(k);
   return nullptr;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -430,8 +431,7 @@ Configuration read_any(const std::string& path) {
 }
 
 void append_xyz_frame(const std::string& path, const Engine& e, bool truncate) {
-  std::ofstream o(path, truncate ? std::ios::trunc : std::ios::app);
-  if (!o) throw std::runtime_error("cannot write '" + path + "'");
+  std::ostringstream o;
   o.precision(10);
   const auto& c = e.cell();
   o << e.size() << "\n";
@@ -443,6 +443,12 @@ void append_xyz_frame(const std::string& path, const Engine& e, bool truncate) {
     const Vec3& u = e.velocities()[i];
     o << e.ids()[i] + 1 << " B " << r.x << " " << r.y << " " << r.z << " 0.5 " << u.x << " " << u.y << " " << u.z << "\n";
   }
+  if (truncate) return write_file_atomic(path, o.str());  // a new trajectory: the output layer's atomic write
+  std::ofstream f(path, std::ios::app);
+  if (!f) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+  f << o.str();
+  f.flush();
+  if (!f) throw std::runtime_error("error writing '" + path + "' (appending a frame)");
 }
 
 }  // namespace fl::granular

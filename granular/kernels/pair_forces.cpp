@@ -231,7 +231,8 @@ int compact_chunk_any(const PairLoop& L, int ia, int ib, const CompactBuffers& c
 }
 
 // Scatter and stress sums, contact by contact in list order and per grain as in simd_kernel; compiled
-// for the baseline like it (no fused multiply-adds: the same bits).
+// for the baseline like it (no fused multiply-adds: the same bits). Kept out of line: inlined into
+// pair_forces its loop got a worse schedule (docs/performance.md, the law written once).
 template <bool Full>
 [[gnu::noinline]] void compact_kernel(const PairLoop& L, double* S, bool rsqrt) {
   using ChunkFn = int (*)(const PairLoop&, int, int, const CompactBuffers&);
